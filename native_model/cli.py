@@ -1,0 +1,86 @@
+"""Command line: python -m native_model {run,resolve,bounds} ...
+
+Exit codes: 0 finished, 2 the scene was refused (one line on stderr naming
+the file, the key and the fix), 3 the run went unstable (results written with
+status "unstable").
+"""
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from . import __version__
+from .errors import SceneError, UnstableRun
+
+
+def _load(path, allow_unstable_dt=False, progress=False):
+    from .scene import load_scene
+    from .simulation import Simulation
+    return Simulation(load_scene(path), allow_unstable_dt=allow_unstable_dt, progress=progress)
+
+
+def cmd_run(args):
+    sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet)
+    for w in sim.warnings:
+        print(f"warning: {args.scene}: {w}", file=sys.stderr)
+    res = sim.run(args.out)
+    if not args.quiet:
+        m = res.meta
+        print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "
+              f"in {m['wall_seconds']:.2f} s -> {args.out}", file=sys.stderr)
+    return 0
+
+
+def cmd_resolve(args):
+    from .resolve import resolved_scene
+    sim = _load(args.scene, allow_unstable_dt=True)
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(resolved_scene(sim), indent=1) + "\n")
+    return 0
+
+
+def cmd_bounds(args):
+    sim = _load(args.scene, allow_unstable_dt=True)
+    print(f"{'contact':28s} {'kind':10s} {'k (N/m)':>10s} {'eta (N s/m)':>11s} {'m_eff (kg)':>11s} "
+          f"{'zeta':>8s} {'dt bound (s)':>13s}")
+    for b in sorted(sim.bounds, key=lambda b: b.dt_bound):
+        c = "inf" if math.isinf(b.c) else f"{b.c:.4g}"
+        print(f"{b.contact:28s} {b.kind:10s} {b.k:10.4g} {c:>11s} {b.m_eff:11.4g} {b.zeta:8.3g} "
+              f"{b.dt_bound:13.4g}")
+    print(f"scene dt = {sim.dt:.4g} s ({'auto' if sim.dt_auto else 'given'}), "
+          f"{sim.dt / sim.dt_bound:.3g} of the smallest bound")
+    return 0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="native_model", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"native_model {__version__}")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="run a scene and write timeseries.csv, final.csv, meta.json")
+    r.add_argument("scene")
+    r.add_argument("--out", required=True, help="result directory")
+    r.add_argument("--quiet", action="store_true", help="no progress lines")
+    r.add_argument("--allow-unstable-dt", action="store_true",
+                   help="run even when dt exceeds a contact's stable bound (stability studies)")
+    r.set_defaults(fn=cmd_run)
+    s = sub.add_parser("resolve", help="write the scene with every element and parameter as JSON")
+    s.add_argument("scene")
+    s.add_argument("--out", required=True)
+    s.set_defaults(fn=cmd_resolve)
+    b = sub.add_parser("bounds", help="print the stable time step of every contact type")
+    b.add_argument("scene")
+    b.set_defaults(fn=cmd_bounds)
+    args = ap.parse_args(argv)
+    try:
+        return args.fn(args)
+    except SceneError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except UnstableRun as exc:
+        print(f"unstable: {exc}", file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

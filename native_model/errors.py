@@ -1,0 +1,22 @@
+"""Errors a user can act on: one line naming the file, the key and the fix."""
+
+
+class SceneError(ValueError):
+    """A scene that cannot be run as written.
+
+    ``str(err)`` is one line: ``FILE: KEY: what is wrong; fix``.
+    """
+
+    def __init__(self, source, key, problem, fix=""):
+        self.source = str(source)
+        self.key = key
+        self.problem = problem
+        self.fix = fix
+        msg = f"{self.source}: {key}: {problem}"
+        if fix:
+            msg += f"; {fix}"
+        super().__init__(msg)
+
+
+class UnstableRun(RuntimeError):
+    """The integration went unstable (NaN/inf or runaway energy) at run time."""

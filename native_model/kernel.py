@@ -1,0 +1,364 @@
+"""The time loop: one jitted call advances many steps.
+
+Integrator (leapfrog / symplectic Euler, as in YADE's NewtonIntegrator):
+
+    forces F_n at positions x_n, with the dashpots fed the displacement
+        increments of the last step, du = v_{n-1/2} dt (paper eqs. 1-5)
+    v_{n+1/2} = v_{n-1/2} + dt (F_n / m + g)         (eq. 9)
+    x_{n+1}   = x_n + dt v_{n+1/2}
+
+Kinetic energy at t_n is measured as 1/2 m v_{n-1/2} . v_{n+1/2}, the
+quantity leapfrog conserves exactly for linear springs.  Kinematic bodies
+(fixed elements, moving walls) move with their prescribed velocity; the work
+they do on the elements is accumulated in ``acc[WORK]``.
+"""
+import math
+
+import numpy as np
+
+from .jit import njit
+from .laws.normal import normal_spring_dashpot
+from .laws.tangential import tangential_history_slider
+from .laws.tension import maxwell_link
+from .neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
+                        segment_closest, transfer_pairs, transfer_wall_pairs)
+from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KS, KT, MU
+from .state import BONDED, BROKEN
+
+# acc: accumulated over the run (PENDING_WORK: the work of a kick whose drift is pending)
+DISS, WORK, NBROKEN, PENDING_WORK = 0, 1, 2, 3
+# meas: measured at the first step of an advance() call, snapshots of acc included
+KE, EL, PE, NCONTACT, NLINK, MAXOVERLAP, M_DISS, M_WORK, M_NBROKEN = 0, 1, 2, 3, 4, 5, 6, 7, 8
+NMEAS = 9
+# settings
+S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK = 0, 1, 2, 3, 4, 5, 6
+# ctrl
+C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
+# status codes returned by advance()
+OK, PAIR_OVERFLOW, WALL_OVERFLOW, BROKEN_OVERFLOW, NONFINITE = 0, 1, 2, 3, 4
+
+
+@njit
+def _cut(flags, relink):
+    """Flags of a pair whose link was just cut."""
+    f = flags & ~BONDED
+    if not relink:
+        f |= BROKEN
+    return f
+
+
+@njit
+def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
+    pos = p.pos
+    vel = p.vel
+    om = p.omega
+    rad = p.radius
+    mat = p.material
+    F = p.force
+    T = p.torque
+    diss = 0.0
+    elastic = 0.0
+    ncontact = 0
+    nlink = 0
+    maxov = 0.0
+    for k in range(pairs.n[0]):
+        i = pairs.i[k]
+        j = pairs.j[k]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        sum_r = rad[i] + rad[j]
+        d2 = dx * dx + dy * dy
+        bonded = (pairs.flags[k] & BONDED) != 0
+        if d2 >= sum_r * sum_r and not bonded:
+            pairs.es[k] = 0.0
+            continue
+        dist = math.sqrt(d2)
+        nx = dx / dist
+        ny = dy / dist
+        mi = mat[i]
+        mj = mat[j]
+        dvx = vel[i, 0] - vel[j, 0]
+        dvy = vel[i, 1] - vel[j, 1]
+        du_n = (dvx * nx + dvy * ny) * dt                                  # eq. (1)
+        if dist < sum_r:                                                    # in contact
+            du_s = (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j]) * dt  # eq. (2)
+            overlap = sum_r - dist
+            kn = P[mi, mj, KN]
+            ks = P[mi, mj, KS]
+            fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, P[mi, mj, ETA_N])
+            fs, es, ds = tangential_history_slider(pairs.es[k], du_s, dt, ks,
+                                                   P[mi, mj, ETA_S], P[mi, mj, MU], fn)
+            pairs.es[k] = es
+            diss += dn + ds
+            if use_tension and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
+                pairs.flags[k] |= BONDED
+            pairs.ft[k] = 0.0
+            fx = -fn * nx + fs * ny                                         # eq. (6)
+            fy = -fn * ny - fs * nx                                         # eq. (7)
+            F[i, 0] += fx
+            F[i, 1] += fy
+            F[j, 0] -= fx
+            F[j, 1] -= fy
+            T[i] -= rad[i] * fs                                             # eq. (8)
+            T[j] -= rad[j] * fs
+            if measure:
+                ncontact += 1
+                elastic += 0.5 * kn * overlap * overlap
+                if ks > 0.0:
+                    elastic += 0.5 * es * es / ks
+                if overlap / min(rad[i], rad[j]) > maxov:
+                    maxov = overlap / min(rad[i], rad[j])
+        else:                                                               # linked, apart
+            pairs.es[k] = 0.0
+            sep = dist - sum_r
+            kt = P[mi, mj, KT]
+            if sep > P[mi, mj, CD] * sum_r:                                 # eq. (10): cut
+                diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
+                pairs.ft[k] = 0.0
+                pairs.flags[k] = _cut(pairs.flags[k], relink)
+                acc[NBROKEN] += 1.0
+                continue
+            dsep = -du_n
+            if sep - dsep < 0.0:          # the pair crossed r_i + r_j in this step
+                dsep = sep
+            ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
+            if ft > P[mi, mj, FT_MAX]:                                      # ultimate yield
+                diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
+                pairs.ft[k] = 0.0
+                pairs.flags[k] = _cut(pairs.flags[k], relink)
+                acc[NBROKEN] += 1.0
+                continue
+            pairs.ft[k] = ft
+            diss += dt_loss
+            F[i, 0] += ft * nx
+            F[i, 1] += ft * ny
+            F[j, 0] -= ft * nx
+            F[j, 1] -= ft * ny
+            if measure:
+                elastic += 0.5 * ft * ft / kt
+        if measure and (pairs.flags[k] & BONDED):
+            nlink += 1
+    acc[DISS] += diss
+    if measure:
+        meas[EL] += elastic
+        meas[NCONTACT] += ncontact
+        meas[NLINK] += nlink
+        if maxov > meas[MAXOVERLAP]:
+            meas[MAXOVERLAP] = maxov
+
+
+@njit
+def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
+    pos = p.pos
+    vel = p.vel
+    om = p.omega
+    rad = p.radius
+    mat = p.material
+    F = p.force
+    T = p.torque
+    diss = 0.0
+    elastic = 0.0
+    ncontact = 0
+    maxov = 0.0
+    for k in range(wp.n[0]):
+        i = wp.i[k]
+        w = wp.w[k]
+        qx, qy = segment_closest(pos[i, 0], pos[i, 1], walls.a[w, 0], walls.a[w, 1],
+                                 walls.b[w, 0], walls.b[w, 1])
+        dx = qx - pos[i, 0]
+        dy = qy - pos[i, 1]
+        d2 = dx * dx + dy * dy
+        r = rad[i]
+        if d2 >= r * r or d2 == 0.0:
+            wp.es[k] = 0.0
+            continue
+        dist = math.sqrt(d2)
+        nx = dx / dist
+        ny = dy / dist
+        mi = mat[i]
+        mw = walls.material[w]
+        dvx = vel[i, 0] - walls.vel[w, 0]
+        dvy = vel[i, 1] - walls.vel[w, 1]
+        du_n = (dvx * nx + dvy * ny) * dt
+        du_s = (-dvx * ny + dvy * nx + r * om[i]) * dt
+        overlap = r - dist
+        kn = PW[mi, mw, KN]
+        ks = PW[mi, mw, KS]
+        fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, PW[mi, mw, ETA_N])
+        fs, es, ds = tangential_history_slider(wp.es[k], du_s, dt, ks, PW[mi, mw, ETA_S],
+                                               PW[mi, mw, MU], fn)
+        wp.es[k] = es
+        diss += dn + ds
+        fx = -fn * nx + fs * ny
+        fy = -fn * ny - fs * nx
+        F[i, 0] += fx
+        F[i, 1] += fy
+        T[i] -= r * fs
+        walls.force[w, 0] -= fx
+        walls.force[w, 1] -= fy
+        if measure:
+            ncontact += 1
+            elastic += 0.5 * kn * overlap * overlap
+            if ks > 0.0:
+                elastic += 0.5 * es * es / ks
+            if overlap / r > maxov:
+                maxov = overlap / r
+    acc[DISS] += diss
+    if measure:
+        meas[EL] += elastic
+        meas[NCONTACT] += ncontact
+        if maxov > meas[MAXOVERLAP]:
+            meas[MAXOVERLAP] = maxov
+
+
+@njit
+def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf):
+    """v_{n+1/2} from F_n; measures kinetic and potential energy at t_n.
+
+    ``vhalf`` receives the synchronous velocity (v_{n-1/2} + v_{n+1/2}) / 2
+    when measuring (it is what final.csv reports).  Returns False on NaN/inf.
+    """
+    work = 0.0
+    ke = 0.0
+    pe = 0.0
+    finite = True
+    for i in range(p.pos.shape[0]):
+        if p.fixed[i]:
+            # power of the kinematic body on the elements: minus the force they exert on it
+            work -= (p.force[i, 0] * p.vel[i, 0] + p.force[i, 1] * p.vel[i, 1]
+                     + p.torque[i] * p.omega[i]) * dt
+            if measure:
+                vhalf[i, 0] = p.vel[i, 0]
+                vhalf[i, 1] = p.vel[i, 1]
+                vhalf[i, 2] = p.omega[i]
+            continue
+        vx = p.vel[i, 0] + dt * (p.force[i, 0] * p.inv_mass[i] + gx)
+        vy = p.vel[i, 1] + dt * (p.force[i, 1] * p.inv_mass[i] + gy)
+        w = p.omega[i] + dt * p.torque[i] * p.inv_inertia[i]
+        if measure:
+            ke += 0.5 * p.mass[i] * (vx * p.vel[i, 0] + vy * p.vel[i, 1])
+            ke += 0.5 * p.inertia[i] * w * p.omega[i]
+            pe -= p.mass[i] * (gx * p.pos[i, 0] + gy * p.pos[i, 1])
+            vhalf[i, 0] = 0.5 * (vx + p.vel[i, 0])
+            vhalf[i, 1] = 0.5 * (vy + p.vel[i, 1])
+            vhalf[i, 2] = 0.5 * (w + p.omega[i])
+        if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(w)):
+            finite = False
+        p.vel[i, 0] = vx
+        p.vel[i, 1] = vy
+        p.omega[i] = w
+    for w_ in range(walls.a.shape[0]):
+        work += (walls.force[w_, 0] * walls.vel[w_, 0] + walls.force[w_, 1] * walls.vel[w_, 1]) * dt * -1.0
+    if measure:
+        meas[KE] = ke
+        meas[PE] = pe
+    return work, finite
+
+
+@njit
+def drift(p, walls, dt, half_skin):
+    """x_{n+1} = x_n + dt v_{n+1/2}; returns True when the neighbour lists need a rebuild."""
+    lim = half_skin * half_skin
+    rebuild = False
+    for i in range(p.pos.shape[0]):
+        p.pos[i, 0] += dt * p.vel[i, 0]
+        p.pos[i, 1] += dt * p.vel[i, 1]
+        p.theta[i] += dt * p.omega[i]
+        ex = p.pos[i, 0] - p.pos_ref[i, 0]
+        ey = p.pos[i, 1] - p.pos_ref[i, 1]
+        if ex * ex + ey * ey > lim:
+            rebuild = True
+    for w in range(walls.a.shape[0]):
+        walls.a[w, 0] += dt * walls.vel[w, 0]
+        walls.a[w, 1] += dt * walls.vel[w, 1]
+        walls.b[w, 0] += dt * walls.vel[w, 0]
+        walls.b[w, 1] += dt * walls.vel[w, 1]
+        ex = walls.a[w, 0] - walls.a_ref[w, 0]
+        ey = walls.a[w, 1] - walls.a_ref[w, 1]
+        if ex * ex + ey * ey > lim:
+            rebuild = True
+    return rebuild
+
+
+@njit
+def rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl):
+    """Rebuild both neighbour lists, carrying contact history; returns a status code."""
+    for i in range(p.pos.shape[0]):
+        if not (math.isfinite(p.pos[i, 0]) and math.isfinite(p.pos[i, 1])):
+            return NONFINITE
+    n = build_pairs(p.pos, p.radius, reach, skin, scratch.i, scratch.j)
+    if n > scratch.i.shape[0] or n > pairs.i.shape[0]:
+        ctrl[C_NEEDED] = n
+        return PAIR_OVERFLOW
+    if not transfer_pairs(pairs, scratch, n, p.pos.shape[0], broken):
+        return BROKEN_OVERFLOW
+    copy_pairs(scratch, pairs)
+    if walls.a.shape[0] > 0:
+        nw = build_wall_pairs(p.pos, p.radius, walls.a, walls.b, skin, wscratch.i, wscratch.w)
+        if nw > wscratch.i.shape[0] or nw > wp.i.shape[0]:
+            ctrl[C_NEEDED] = nw
+            return WALL_OVERFLOW
+        transfer_wall_pairs(wp, wscratch, nw, walls.a.shape[0])
+        copy_wall_pairs(wscratch, wp)
+    p.pos_ref[:, :] = p.pos
+    walls.a_ref[:, :] = walls.a
+    ctrl[C_REBUILD] = 0
+    ctrl[C_NREBUILDS] += 1
+    return OK
+
+
+@njit
+def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+            acc, meas, vhalf, nsteps, measure_first, drift_last):
+    """Advance ``nsteps`` steps.  Returns (steps_done, status).
+
+    The first step measures the energies (``meas``) at its time; the last
+    step skips the drift when ``drift_last`` is False (the state is then at
+    the time of that step, velocities half a step ahead).
+    A status other than OK stops early: the caller grows a buffer
+    (overflow) or stops the run (NONFINITE); the state stays consistent.
+    """
+    dt = settings[S_DT]
+    gx = settings[S_GX]
+    gy = settings[S_GY]
+    skin = settings[S_SKIN]
+    reach = settings[S_REACH]
+    use_tension = settings[S_TENSION] != 0.0
+    relink = settings[S_RELINK] != 0.0
+    has_walls = walls.a.shape[0] > 0
+    if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
+        acc[WORK] += acc[PENDING_WORK]
+        acc[PENDING_WORK] = 0.0
+        ctrl[C_PENDING_DRIFT] = 0
+        if drift(p, walls, dt, 0.5 * skin):
+            ctrl[C_REBUILD] = 1
+    for step in range(nsteps):
+        if ctrl[C_REBUILD]:
+            status = rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl)
+            if status != OK:
+                return step, status
+        measure = measure_first and step == 0
+        if measure:
+            meas[:] = 0.0
+        p.force[:, :] = 0.0
+        p.torque[:] = 0.0
+        if has_walls:
+            walls.force[:, :] = 0.0
+        pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas)
+        if has_walls:
+            wall_forces(p, walls, wp, PW, dt, measure, acc, meas)
+        work, finite = kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf)
+        if measure:
+            meas[M_DISS] = acc[DISS]
+            meas[M_WORK] = acc[WORK]
+            meas[M_NBROKEN] = acc[NBROKEN]
+        if not finite:
+            return step, NONFINITE
+        if step == nsteps - 1 and not drift_last:
+            acc[PENDING_WORK] = work
+            ctrl[C_PENDING_DRIFT] = 1
+            return nsteps, OK
+        acc[WORK] += work
+        if drift(p, walls, dt, 0.5 * skin):
+            ctrl[C_REBUILD] = 1
+    return nsteps, OK

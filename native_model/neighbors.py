@@ -1,0 +1,225 @@
+"""Neighbour search: cell list -> half Verlet list with a skin, kept sorted.
+
+The pair list holds every pair i < j with D < reach (r_i + r_j) + skin, in
+lexicographic (i, j) order, so contact history moves to a rebuilt list by a
+linear merge.  ``reach`` is 1 + the largest c_d (a tensile link must stay in
+the list until it is cut).
+"""
+import numpy as np
+
+from .jit import njit
+from .state import BROKEN
+
+
+@njit
+def segment_closest(px, py, ax, ay, bx, by):
+    """Closest point of segment a-b to point p."""
+    ex = bx - ax
+    ey = by - ay
+    ll = ex * ex + ey * ey
+    s = 0.0
+    if ll > 0.0:
+        s = ((px - ax) * ex + (py - ay) * ey) / ll
+        if s < 0.0:
+            s = 0.0
+        elif s > 1.0:
+            s = 1.0
+    return ax + s * ex, ay + s * ey
+
+
+@njit
+def build_pairs(pos, radius, reach, skin, out_i, out_j):
+    """Fill out_i/out_j with the candidate pairs; returns how many there are.
+
+    A return value larger than the capacity means overflow: nothing past the
+    capacity was written and the caller must grow the buffers and call again.
+    """
+    n = pos.shape[0]
+    cap = out_i.shape[0]
+    if n < 2:
+        return 0
+    rmax = radius.max()
+    cell = 2.0 * rmax * reach + skin
+    xmin = pos[:, 0].min()
+    xmax = pos[:, 0].max()
+    ymin = pos[:, 1].min()
+    ymax = pos[:, 1].max()
+    nx = int((xmax - xmin) / cell) + 1
+    ny = int((ymax - ymin) / cell) + 1
+    while nx * ny > 4 * n + 64:          # scattered elements: coarser grid
+        cell *= 2.0
+        nx = int((xmax - xmin) / cell) + 1
+        ny = int((ymax - ymin) / cell) + 1
+    ncell = nx * ny
+    cx = np.empty(n, np.int64)
+    cy = np.empty(n, np.int64)
+    start = np.zeros(ncell + 1, np.int64)
+    for p in range(n):
+        cx[p] = min(int((pos[p, 0] - xmin) / cell), nx - 1)
+        cy[p] = min(int((pos[p, 1] - ymin) / cell), ny - 1)
+        start[cy[p] * nx + cx[p] + 1] += 1
+    for c in range(ncell):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    order = np.empty(n, np.int64)
+    for p in range(n):
+        c = cy[p] * nx + cx[p]
+        order[fill[c]] = p
+        fill[c] += 1
+    buf = np.empty(64, np.int64)
+    count = 0
+    for i in range(n):
+        m = 0
+        for gy in range(max(cy[i] - 1, 0), min(cy[i] + 2, ny)):
+            for gx in range(max(cx[i] - 1, 0), min(cx[i] + 2, nx)):
+                c = gy * nx + gx
+                for q in range(start[c], start[c + 1]):
+                    j = order[q]
+                    if j <= i:
+                        continue
+                    dx = pos[j, 0] - pos[i, 0]
+                    dy = pos[j, 1] - pos[i, 1]
+                    lim = reach * (radius[i] + radius[j]) + skin
+                    if dx * dx + dy * dy < lim * lim:
+                        if m == buf.shape[0]:
+                            bigger = np.empty(2 * m, np.int64)
+                            bigger[:m] = buf
+                            buf = bigger
+                        buf[m] = j
+                        m += 1
+        for a in range(1, m):             # insertion sort: (i, j) order
+            v = buf[a]
+            b = a - 1
+            while b >= 0 and buf[b] > v:
+                buf[b + 1] = buf[b]
+                b -= 1
+            buf[b + 1] = v
+        for a in range(m):
+            if count < cap:
+                out_i[count] = i
+                out_j[count] = buf[a]
+            count += 1
+    return count
+
+
+@njit
+def build_wall_pairs(pos, radius, wa, wb, skin, out_i, out_w):
+    """Candidate element-wall pairs (distance to the segment < r + skin), (i, w) order."""
+    cap = out_i.shape[0]
+    count = 0
+    for i in range(pos.shape[0]):
+        for w in range(wa.shape[0]):
+            qx, qy = segment_closest(pos[i, 0], pos[i, 1], wa[w, 0], wa[w, 1], wb[w, 0], wb[w, 1])
+            dx = qx - pos[i, 0]
+            dy = qy - pos[i, 1]
+            lim = radius[i] + skin
+            if dx * dx + dy * dy < lim * lim:
+                if count < cap:
+                    out_i[count] = i
+                    out_w[count] = w
+                count += 1
+    return count
+
+
+@njit
+def _in_sorted(keys, n, key):
+    lo = 0
+    hi = n
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if keys[mid] < key:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo < n and keys[lo] == key
+
+
+@njit
+def transfer_pairs(old, new, n_new, nbody, broken):
+    """Carry es/ft/flags from the old sorted list to the new one (a merge).
+
+    Cut pairs (BROKEN) that drop out of the list are remembered in ``broken``
+    so that they stay unlinked if they meet again.  Returns False when
+    ``broken`` is full (the caller grows it and retries; nothing is changed).
+    """
+    n_old = old.n[0]
+    # first count the cut pairs that will drop out, so a full set changes nothing
+    lost = 0
+    a = 0
+    b = 0
+    while a < n_old:
+        ka = np.int64(old.i[a]) * nbody + old.j[a]
+        while b < n_new and np.int64(new.i[b]) * nbody + new.j[b] < ka:
+            b += 1
+        if not (b < n_new and np.int64(new.i[b]) * nbody + new.j[b] == ka):
+            if old.flags[a] & BROKEN:
+                lost += 1
+        a += 1
+    if broken.n[0] + lost > broken.keys.shape[0]:
+        return False
+    a = 0
+    nb = broken.n[0]
+    for b in range(n_new):
+        kb = np.int64(new.i[b]) * nbody + new.j[b]
+        while a < n_old and np.int64(old.i[a]) * nbody + old.j[a] < kb:
+            if old.flags[a] & BROKEN:            # dropped: remember it
+                broken.keys[nb] = np.int64(old.i[a]) * nbody + old.j[a]
+                nb += 1
+            a += 1
+        if a < n_old and np.int64(old.i[a]) * nbody + old.j[a] == kb:
+            new.es[b] = old.es[a]
+            new.ft[b] = old.ft[a]
+            new.flags[b] = old.flags[a]
+            a += 1
+        else:
+            new.es[b] = 0.0
+            new.ft[b] = 0.0
+            new.flags[b] = 0
+            if broken.n[0] > 0 and _in_sorted(broken.keys, broken.n[0], kb):
+                new.flags[b] = BROKEN
+    while a < n_old:
+        if old.flags[a] & BROKEN:
+            broken.keys[nb] = np.int64(old.i[a]) * nbody + old.j[a]
+            nb += 1
+        a += 1
+    if nb > broken.n[0]:
+        broken.keys[:nb].sort()
+        broken.n[0] = nb
+    new.n[0] = n_new
+    return True
+
+
+@njit
+def transfer_wall_pairs(old, new, n_new, nwall):
+    n_old = old.n[0]
+    a = 0
+    for b in range(n_new):
+        kb = np.int64(new.i[b]) * nwall + new.w[b]
+        while a < n_old and np.int64(old.i[a]) * nwall + old.w[a] < kb:
+            a += 1
+        if a < n_old and np.int64(old.i[a]) * nwall + old.w[a] == kb:
+            new.es[b] = old.es[a]
+            a += 1
+        else:
+            new.es[b] = 0.0
+    new.n[0] = n_new
+
+
+@njit
+def copy_pairs(src, dst):
+    n = src.n[0]
+    dst.i[:n] = src.i[:n]
+    dst.j[:n] = src.j[:n]
+    dst.es[:n] = src.es[:n]
+    dst.ft[:n] = src.ft[:n]
+    dst.flags[:n] = src.flags[:n]
+    dst.n[0] = n
+
+
+@njit
+def copy_wall_pairs(src, dst):
+    n = src.n[0]
+    dst.i[:n] = src.i[:n]
+    dst.w[:n] = src.w[:n]
+    dst.es[:n] = src.es[:n]
+    dst.n[0] = n

@@ -1,0 +1,47 @@
+"""The resolved scene: every element, wall and contact parameter written out as JSON.
+
+Readable with the standard library alone (YADE runs on the system Python).
+"""
+import math
+
+from .params import NAMES
+
+
+def _num(v):
+    v = float(v)
+    return v if math.isfinite(v) else ("inf" if v > 0 else "-inf")
+
+
+def resolved_scene(sim):
+    s, p = sim.scene, sim.particles
+    names = s.material_names
+    pairs = []
+    for a in range(len(names)):
+        for b in range(a, len(names)):
+            pairs.append({"materials": [names[a], names[b]],
+                          **{k: _num(sim.P[a, b, c]) for c, k in enumerate(NAMES)}})
+    wall_pairs = []
+    for a in s.particle_materials():
+        for w in s.wall_materials():
+            ia, iw = names.index(a), names.index(w)
+            wall_pairs.append({"materials": [a, w],
+                               **{k: _num(sim.PW[ia, iw, c]) for c, k in enumerate(NAMES)}})
+    return {
+        "format": "native_model resolved scene 1",
+        "name": s.name, "source": s.source, "units": "SI",
+        "mass": {"model": s.mass_model, "thickness": s.thickness},
+        "gravity": [float(g) for g in s.gravity],
+        "time": {"dt": sim.dt, "dt_auto": sim.dt_auto, "dt_bound": _num(sim.dt_bound),
+                 "duration": s.duration, "steps": sim.n_steps},
+        "output": {"every": s.output_every},
+        "laws": s.laws, "links": {"relink": s.relink},
+        "materials": {m: {k: _num(v) for k, v in vals.items()} for m, vals in s.materials.items()},
+        "contact_pairs": pairs, "wall_pairs": wall_pairs,
+        "particles": [{"id": k, "x": float(s.x[k]), "y": float(s.y[k]), "r": float(s.r[k]),
+                       "material": names[s.material[k]], "vx": float(s.vx[k]), "vy": float(s.vy[k]),
+                       "omega": float(s.omega[k]), "fixed": bool(s.fixed[k]),
+                       "mass": float(p.mass[k]), "inertia": float(p.inertia[k])}
+                      for k in range(s.n_particles)],
+        "walls": [{"from": [float(v) for v in s.wall_a[k]], "to": [float(v) for v in s.wall_b[k]],
+                   "material": names[s.wall_material[k]]} for k in range(len(s.wall_a))],
+    }

@@ -1,0 +1,307 @@
+"""Public API: build the state of a scene, check its time step, run it, write results.
+
+    from native_model import load_scene, Simulation
+    sim = Simulation(load_scene("scenes/verification/two_disks.yaml"))
+    result = sim.run(out_dir="results/two_disks")      # or out_dir=None
+    result.timeseries["kinetic_energy"]
+
+Validation, units and allocation live here in plain Python; the kernels in
+``kernel.py`` never see the scene.
+"""
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numba
+import numpy as np
+
+from . import __version__, kernel
+from .errors import SceneError, UnstableRun
+from .materials import pair_tables
+from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
+from .params import CD, KT
+from .stability import AUTO_FRACTION, WARN_FRACTION, contact_bounds, limiting
+from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
+                    grow)
+
+
+@dataclass
+class RunResult:
+    status: str
+    timeseries: Dict[str, np.ndarray]
+    meta: dict
+    message: str = ""
+
+
+class Simulation:
+    """One scene's state and its run.
+
+    allow_unstable_dt: run even when dt exceeds a contact's stable bound (for
+    stability studies; the run-time guard still stops a blow-up).
+    """
+
+    def __init__(self, scene, allow_unstable_dt=False, progress=False):
+        self.scene = scene
+        self.progress = progress
+        mass, inertia = scene.masses()
+        self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
+        self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
+        lim = limiting(self.bounds) if self.bounds else None
+        self.dt_bound = lim.dt_bound if lim else math.inf
+        self.dt_auto = scene.dt == "auto"
+        if self.dt_auto:
+            if not math.isfinite(self.dt_bound):
+                raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
+                                 "give dt in s")
+            self.dt = AUTO_FRACTION * self.dt_bound
+        else:
+            self.dt = float(scene.dt)
+            if self.dt > self.dt_bound and not allow_unstable_dt:
+                raise SceneError(
+                    scene.source, "time.dt",
+                    f"{self.dt:.3g} s exceeds the stable limit {self.dt_bound:.3g} s of the "
+                    f"{lim.describe()}",
+                    f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {AUTO_FRACTION * self.dt_bound:.3g})"
+                    + (" or use the disk mass model" if scene.mass_model == "sphere" else ""))
+        self.warnings = []
+        if lim is not None and WARN_FRACTION * self.dt_bound < self.dt <= self.dt_bound:
+            self.warnings.append(
+                f"time.dt = {self.dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
+                f"{self.dt_bound:.3g} s; an element held by several contacts may still go unstable")
+        self.n_steps = max(1, int(round(scene.duration / self.dt)))
+        self.steps_per_row = max(1, int(round(scene.output_every / self.dt)))
+
+        n = scene.n_particles
+        free = ~scene.fixed
+        inv_m = np.where(free, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
+        inv_i = np.where(free, 1.0 / np.where(inertia > 0, inertia, 1.0), 0.0)
+        pos = np.ascontiguousarray(np.column_stack([scene.x, scene.y]), dtype=np.float64)
+        self.particles = Particles(
+            pos=pos, vel=np.ascontiguousarray(np.column_stack([scene.vx, scene.vy])),
+            omega=scene.omega.astype(np.float64).copy(), theta=np.zeros(n),
+            radius=scene.r.astype(np.float64).copy(), mass=mass, inertia=inertia,
+            inv_mass=inv_m, inv_inertia=inv_i, material=scene.material.astype(np.int32),
+            fixed=scene.fixed.astype(np.uint8), force=np.zeros((n, 2)), torque=np.zeros(n),
+            pos_ref=pos.copy())
+        self.walls = Walls(a=scene.wall_a.copy(), b=scene.wall_b.copy(), vel=scene.wall_vel.copy(),
+                           material=scene.wall_material.astype(np.int32),
+                           force=np.zeros_like(scene.wall_a), a_ref=scene.wall_a.copy())
+        self.use_tension = "maxwell_tension" in scene.laws
+        tension_cd = self.P[:, :, CD][self.P[:, :, KT] > 0.0]
+        self.reach = 1.0 + (float(tension_cd.max()) if self.use_tension and tension_cd.size else 0.0)
+        self.skin = scene.skin if scene.skin is not None else 0.25 * float(scene.r.min())
+        cap = 8 * n + 16
+        self.pairs, self.scratch = empty_pairs(cap), empty_pairs(cap)
+        wcap = 2 * n + 16 if len(scene.wall_a) else 16
+        self.wpairs, self.wscratch = empty_wall_pairs(wcap), empty_wall_pairs(wcap)
+        self.broken = empty_broken(64)
+        self.settings = np.array([self.dt, scene.gravity[0], scene.gravity[1], self.skin, self.reach,
+                                  1.0 if self.use_tension else 0.0, 1.0 if scene.relink else 0.0])
+        self.ctrl = np.zeros(4, np.int64)
+        self.ctrl[kernel.C_REBUILD] = 1
+        self.acc = np.zeros(4)
+        self.meas = np.zeros(kernel.NMEAS)
+        self.vsync = np.zeros((n, 3))
+        self.steps_done = 0
+        self.compile_seconds = None
+        self._rebuild_now()
+        self._check_initial_overlaps()
+
+    # ------------------------------------------------------------ kernels
+    def _call(self, nsteps, measure, drift_last):
+        t0 = time.perf_counter()
+        out = kernel.advance(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
+                             self.wscratch, self.broken, self.P, self.PW, self.settings, self.ctrl,
+                             self.acc, self.meas, self.vsync, nsteps, measure, drift_last)
+        if self.compile_seconds is None:
+            self.compile_seconds = time.perf_counter() - t0
+        return out
+
+    def _grow_for(self, status):
+        need = int(self.ctrl[kernel.C_NEEDED])
+        if status == kernel.PAIR_OVERFLOW:
+            self.pairs, self.scratch = grow(self.pairs, 2 * need), grow(self.scratch, 2 * need)
+        elif status == kernel.WALL_OVERFLOW:
+            self.wpairs, self.wscratch = grow(self.wpairs, 2 * need), grow(self.wscratch, 2 * need)
+        elif status == kernel.BROKEN_OVERFLOW:
+            self.broken = grow(self.broken, 2 * len(self.broken.keys))
+        else:
+            raise AssertionError(status)
+
+    def _advance(self, nsteps, measure=True, drift_last=True):
+        """Advance nsteps, growing contact buffers as needed. Returns False on NaN/inf."""
+        left = nsteps
+        while left > 0:
+            done, status = self._call(left, measure, drift_last)
+            if done > 0:
+                measure = False
+            left -= done
+            if status == kernel.NONFINITE:
+                return False
+            if status != kernel.OK:
+                self._grow_for(status)
+        return True
+
+    def _rebuild_now(self):
+        while True:
+            status = kernel.rebuild(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
+                                    self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
+            if status == kernel.OK:
+                return
+            if status == kernel.NONFINITE:
+                raise SceneError(self.scene.source, "particles", "positions are not finite", "")
+            self._grow_for(status)
+
+    def _check_initial_overlaps(self):
+        p, s = self.particles, self.scene
+        tol = s.initial_overlap_tolerance
+        n = self.pairs.n[0]
+        i, j = self.pairs.i[:n], self.pairs.j[:n]
+        d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+        ov = (p.radius[i] + p.radius[j] - d) / np.minimum(p.radius[i], p.radius[j])
+        if n and ov.max() > tol:
+            k = int(np.argmax(ov))
+            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                             f"overlap by {ov[k]:.3g} of the smaller radius at the start "
+                             f"(tolerance {tol:g})",
+                             "move them apart, or raise checks.initial_overlap_tolerance")
+        for k in range(self.wpairs.n[0]):
+            e, w = self.wpairs.i[k], self.wpairs.w[k]
+            a, b = self.walls.a[w], self.walls.b[w]
+            t = np.clip(np.dot(p.pos[e] - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            dist = np.hypot(*(a + t * (b - a) - p.pos[e]))
+            if (p.radius[e] - dist) / p.radius[e] > tol:
+                raise SceneError(s.source, f"particles[{e}] and walls[{w}]",
+                                 f"overlap by {(p.radius[e] - dist) / p.radius[e]:.3g} of the radius "
+                                 f"at the start (tolerance {tol:g})",
+                                 "move the element off the wall, or raise checks.initial_overlap_tolerance")
+
+    # ------------------------------------------------------------ queries
+    def row(self):
+        """The measured row of the last measuring step (SI units)."""
+        m = self.meas
+        return {"t": self.steps_done * self.dt, "kinetic_energy": m[kernel.KE],
+                "elastic_energy": m[kernel.EL], "potential_energy": m[kernel.PE],
+                "dissipated_energy": m[kernel.M_DISS], "external_work": m[kernel.M_WORK],
+                "n_contacts": int(m[kernel.NCONTACT]), "n_links": int(m[kernel.NLINK]),
+                "n_links_broken": int(m[kernel.M_NBROKEN]), "max_overlap_ratio": m[kernel.MAXOVERLAP]}
+
+    def links(self):
+        """Intact links: (i, j, force) arrays, force > 0 in tension."""
+        n = self.pairs.n[0]
+        sel = (self.pairs.flags[:n] & BONDED) != 0
+        return self.pairs.i[:n][sel].copy(), self.pairs.j[:n][sel].copy(), self.pairs.ft[:n][sel].copy()
+
+    def final_rows(self):
+        p, s = self.particles, self.scene
+        v = self.vsync
+        return [{"id": k, "material": s.material_names[p.material[k]], "x": p.pos[k, 0],
+                 "y": p.pos[k, 1], "r": p.radius[k], "vx": v[k, 0], "vy": v[k, 1],
+                 "omega": v[k, 2], "theta": p.theta[k], "fixed": int(p.fixed[k])}
+                for k in range(len(p.radius))]
+
+    def meta(self, status, wall_seconds, message=""):
+        lim = limiting(self.bounds) if self.bounds else None
+        return {
+            "engine": "native", "engine_version": __version__, "scene": self.scene.name,
+            "scene_file": self.scene.source, "dt": self.dt, "dt_auto": self.dt_auto,
+            "dt_bound": self.dt_bound, "dt_limiting_contact": lim.describe() if lim else None,
+            "dt_fraction_of_bound": self.dt / self.dt_bound if math.isfinite(self.dt_bound) else 0.0,
+            "contact_bounds": [b.as_dict() for b in self.bounds],
+            "steps": self.steps_done, "wall_seconds": wall_seconds,
+            "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles,
+            "status": status, "message": message, "warnings": self.warnings,
+            "laws": self.scene.laws, "mass_model": self.scene.mass_model,
+            "threads": 1, "numba_version": numba.__version__,
+            "neighbor_rebuilds": int(self.ctrl[kernel.C_NREBUILDS]),
+        }
+
+    # ------------------------------------------------------------ run
+    def run(self, out_dir=None):
+        """Run the whole duration; write the result layout into out_dir if given.
+
+        Returns a RunResult; raises UnstableRun (after writing what there is,
+        with status "unstable") when the integration blows up.
+        """
+        out = Path(out_dir) if out_dir is not None else None
+        writer = None
+        if out is not None:
+            out.mkdir(parents=True, exist_ok=True)
+            for name in ("timeseries.csv", "final.csv"):
+                (out / name).unlink(missing_ok=True)
+            write_meta(out / "meta.json", self.meta("running", 0.0))
+            writer = TimeseriesWriter(out / "timeseries.csv")
+        rows: List[dict] = []
+        t_start = time.perf_counter()
+        last_print = t_start
+        status, message = "ok", ""
+        e0 = None
+        N, spr = self.n_steps, self.steps_per_row
+        marks = list(range(0, N, spr)) + [N]
+        try:
+            for k, step in enumerate(marks):
+                last = k == len(marks) - 1
+                chunk = 1 if last else marks[k + 1] - step
+                finite = self._advance_rows(chunk, drift_last=not last)
+                row = self.row()
+                row["t"] = step * self.dt
+                self.steps_done = marks[k + 1] if not last else N
+                if not finite or not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
+                    status = "unstable"
+                    message = (f"non-finite state near t = {step * self.dt:.6g} s (dt = {self.dt:.3g} s, "
+                               f"bound {self.dt_bound:.3g} s): the integration blew up")
+                    break
+                total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
+                         + row["dissipated_energy"] - row["external_work"])
+                if e0 is None:
+                    e0, pe0 = total, row["potential_energy"]
+                    scale0 = abs(row["kinetic_energy"]) + abs(row["elastic_energy"])
+                rows.append(row)
+                if writer:
+                    writer.write(row)
+                scale = (scale0 + abs(row["external_work"]) + abs(row["dissipated_energy"])
+                         + abs(row["potential_energy"] - pe0) + 1e-300)
+                if total - e0 > 0.5 * scale:
+                    status = "unstable"
+                    message = (f"runaway energy at t = {row['t']:.6g} s: the budget gained "
+                               f"{total - e0:.3g} J against {scale:.3g} J of physical energy "
+                               f"(dt = {self.dt:.3g} s, one-contact bound {self.dt_bound:.3g} s)")
+                    break
+                now = time.perf_counter()
+                if self.progress and (now - last_print > 5.0 or last):
+                    last_print = now
+                    rate = self.steps_done * self.scene.n_particles / max(now - t_start, 1e-9)
+                    frac = self.steps_done / N
+                    eta = (now - t_start) * (1.0 - frac) / max(frac, 1e-9)
+                    print(f"[native] {self.scene.name}: t = {row['t']:.4g} / {self.scene.duration:.4g} s "
+                          f"({100 * frac:.0f} %), {rate:.3g} element-steps/s, ETA {eta:.0f} s",
+                          file=sys.stderr, flush=True)
+        finally:
+            if writer:
+                writer.close()
+        wall = time.perf_counter() - t_start
+        meta = self.meta(status, wall, message)
+        if out is not None:
+            write_final(out / "final.csv", self.final_rows())
+            write_meta(out / "meta.json", meta)
+        ts = {c: np.array([r[c] for r in rows]) for c in TIMESERIES_COLUMNS}
+        result = RunResult(status, ts, meta, message)
+        if status != "ok":
+            raise UnstableRun(f"{self.scene.source}: {message}")
+        return result
+
+    def _advance_rows(self, nsteps, drift_last):
+        """One output interval, in sub-chunks so a long interval still reports progress."""
+        first = True
+        left = nsteps
+        while left > 0:
+            n = min(left, 200_000)
+            ok = self._advance(n, measure=first, drift_last=drift_last or left > n)
+            if not ok:
+                return False
+            first = False
+            left -= n
+        return True

@@ -1,0 +1,91 @@
+"""Structure-of-arrays state: particles, walls and fixed-capacity contact lists.
+
+Kernels take these NamedTuples of contiguous arrays and mutate them in place.
+Counts live in one-element arrays so kernels can update them.  Contact lists
+have a fixed capacity; a kernel that would overflow one stops and reports it,
+and :func:`grow_pairs` reallocates in Python (as JAX-MD's
+``did_buffer_overflow``).
+"""
+from typing import NamedTuple
+
+import numpy as np
+
+# pair flags
+BONDED = np.uint8(1)   # a tensile link exists (the pair has touched; not cut since)
+BROKEN = np.uint8(2)   # the link was cut and this pair may not re-link
+
+
+class Particles(NamedTuple):
+    pos: np.ndarray          # (N, 2) m
+    vel: np.ndarray          # (N, 2) m/s, at the half step before pos
+    omega: np.ndarray        # (N,) rad/s, at the half step before theta
+    theta: np.ndarray        # (N,) rad
+    radius: np.ndarray       # (N,) m
+    mass: np.ndarray         # (N,) kg
+    inertia: np.ndarray      # (N,) kg m^2
+    inv_mass: np.ndarray     # (N,) 1/kg, 0 for fixed elements
+    inv_inertia: np.ndarray  # (N,)
+    material: np.ndarray     # (N,) int32 index into the parameter table
+    fixed: np.ndarray        # (N,) uint8, 1 = kinematic (velocity prescribed)
+    force: np.ndarray        # (N, 2) N, scratch
+    torque: np.ndarray       # (N,) N m, scratch
+    pos_ref: np.ndarray      # (N, 2) positions at the last neighbour-list build
+
+
+class Walls(NamedTuple):
+    a: np.ndarray            # (W, 2) segment start, m
+    b: np.ndarray            # (W, 2) segment end, m
+    vel: np.ndarray          # (W, 2) prescribed velocity, m/s
+    material: np.ndarray     # (W,) int32
+    force: np.ndarray        # (W, 2) force the elements exert on the wall, N
+    a_ref: np.ndarray        # (W, 2) start point at the last neighbour-list build
+
+
+class Pairs(NamedTuple):
+    i: np.ndarray            # (cap,) int32, i < j
+    j: np.ndarray            # (cap,) int32
+    es: np.ndarray           # (cap,) tangential spring force, N
+    ft: np.ndarray           # (cap,) tensile link force, N (> 0 pulls together)
+    flags: np.ndarray        # (cap,) uint8: BONDED, BROKEN
+    n: np.ndarray            # (1,) int64 number in use
+
+
+class WallPairs(NamedTuple):
+    i: np.ndarray            # (cap,) int32 particle
+    w: np.ndarray            # (cap,) int32 wall
+    es: np.ndarray           # (cap,) tangential spring force, N
+    n: np.ndarray            # (1,) int64
+
+
+class BrokenSet(NamedTuple):
+    """Sorted keys i*N + j of cut pairs that left the pair list (no-relink scenes)."""
+    keys: np.ndarray         # (cap,) int64
+    n: np.ndarray            # (1,) int64
+
+
+def empty_pairs(cap):
+    cap = max(int(cap), 16)
+    return Pairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
+                 np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
+
+
+def empty_wall_pairs(cap):
+    cap = max(int(cap), 16)
+    return WallPairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
+                     np.zeros(1, np.int64))
+
+
+def empty_broken(cap):
+    return BrokenSet(np.zeros(max(int(cap), 16), np.int64), np.zeros(1, np.int64))
+
+
+def grow(lst, cap):
+    """A copy of a contact list (Pairs, WallPairs or BrokenSet) with capacity >= cap."""
+    cap = max(int(cap), 2 * len(lst[0]))
+    out = []
+    for arr in lst[:-1]:
+        new = np.zeros(cap, arr.dtype)
+        new[:len(arr)] = arr
+        out.append(new)
+    out.append(lst[-1].copy())
+    return type(lst)(*out)
