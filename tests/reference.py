@@ -1,0 +1,172 @@
+"""A slow, obvious reference of one time step, in plain Python.
+
+O(N^2) pair search, the contact laws written out again from the paper, dicts
+for contact history.  The Numba kernel must agree with it to round-off.
+"""
+import math
+
+
+def seg_closest(p, a, b):
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    ll = ex * ex + ey * ey
+    s = 0.0 if ll == 0 else min(1.0, max(0.0, ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / ll))
+    return a[0] + s * ex, a[1] + s * ey
+
+
+class Reference:
+    """State as lists of floats; pair history keyed by (i, j) and (i, 'w', w)."""
+
+    def __init__(self, sim):
+        p = sim.particles
+        self.pos = [list(map(float, r)) for r in p.pos]
+        self.vel = [list(map(float, r)) for r in p.vel]
+        self.om = [float(x) for x in p.omega]
+        self.rad = [float(x) for x in p.radius]
+        self.m = [float(x) for x in p.mass]
+        self.I = [float(x) for x in p.inertia]
+        self.mat = [int(x) for x in p.material]
+        self.fixed = [bool(x) for x in p.fixed]
+        self.P = sim.P.tolist()
+        self.PW = sim.PW.tolist()
+        self.wa = [list(map(float, r)) for r in sim.walls.a]
+        self.wb = [list(map(float, r)) for r in sim.walls.b]
+        self.wmat = [int(x) for x in sim.walls.material]
+        self.dt = sim.dt
+        self.g = [float(sim.scene.gravity[0]), float(sim.scene.gravity[1])]
+        self.tension = sim.use_tension
+        self.relink = sim.scene.relink
+        self.es = {}        # tangential spring force
+        self.ft = {}        # link force
+        self.bonded = set()
+        self.broken = set()
+        self.dissipated = 0.0
+        self.n_broken = 0
+
+    # the laws, written out again
+    @staticmethod
+    def normal(overlap, du, dt, kn, eta):
+        spring = kn * overlap
+        f = max(0.0, spring + eta * du / dt)
+        return f, (f - spring) * du
+
+    @staticmethod
+    def tangential(e_old, du, dt, ks, eta, mu, fn):
+        e = e_old + ks * du
+        cap = mu * fn
+        if abs(e) > cap:
+            e_new = math.copysign(cap, e)
+            return e_new, e_new, ((e * e - e_new * e_new) / (2 * ks) if ks > 0 else 0.0)
+        f = min(cap, max(-cap, e + eta * du / dt))
+        return f, e, (f - e) * du
+
+    @staticmethod
+    def maxwell(f_old, dsep, dt, kt, eta):
+        if math.isinf(eta):
+            return f_old + kt * dsep, 0.0
+        tau = eta / kt
+        a = math.exp(-dt / tau)
+        v = dsep / dt
+        f = f_old * a + eta * v * (1 - a)
+        work = v * (f_old * tau * (1 - a) + eta * v * (dt - tau * (1 - a)))
+        return f, work - (f * f - f_old * f_old) / (2 * kt)
+
+    def step(self):
+        n = len(self.rad)
+        dt = self.dt
+        F = [[0.0, 0.0] for _ in range(n)]
+        T = [0.0] * n
+        KN, KS, ETA_N, ETA_S, MU, KT, ETA_T, CD, FT_MAX = range(9)
+        for i in range(n):
+            for j in range(i + 1, n):
+                P = self.P[self.mat[i]][self.mat[j]]
+                dx = self.pos[j][0] - self.pos[i][0]
+                dy = self.pos[j][1] - self.pos[i][1]
+                D = math.hypot(dx, dy)
+                sr = self.rad[i] + self.rad[j]
+                key = (i, j)
+                if D >= sr and key not in self.bonded:
+                    self.es.pop(key, None)
+                    continue
+                nx, ny = dx / D, dy / D
+                dvx = self.vel[i][0] - self.vel[j][0]
+                dvy = self.vel[i][1] - self.vel[j][1]
+                du_n = (dvx * nx + dvy * ny) * dt
+                if D < sr:
+                    du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
+                    fn, d1 = self.normal(sr - D, du_n, dt, P[KN], P[ETA_N])
+                    fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
+                    self.es[key] = e
+                    self.dissipated += d1 + d2
+                    if self.tension and P[KT] > 0 and key not in self.broken:
+                        self.bonded.add(key)
+                    self.ft[key] = 0.0
+                    fx, fy = -fn * nx + fs * ny, -fn * ny - fs * nx
+                    F[i][0] += fx; F[i][1] += fy
+                    F[j][0] -= fx; F[j][1] -= fy
+                    T[i] -= self.rad[i] * fs
+                    T[j] -= self.rad[j] * fs
+                else:
+                    self.es.pop(key, None)
+                    sep = D - sr
+                    f_old = self.ft.get(key, 0.0)
+                    if sep > P[CD] * sr:
+                        self._cut(key, f_old, P[KT])
+                        continue
+                    dsep = -du_n
+                    if sep - dsep < 0:
+                        dsep = sep
+                    f, d3 = self.maxwell(f_old, dsep, dt, P[KT], P[ETA_T])
+                    if f > P[FT_MAX]:
+                        self._cut(key, f_old, P[KT])
+                        continue
+                    self.ft[key] = f
+                    self.dissipated += d3
+                    F[i][0] += f * nx; F[i][1] += f * ny
+                    F[j][0] -= f * nx; F[j][1] -= f * ny
+        for i in range(n):
+            for w in range(len(self.wa)):
+                key = (i, "w", w)
+                qx, qy = seg_closest(self.pos[i], self.wa[w], self.wb[w])
+                dx, dy = qx - self.pos[i][0], qy - self.pos[i][1]
+                D = math.hypot(dx, dy)
+                if D >= self.rad[i] or D == 0.0:
+                    self.es.pop(key, None)
+                    continue
+                P = self.PW[self.mat[i]][self.wmat[w]]
+                nx, ny = dx / D, dy / D
+                dvx, dvy = self.vel[i]
+                du_n = (dvx * nx + dvy * ny) * dt
+                du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i]) * dt
+                fn, d1 = self.normal(self.rad[i] - D, du_n, dt, P[KN], P[ETA_N])
+                fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
+                self.es[key] = e
+                self.dissipated += d1 + d2
+                F[i][0] += -fn * nx + fs * ny
+                F[i][1] += -fn * ny - fs * nx
+                T[i] -= self.rad[i] * fs
+        for i in range(n):
+            if not self.fixed[i]:
+                self.vel[i][0] += dt * (F[i][0] / self.m[i] + self.g[0])
+                self.vel[i][1] += dt * (F[i][1] / self.m[i] + self.g[1])
+                self.om[i] += dt * T[i] / self.I[i]
+            self.pos[i][0] += dt * self.vel[i][0]
+            self.pos[i][1] += dt * self.vel[i][1]
+
+    def _cut(self, key, f_old, kt):
+        self.dissipated += 0.5 * f_old * f_old / kt
+        self.ft[key] = 0.0
+        self.bonded.discard(key)
+        if not self.relink:
+            self.broken.add(key)
+        self.n_broken += 1
+
+
+def brute_force_pairs(pos, radius, reach, skin):
+    out = set()
+    n = len(radius)
+    for i in range(n):
+        for j in range(i + 1, n):
+            lim = reach * (radius[i] + radius[j]) + skin
+            if (pos[j][0] - pos[i][0]) ** 2 + (pos[j][1] - pos[i][1]) ** 2 < lim * lim:
+                out.add((i, j))
+    return out

@@ -1,0 +1,82 @@
+"""The Numba kernels against the slow plain-Python reference (tests/reference.py)."""
+import numpy as np
+import pytest
+
+from native_model import Simulation, scene_from_dict
+from native_model.neighbors import build_pairs
+from reference import Reference, brute_force_pairs
+
+
+def random_scene(seed, n_side=6, relink=True):
+    rng = np.random.default_rng(seed)
+    r0 = 1e-3
+    parts = []
+    for a in range(n_side):
+        for b in range(n_side):
+            r = r0 * rng.uniform(0.8, 1.2)
+            x = a * 2.0 * r0 * 0.98 + rng.uniform(-0.05, 0.05) * r0
+            y = b * 2.0 * r0 * 0.98 + rng.uniform(-0.05, 0.05) * r0 + 1.3e-3
+            p = {"x": float(x), "y": float(y), "r": float(r),
+                 "material": "soil" if rng.random() < 0.7 else "root",
+                 "vx": float(rng.normal(0, 0.3)), "vy": float(rng.normal(0, 0.3)),
+                 "omega": float(rng.normal(0, 300.0))}
+            if rng.random() < 0.08:
+                p["fixed"] = True
+            parts.append(p)
+    mats = {
+        "soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.05, "eta_s": 0.02, "mu": 0.3,
+                 "kt": 800, "cd": 0.05},
+        "root": {"density": 1000, "kn": 1300, "ks": 350, "eta_n": 0.04, "eta_s": 0.03, "mu": 0.6,
+                 "kt": 12500, "eta_t": 0.5, "cd": 0.1, "ft_max": 0.2},
+        "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5},
+    }
+    walls = [{"from": [-0.002, 0.0], "to": [0.014, 0.0], "material": "wall"},
+             {"from": [-0.0015, -0.001], "to": [-0.0015, 0.02], "material": "wall"}]
+    d = {"name": f"random{seed}", "mass": {"model": "sphere"}, "gravity": [0.0, -9.81],
+         "time": {"dt": 2e-6, "duration": 1e-3}, "output": {"every": 1e-3},
+         "materials": mats, "particles": parts, "walls": walls,
+         "links": {"relink": relink}, "checks": {"initial_overlap_tolerance": 0.6},
+         "pairs": [{"materials": ["soil", "root"], "mu": 0.4}]}
+    return scene_from_dict(d, "<random>")
+
+
+@pytest.mark.parametrize("seed,relink", [(1, True), (2, False), (3, True)])
+def test_kernel_matches_reference(seed, relink):
+    sim = Simulation(random_scene(seed, relink=relink))
+    ref = Reference(sim)
+    nsteps = 300
+    for _ in range(nsteps):
+        ref.step()
+    assert sim._advance(nsteps)
+    p = sim.particles
+    scale_x = 1e-3
+    assert np.allclose(p.pos, np.array(ref.pos), rtol=0, atol=1e-12 * scale_x * 1e3)
+    assert np.allclose(p.vel, np.array(ref.vel), rtol=1e-9, atol=1e-12)
+    assert np.allclose(p.omega, np.array(ref.om), rtol=1e-9, atol=1e-9)
+    assert sim.acc[0] == pytest.approx(ref.dissipated, rel=1e-9, abs=1e-18)
+    assert int(sim.acc[2]) == ref.n_broken
+    # the test must have exercised the interesting branches
+    assert ref.n_broken > 0 and ref.dissipated > 0
+    i, j, _ = sim.links()
+    assert set(zip(i.tolist(), j.tolist())) == ref.bonded
+
+
+@pytest.mark.parametrize("seed", [4, 5])
+def test_neighbour_search_finds_the_brute_force_pairs(seed):
+    rng = np.random.default_rng(seed)
+    n = 400
+    pos = rng.uniform(0, 0.05, size=(n, 2))
+    pos[:50] = rng.uniform(0, 0.004, size=(50, 2))      # a dense corner
+    radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
+    reach, skin = 1.125, 2e-4
+    cap = n * n
+    out_i = np.zeros(cap, np.int32)
+    out_j = np.zeros(cap, np.int32)
+    count = build_pairs(pos, radius, reach, skin, out_i, out_j)
+    got = list(zip(out_i[:count].tolist(), out_j[:count].tolist()))
+    assert got == sorted(got), "pairs must come in (i, j) order"
+    assert set(got) == brute_force_pairs(pos.tolist(), radius.tolist(), reach, skin)
+    # overflow is reported, not written past the end
+    small_i = np.zeros(5, np.int32)
+    small_j = np.zeros(5, np.int32)
+    assert build_pairs(pos, radius, reach, skin, small_i, small_j) == count
