@@ -2,18 +2,49 @@
 
 Every kernel in the engine is compiled with these options:
 
-* ``cache=True``: compiled machine code is kept on disk (``__pycache__``) so a
-  warm start costs a fraction of a second instead of a cold compile;
+* ``cache=True``: compiled machine code is kept on disk so a warm start costs
+  a fraction of a second instead of a cold compile (several seconds);
 * ``fastmath=False``: no re-association of floating-point operations, so the
   same scene gives the same bits on every run and engines compare
   reproducibly;
 * ``nogil=True``: kernels release the GIL.
+
+Numba's cache checks only the timestamp of the file that holds a function,
+not of the functions it inlines from other files (a kernel would keep a stale
+contact law).  The cache therefore lives in a directory named after a hash of
+all of this package's sources: any edit starts a fresh cache.  A user-set
+NUMBA_CACHE_DIR is honoured as the parent directory.
 """
+import hashlib
+import os
+from pathlib import Path
+
 from numba import njit as _njit
+from numba.core import config
 
 JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True)
 
+_PKG = Path(__file__).resolve().parent
+
+
+def _source_hash():
+    h = hashlib.sha256()
+    for f in sorted(_PKG.rglob("*.py")):
+        h.update(str(f.relative_to(_PKG)).encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+SOURCE_HASH = _source_hash()
+CACHE_DIR = os.path.join(os.environ.get("NUMBA_CACHE_DIR") or str(_PKG / "__pycache__"),
+                         f"jit-{SOURCE_HASH}")
+
 
 def njit(fn):
-    """Compile ``fn`` with the project's JIT options."""
-    return _njit(**JIT_OPTIONS)(fn)
+    """Compile ``fn`` with the project's JIT options (cache keyed by the package sources)."""
+    old = config.CACHE_DIR
+    config.CACHE_DIR = CACHE_DIR
+    try:
+        return _njit(**JIT_OPTIONS)(fn)
+    finally:
+        config.CACHE_DIR = old

@@ -55,7 +55,7 @@ class Reference:
         cap = mu * fn
         if abs(e) > cap:
             e_new = math.copysign(cap, e)
-            return e_new, e_new, ((e * e - e_new * e_new) / (2 * ks) if ks > 0 else 0.0)
+            return e_new, e_new, 0.5 * (e_old + e_new) * (du - (e_new - e_old) / ks)
         f = min(cap, max(-cap, e + eta * du / dt))
         return f, e, (f - e) * du
 

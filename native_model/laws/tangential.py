@@ -12,17 +12,17 @@ def tangential_history_slider(e_old, du_s, dt, ks, eta_s, mu, f_n):
     f_n   : the normal force of this step (N), >= 0.
     Returns (f_s, e_new, dissipated).  While the spring alone exceeds the
     slider mu f_n the contact slides: the spring is held at the slider and the
-    dashpot is off.  Otherwise the dashpot adds its force, itself capped by the
-    slider.  ``dissipated`` (J, >= 0) is what the slider and dashpot took.
+    dashpot is off; the slider takes the mean spring force times the slip,
+    (e_old + e_new) / 2 * (du_s - (e_new - e_old) / k_s).  Otherwise the
+    dashpot adds its force, itself capped by the slider, and takes its force
+    times du_s.  ``dissipated`` (J, >= 0) is what the slider and dashpot took.
     """
     e = e_old + ks * du_s
     cap = mu * f_n
     if e > cap or e < -cap:
         e_new = cap if e > 0.0 else -cap
-        lost = 0.0
-        if ks > 0.0:
-            lost = (e * e - e_new * e_new) / (2.0 * ks)
-        return e_new, e_new, lost
+        slip = du_s - (e_new - e_old) / ks      # ks > 0 here: e_old is within the old cap
+        return e_new, e_new, 0.5 * (e_old + e_new) * slip
     f = e + eta_s * du_s / dt
     if f > cap:
         f = cap
