@@ -23,7 +23,7 @@ from .laws.tension import maxwell_link
 from .neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
                         segment_closest, transfer_pairs, transfer_wall_pairs)
 from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KS, KT, MU
-from .state import BONDED, BROKEN
+from .state import BONDED, BROKEN, TOUCHING
 
 # acc: accumulated over the run (PENDING_WORK: the work of a kick whose drift is pending)
 DISS, WORK, NBROKEN, PENDING_WORK = 0, 1, 2, 3
@@ -70,7 +70,11 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
         d2 = dx * dx + dy * dy
         bonded = (pairs.flags[k] & BONDED) != 0
         if d2 >= sum_r * sum_r and not bonded:
-            pairs.es[k] = 0.0
+            if pairs.flags[k] & TOUCHING:  # contact opened: its tangential spring energy is lost
+                if pairs.es[k] != 0.0:
+                    diss += 0.5 * pairs.es[k] * pairs.es[k] / P[mat[i], mat[j], KS]
+                    pairs.es[k] = 0.0
+                pairs.flags[k] &= ~TOUCHING
             continue
         dist = math.sqrt(d2)
         nx = dx / dist
@@ -83,6 +87,10 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
         if dist < sum_r:                                                    # in contact
             du_s = (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j]) * dt  # eq. (2)
             overlap = sum_r - dist
+            if (pairs.flags[k] & TOUCHING) == 0:       # new contact: only the share of the
+                pairs.flags[k] |= TOUCHING               # step spent in contact loads the spring
+                if du_n > overlap:
+                    du_s *= overlap / du_n
             kn = P[mi, mj, KN]
             ks = P[mi, mj, KS]
             fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, P[mi, mj, ETA_N])
@@ -93,6 +101,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
             if use_tension and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
                 pairs.flags[k] |= BONDED
             pairs.ft[k] = 0.0
+            pairs.sep[k] = 0.0
             fx = -fn * nx + fs * ny                                         # eq. (6)
             fy = -fn * ny - fs * nx                                         # eq. (7)
             F[i, 0] += fx
@@ -109,7 +118,11 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
                 if overlap / min(rad[i], rad[j]) > maxov:
                     maxov = overlap / min(rad[i], rad[j])
         else:                                                               # linked, apart
-            pairs.es[k] = 0.0
+            if pairs.flags[k] & TOUCHING:
+                if pairs.es[k] != 0.0:
+                    diss += 0.5 * pairs.es[k] * pairs.es[k] / P[mi, mj, KS]
+                    pairs.es[k] = 0.0
+                pairs.flags[k] &= ~TOUCHING
             sep = dist - sum_r
             kt = P[mi, mj, KT]
             if sep > P[mi, mj, CD] * sum_r:                                 # eq. (10): cut
@@ -118,9 +131,10 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
                 pairs.flags[k] = _cut(pairs.flags[k], relink)
                 acc[NBROKEN] += 1.0
                 continue
-            dsep = -du_n
-            if sep - dsep < 0.0:          # the pair crossed r_i + r_j in this step
-                dsep = sep
+            # separation grown since the last step (from 0 if it was in contact then):
+            # with eta_t = inf the link force stays exactly k_t * sep
+            dsep = sep - pairs.sep[k]
+            pairs.sep[k] = sep
             ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
             if ft > P[mi, mj, FT_MAX]:                                      # ultimate yield
                 diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
@@ -170,7 +184,11 @@ def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
         d2 = dx * dx + dy * dy
         r = rad[i]
         if d2 >= r * r or d2 == 0.0:
-            wp.es[k] = 0.0
+            if wp.flags[k] & TOUCHING:
+                if wp.es[k] != 0.0:
+                    diss += 0.5 * wp.es[k] * wp.es[k] / PW[mat[i], walls.material[w], KS]
+                    wp.es[k] = 0.0
+                wp.flags[k] &= ~TOUCHING
             continue
         dist = math.sqrt(d2)
         nx = dx / dist
@@ -182,6 +200,10 @@ def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
         du_n = (dvx * nx + dvy * ny) * dt
         du_s = (-dvx * ny + dvy * nx + r * om[i]) * dt
         overlap = r - dist
+        if (wp.flags[k] & TOUCHING) == 0:
+            wp.flags[k] |= TOUCHING
+            if du_n > overlap:
+                du_s *= overlap / du_n
         kn = PW[mi, mw, KN]
         ks = PW[mi, mw, KS]
         fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, PW[mi, mw, ETA_N])

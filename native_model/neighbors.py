@@ -169,11 +169,13 @@ def transfer_pairs(old, new, n_new, nbody, broken):
         if a < n_old and np.int64(old.i[a]) * nbody + old.j[a] == kb:
             new.es[b] = old.es[a]
             new.ft[b] = old.ft[a]
+            new.sep[b] = old.sep[a]
             new.flags[b] = old.flags[a]
             a += 1
         else:
             new.es[b] = 0.0
             new.ft[b] = 0.0
+            new.sep[b] = 0.0
             new.flags[b] = 0
             if broken.n[0] > 0 and _in_sorted(broken.keys, broken.n[0], kb):
                 new.flags[b] = BROKEN
@@ -199,9 +201,11 @@ def transfer_wall_pairs(old, new, n_new, nwall):
             a += 1
         if a < n_old and np.int64(old.i[a]) * nwall + old.w[a] == kb:
             new.es[b] = old.es[a]
+            new.flags[b] = old.flags[a]
             a += 1
         else:
             new.es[b] = 0.0
+            new.flags[b] = 0
     new.n[0] = n_new
 
 
@@ -212,6 +216,7 @@ def copy_pairs(src, dst):
     dst.j[:n] = src.j[:n]
     dst.es[:n] = src.es[:n]
     dst.ft[:n] = src.ft[:n]
+    dst.sep[:n] = src.sep[:n]
     dst.flags[:n] = src.flags[:n]
     dst.n[0] = n
 
@@ -222,4 +227,5 @@ def copy_wall_pairs(src, dst):
     dst.i[:n] = src.i[:n]
     dst.w[:n] = src.w[:n]
     dst.es[:n] = src.es[:n]
+    dst.flags[:n] = src.flags[:n]
     dst.n[0] = n

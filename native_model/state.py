@@ -13,6 +13,7 @@ import numpy as np
 # pair flags
 BONDED = np.uint8(1)   # a tensile link exists (the pair has touched; not cut since)
 BROKEN = np.uint8(2)   # the link was cut and this pair may not re-link
+TOUCHING = np.uint8(4) # in contact at the last step (a new contact counts only its share of the step)
 
 
 class Particles(NamedTuple):
@@ -46,6 +47,7 @@ class Pairs(NamedTuple):
     j: np.ndarray            # (cap,) int32
     es: np.ndarray           # (cap,) tangential spring force, N
     ft: np.ndarray           # (cap,) tensile link force, N (> 0 pulls together)
+    sep: np.ndarray          # (cap,) separation D - r_i - r_j of a link at the last step (0 in contact), m
     flags: np.ndarray        # (cap,) uint8: BONDED, BROKEN
     n: np.ndarray            # (1,) int64 number in use
 
@@ -54,6 +56,7 @@ class WallPairs(NamedTuple):
     i: np.ndarray            # (cap,) int32 particle
     w: np.ndarray            # (cap,) int32 wall
     es: np.ndarray           # (cap,) tangential spring force, N
+    flags: np.ndarray        # (cap,) uint8: TOUCHING
     n: np.ndarray            # (1,) int64
 
 
@@ -66,13 +69,13 @@ class BrokenSet(NamedTuple):
 def empty_pairs(cap):
     cap = max(int(cap), 16)
     return Pairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
-                 np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
+                 np.zeros(cap), np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
 
 
 def empty_wall_pairs(cap):
     cap = max(int(cap), 16)
     return WallPairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
-                     np.zeros(1, np.int64))
+                     np.zeros(cap, np.uint8), np.zeros(1, np.int64))
 
 
 def empty_broken(cap):

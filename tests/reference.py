@@ -37,7 +37,9 @@ class Reference:
         self.relink = sim.scene.relink
         self.es = {}        # tangential spring force
         self.ft = {}        # link force
+        self.sep = {}       # separation of a link at the last step
         self.bonded = set()
+        self.touching = set()
         self.broken = set()
         self.dissipated = 0.0
         self.n_broken = 0
@@ -85,7 +87,7 @@ class Reference:
                 sr = self.rad[i] + self.rad[j]
                 key = (i, j)
                 if D >= sr and key not in self.bonded:
-                    self.es.pop(key, None)
+                    self._open(key, P[KS])
                     continue
                 nx, ny = dx / D, dy / D
                 dvx = self.vel[i][0] - self.vel[j][0]
@@ -93,6 +95,7 @@ class Reference:
                 du_n = (dvx * nx + dvy * ny) * dt
                 if D < sr:
                     du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
+                    du_s = self._touch(key, du_s, du_n, sr - D)
                     fn, d1 = self.normal(sr - D, du_n, dt, P[KN], P[ETA_N])
                     fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
                     self.es[key] = e
@@ -100,21 +103,21 @@ class Reference:
                     if self.tension and P[KT] > 0 and key not in self.broken:
                         self.bonded.add(key)
                     self.ft[key] = 0.0
+                    self.sep[key] = 0.0
                     fx, fy = -fn * nx + fs * ny, -fn * ny - fs * nx
                     F[i][0] += fx; F[i][1] += fy
                     F[j][0] -= fx; F[j][1] -= fy
                     T[i] -= self.rad[i] * fs
                     T[j] -= self.rad[j] * fs
                 else:
-                    self.es.pop(key, None)
+                    self._open(key, P[KS])
                     sep = D - sr
                     f_old = self.ft.get(key, 0.0)
                     if sep > P[CD] * sr:
                         self._cut(key, f_old, P[KT])
                         continue
-                    dsep = -du_n
-                    if sep - dsep < 0:
-                        dsep = sep
+                    dsep = sep - self.sep.get(key, 0.0)
+                    self.sep[key] = sep
                     f, d3 = self.maxwell(f_old, dsep, dt, P[KT], P[ETA_T])
                     if f > P[FT_MAX]:
                         self._cut(key, f_old, P[KT])
@@ -129,14 +132,15 @@ class Reference:
                 qx, qy = seg_closest(self.pos[i], self.wa[w], self.wb[w])
                 dx, dy = qx - self.pos[i][0], qy - self.pos[i][1]
                 D = math.hypot(dx, dy)
-                if D >= self.rad[i] or D == 0.0:
-                    self.es.pop(key, None)
-                    continue
                 P = self.PW[self.mat[i]][self.wmat[w]]
+                if D >= self.rad[i] or D == 0.0:
+                    self._open(key, P[1])
+                    continue
                 nx, ny = dx / D, dy / D
                 dvx, dvy = self.vel[i]
                 du_n = (dvx * nx + dvy * ny) * dt
                 du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i]) * dt
+                du_s = self._touch(key, du_s, du_n, self.rad[i] - D)
                 fn, d1 = self.normal(self.rad[i] - D, du_n, dt, P[KN], P[ETA_N])
                 fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
                 self.es[key] = e
@@ -151,6 +155,19 @@ class Reference:
                 self.om[i] += dt * T[i] / self.I[i]
             self.pos[i][0] += dt * self.vel[i][0]
             self.pos[i][1] += dt * self.vel[i][1]
+
+    def _touch(self, key, du_s, du_n, overlap):
+        if key not in self.touching:        # a new contact loads only its share of the step
+            self.touching.add(key)
+            if du_n > overlap:
+                return du_s * overlap / du_n
+        return du_s
+
+    def _open(self, key, ks):
+        self.touching.discard(key)
+        e = self.es.pop(key, 0.0)
+        if e != 0.0:
+            self.dissipated += 0.5 * e * e / ks
 
     def _cut(self, key, f_old, kt):
         self.dissipated += 0.5 * f_old * f_old / kt

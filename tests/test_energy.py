@@ -1,0 +1,93 @@
+"""Energy bookkeeping: conservation without dissipation, a closing budget with it."""
+import numpy as np
+import pytest
+
+from native_model import Simulation, scene_from_dict
+
+R = 1e-3
+
+
+def box_scene(seed, eta, mu, gravity, n_side=6, moving=False, steps=20000, dt=2e-6, mass=None):
+    rng = np.random.default_rng(seed)
+    parts = []
+    for a in range(n_side):
+        for b in range(n_side):
+            parts.append({"x": (a + 0.5) * 2.6 * R, "y": (b + 0.5) * 2.6 * R,
+                          "r": R * rng.uniform(0.85, 1.15), "material": "soil" if (a + b) % 3 else "root",
+                          "vx": float(rng.normal(0, 0.2)), "vy": float(rng.normal(0, 0.2)),
+                          "omega": float(rng.normal(0, 100))})
+    if moving:   # a kinematic element ploughing through: external work
+        parts.append({"x": -1.0 * R, "y": 1.3 * R, "r": 0.9 * R, "material": "soil", "vx": 0.3, "fixed": True})
+    L = n_side * 2.6 * R
+    corners = [[-2 * R, 0.0], [L + 2 * R, 0.0], [L + 2 * R, L + 4 * R], [-2 * R, L + 4 * R]]
+    walls = [{"from": corners[k], "to": corners[(k + 1) % 4], "material": "wall"} for k in range(4)]
+    mats = {"soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": eta, "eta_s": eta / 2, "mu": mu,
+                     "kt": 800, "cd": 0.125},
+            "root": {"density": 1100, "kn": 1300, "ks": 350, "eta_n": eta, "eta_s": eta / 2, "mu": mu,
+                     "kt": 12500, "cd": 0.125, **({"eta_t": 0.02} if eta > 0 else {})},
+            "wall": {"kn": 12000, "ks": 3000, "eta_n": 4 * eta, "eta_s": 2 * eta, "mu": mu}}
+    d = {"name": "box", "mass": mass or {"model": "sphere"}, "gravity": list(gravity),
+         "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 50},
+         "materials": mats, "particles": parts, "walls": walls}
+    return scene_from_dict(d, "<box>")
+
+
+def budget(ts):
+    return (ts["kinetic_energy"] + ts["elastic_energy"] + ts["potential_energy"]
+            + ts["dissipated_energy"] - ts["external_work"])
+
+
+def _no_tangential(sc):
+    for m in sc.materials.values():
+        m["ks"] = 0.0
+    return sc
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_energy_is_conserved_without_dissipation(seed):
+    """No dashpots, no sliding, plain-spring links, normal springs only:
+    2e4 steps of 1e-6 s (the stiffest link at omega dt = 0.1), the total energy
+    stays within 5e-4 of E0 (leapfrog's bounded O(dt^2) error at contact kinks).
+
+    Links cut past c_d lose their stored energy; it is booked as dissipated, so
+    the budget still closes."""
+    res = Simulation(_no_tangential(box_scene(seed, eta=0.0, mu=1e6, gravity=(0, 0), dt=1e-6))).run()
+    ts = res.timeseries
+    e = budget(ts)
+    assert ts["n_contacts"].max() > 5 and ts["n_links"].max() > 5      # it collided and linked
+    assert np.max(np.abs(e - e[0])) < 5e-4 * e[0]
+    if ts["n_links_broken"][-1] == 0:
+        assert ts["dissipated_energy"][-1] == 0.0
+
+
+def test_sticking_tangential_springs_conserve_energy_to_first_order_in_dt():
+    """With tangential springs (mu large, no slip) the incremental law of eq. (5)
+    conserves energy only to O(dt) per contact: at dt = 2e-6 s (about 100 steps
+    per contact) the drift over 0.04 s stays below 2 % of E0, and a step four
+    times smaller at least halves it (a bookkeeping error would not shrink)."""
+    drift = []
+    for dt in (2e-6, 5e-7):
+        sc = box_scene(1, eta=0.0, mu=1e6, gravity=(0, 0), dt=dt, steps=int(round(0.04 / dt)))
+        ts = Simulation(sc).run().timeseries
+        e = budget(ts)
+        drift.append(np.max(np.abs(e - e[0])) / e[0])
+    assert drift[0] < 2e-2
+    assert drift[1] < 0.5 * drift[0]
+
+
+@pytest.mark.parametrize("mass", [{"model": "sphere"}, {"model": "disk", "thickness": 0.002}],
+                         ids=["sphere", "disk"])
+@pytest.mark.parametrize("moving", [False, True], ids=["settling", "ploughed"])
+def test_energy_budget_closes_with_dissipation(mass, moving):
+    """Dashpots, sliding, Maxwell links, gravity and a kinematic element doing work:
+    kinetic + elastic + potential + dissipated - external work stays at its
+    initial value within 1 % of the energy that flowed (dissipated + |work|)."""
+    res = Simulation(box_scene(3, eta=0.05, mu=0.4, gravity=(0, -9.81), moving=moving,
+                               mass=mass)).run()
+    ts = res.timeseries
+    e = budget(ts)
+    flowed = ts["dissipated_energy"][-1] + np.max(np.abs(ts["external_work"]))
+    assert ts["dissipated_energy"][-1] > 0.5 * (e[0] - ts["potential_energy"].min())
+    if moving:
+        assert ts["external_work"][-1] > 0                  # the plough pushed along its motion
+    assert np.max(np.abs(e - e[0])) < 1e-2 * flowed
