@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# One-time (idempotent) set-up on a fresh Debian 12 / Python 3.11 machine, as root:
+#   - YADE and LIGGGHTS from Debian (the cross-check engines), if missing;
+#   - a virtual environment at .venv with the pinned requirements and this project.
+# Re-running is cheap: each step is skipped when already done.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+if ! command -v yade >/dev/null 2>&1 || ! command -v liggghts >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+        echo "[setup] installing yade and liggghts from Debian" >&2
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends yade liggghts >/dev/null
+    else
+        echo "[setup] warning: yade/liggghts missing and apt-get unavailable (not root?): cross-checks will be skipped" >&2
+    fi
+fi
+
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+    echo "[setup] creating .venv" >&2
+    "$PY" -m venv .venv
+fi
+stamp=.venv/.requirements.sha256
+want=$(cat requirements.txt pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+    echo "[setup] installing pinned requirements into .venv" >&2
+    .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
+    .venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e .
+    echo "$want" > "$stamp"
+fi
