@@ -18,11 +18,12 @@ import numpy as np
 
 from .jit import njit
 from .laws.normal import normal_spring_dashpot
+from .laws.rolling import rolling_resistance
 from .laws.tangential import tangential_history_slider
 from .laws.tension import maxwell_link
 from .neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
                         segment_closest, transfer_pairs, transfer_wall_pairs)
-from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KS, KT, MU
+from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KR, KS, KT, MU, MU_R
 from .state import BONDED, BROKEN, TOUCHING
 
 # acc: accumulated over the run (PENDING_WORK: the work of a kick whose drift is pending)
@@ -31,7 +32,8 @@ DISS, WORK, NBROKEN, PENDING_WORK = 0, 1, 2, 3
 KE, EL, PE, NCONTACT, NLINK, MAXOVERLAP, M_DISS, M_WORK, M_NBROKEN = 0, 1, 2, 3, 4, 5, 6, 7, 8
 NMEAS = 9
 # settings
-S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK = 0, 1, 2, 3, 4, 5, 6
+S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING = 0, 1, 2, 3, 4, 5, 6, 7
+NSETTINGS = 8
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
 # status codes returned by advance()
@@ -48,7 +50,18 @@ def _cut(flags, relink):
 
 
 @njit
-def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
+def _opened(es, mr, ks, kr):
+    """Spring energy lost when a contact opens with a loaded tangential or rolling spring."""
+    e = 0.0
+    if es != 0.0:
+        e += 0.5 * es * es / ks
+    if mr != 0.0:
+        e += 0.5 * mr * mr / kr
+    return e
+
+
+@njit
+def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, measure, acc, meas):
     pos = p.pos
     vel = p.vel
     om = p.omega
@@ -70,10 +83,10 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
         d2 = dx * dx + dy * dy
         bonded = (pairs.flags[k] & BONDED) != 0
         if d2 >= sum_r * sum_r and not bonded:
-            if pairs.flags[k] & TOUCHING:  # contact opened: its tangential spring energy is lost
-                if pairs.es[k] != 0.0:
-                    diss += 0.5 * pairs.es[k] * pairs.es[k] / P[mat[i], mat[j], KS]
-                    pairs.es[k] = 0.0
+            if pairs.flags[k] & TOUCHING:  # contact opened: its spring energies are lost
+                diss += _opened(pairs.es[k], pairs.mr[k], P[mat[i], mat[j], KS], P[mat[i], mat[j], KR])
+                pairs.es[k] = 0.0
+                pairs.mr[k] = 0.0
                 pairs.flags[k] &= ~TOUCHING
             continue
         dist = math.sqrt(d2)
@@ -110,6 +123,16 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
             F[j, 1] -= fy
             T[i] -= rad[i] * fs                                             # eq. (8)
             T[j] -= rad[j] * fs
+            if use_rolling and P[mi, mj, KR] > 0.0:
+                kr = P[mi, mj, KR]
+                mr, dr = rolling_resistance(pairs.mr[k], (om[i] - om[j]) * dt, kr, P[mi, mj, MU_R],
+                                            rad[i] * rad[j] / sum_r, fn)
+                pairs.mr[k] = mr
+                diss += dr
+                T[i] -= mr
+                T[j] += mr
+                if measure:
+                    elastic += 0.5 * mr * mr / kr
             if measure:
                 ncontact += 1
                 elastic += 0.5 * kn * overlap * overlap
@@ -117,11 +140,14 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
                     elastic += 0.5 * es * es / ks
                 if overlap / min(rad[i], rad[j]) > maxov:
                     maxov = overlap / min(rad[i], rad[j])
+                fm = math.sqrt(fn * fn + fs * fs)
+                p.fcontact[i] += fm
+                p.fcontact[j] += fm
         else:                                                               # linked, apart
             if pairs.flags[k] & TOUCHING:
-                if pairs.es[k] != 0.0:
-                    diss += 0.5 * pairs.es[k] * pairs.es[k] / P[mi, mj, KS]
-                    pairs.es[k] = 0.0
+                diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
+                pairs.es[k] = 0.0
+                pairs.mr[k] = 0.0
                 pairs.flags[k] &= ~TOUCHING
             sep = dist - sum_r
             kt = P[mi, mj, KT]
@@ -150,6 +176,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
             F[j, 1] -= ft * ny
             if measure:
                 elastic += 0.5 * ft * ft / kt
+                p.fcontact[i] += abs(ft)
+                p.fcontact[j] += abs(ft)
         if measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
@@ -162,7 +190,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas):
 
 
 @njit
-def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
+def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
     pos = p.pos
     vel = p.vel
     om = p.omega
@@ -185,9 +213,10 @@ def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
         r = rad[i]
         if d2 >= r * r or d2 == 0.0:
             if wp.flags[k] & TOUCHING:
-                if wp.es[k] != 0.0:
-                    diss += 0.5 * wp.es[k] * wp.es[k] / PW[mat[i], walls.material[w], KS]
-                    wp.es[k] = 0.0
+                diss += _opened(wp.es[k], wp.mr[k], PW[mat[i], walls.material[w], KS],
+                                PW[mat[i], walls.material[w], KR])
+                wp.es[k] = 0.0
+                wp.mr[k] = 0.0
                 wp.flags[k] &= ~TOUCHING
             continue
         dist = math.sqrt(d2)
@@ -218,6 +247,14 @@ def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
         T[i] -= r * fs
         walls.force[w, 0] -= fx
         walls.force[w, 1] -= fy
+        if use_rolling and PW[mi, mw, KR] > 0.0:
+            kr = PW[mi, mw, KR]
+            mr, dr = rolling_resistance(wp.mr[k], om[i] * dt, kr, PW[mi, mw, MU_R], r, fn)
+            wp.mr[k] = mr
+            diss += dr
+            T[i] -= mr
+            if measure:
+                elastic += 0.5 * mr * mr / kr
         if measure:
             ncontact += 1
             elastic += 0.5 * kn * overlap * overlap
@@ -225,6 +262,7 @@ def wall_forces(p, walls, wp, PW, dt, measure, acc, meas):
                 elastic += 0.5 * es * es / ks
             if overlap / r > maxov:
                 maxov = overlap / r
+            p.fcontact[i] += math.sqrt(fn * fn + fs * fs)
     acc[DISS] += diss
     if measure:
         meas[EL] += elastic
@@ -316,7 +354,8 @@ def rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl):
         return BROKEN_OVERFLOW
     copy_pairs(scratch, pairs)
     if walls.a.shape[0] > 0:
-        nw = build_wall_pairs(p.pos, p.radius, walls.a, walls.b, skin, wscratch.i, wscratch.w)
+        nw = build_wall_pairs(p.pos, p.radius, walls.a, walls.b, walls.active, skin,
+                              wscratch.i, wscratch.w)
         if nw > wscratch.i.shape[0] or nw > wp.i.shape[0]:
             ctrl[C_NEEDED] = nw
             return WALL_OVERFLOW
@@ -347,6 +386,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
     reach = settings[S_REACH]
     use_tension = settings[S_TENSION] != 0.0
     relink = settings[S_RELINK] != 0.0
+    use_rolling = settings[S_ROLLING] != 0.0
     has_walls = walls.a.shape[0] > 0
     if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
         acc[WORK] += acc[PENDING_WORK]
@@ -362,13 +402,20 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         measure = measure_first and step == 0
         if measure:
             meas[:] = 0.0
+            p.fcontact[:] = 0.0
         p.force[:, :] = 0.0
         p.torque[:] = 0.0
         if has_walls:
             walls.force[:, :] = 0.0
-        pair_forces(p, pairs, P, dt, use_tension, relink, measure, acc, meas)
+        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, measure, acc, meas)
         if has_walls:
-            wall_forces(p, walls, wp, PW, dt, measure, acc, meas)
+            wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas)
+            for w in range(walls.a.shape[0]):
+                walls.impulse[w, 0] += walls.force[w, 0] * dt
+                walls.impulse[w, 1] += walls.force[w, 1] * dt
+                if measure:
+                    walls.fmeas[w, 0] = walls.force[w, 0]
+                    walls.fmeas[w, 1] = walls.force[w, 1]
         work, finite = kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf)
         if measure:
             meas[M_DISS] = acc[DISS]

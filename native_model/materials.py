@@ -9,7 +9,8 @@ Element-element contacts of materials A and B (A may equal B):
 * friction mu: the smaller of the two (the weaker surface slides, as YADE's
   min of friction angles);
 * c_d: the arithmetic mean;
-* ft_max: the smaller of the two.
+* ft_max: the smaller of the two;
+* rolling resistance: k_r the harmonic mean, mu_r the smaller.
 
 Element-wall contacts take the wall material's k_n, k_s, eta_n, eta_s, mu,
 and carry no tension.  Either kind is overridden per pair with
@@ -19,9 +20,9 @@ import math
 
 import numpy as np
 
-from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KS, KT, MU, NAMES, NPARAM
+from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KR, KS, KT, MU, MU_R, NAMES, NPARAM
 
-DEFAULTS = {"kt": 0.0, "eta_t": math.inf, "cd": 0.0, "ft_max": math.inf}
+DEFAULTS = {"kt": 0.0, "eta_t": math.inf, "cd": 0.0, "ft_max": math.inf, "kr": 0.0, "mu_r": 0.0}
 
 
 def _harmonic(a, b):
@@ -48,9 +49,10 @@ def mix(a, b):
     """Parameter vector of an element-element contact of materials a and b."""
     va, vb = own_values(a), own_values(b)
     out = np.empty(NPARAM)
-    for c in (KN, KS, ETA_N, ETA_S, KT, ETA_T):
+    for c in (KN, KS, ETA_N, ETA_S, KT, ETA_T, KR):
         out[c] = _harmonic(va[c], vb[c])
     out[MU] = min(va[MU], vb[MU])
+    out[MU_R] = min(va[MU_R], vb[MU_R])
     out[CD] = 0.5 * (va[CD] + vb[CD])
     out[FT_MAX] = min(va[FT_MAX], vb[FT_MAX])
     if out[KT] == 0.0:

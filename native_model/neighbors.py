@@ -103,12 +103,14 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
 
 
 @njit
-def build_wall_pairs(pos, radius, wa, wb, skin, out_i, out_w):
-    """Candidate element-wall pairs (distance to the segment < r + skin), (i, w) order."""
+def build_wall_pairs(pos, radius, wa, wb, active, skin, out_i, out_w):
+    """Candidate element-wall pairs (distance to an active segment < r + skin), (i, w) order."""
     cap = out_i.shape[0]
     count = 0
     for i in range(pos.shape[0]):
         for w in range(wa.shape[0]):
+            if not active[w]:
+                continue
             qx, qy = segment_closest(pos[i, 0], pos[i, 1], wa[w, 0], wa[w, 1], wb[w, 0], wb[w, 1])
             dx = qx - pos[i, 0]
             dy = qy - pos[i, 1]
@@ -170,12 +172,14 @@ def transfer_pairs(old, new, n_new, nbody, broken):
             new.es[b] = old.es[a]
             new.ft[b] = old.ft[a]
             new.sep[b] = old.sep[a]
+            new.mr[b] = old.mr[a]
             new.flags[b] = old.flags[a]
             a += 1
         else:
             new.es[b] = 0.0
             new.ft[b] = 0.0
             new.sep[b] = 0.0
+            new.mr[b] = 0.0
             new.flags[b] = 0
             if broken.n[0] > 0 and _in_sorted(broken.keys, broken.n[0], kb):
                 new.flags[b] = BROKEN
@@ -201,10 +205,12 @@ def transfer_wall_pairs(old, new, n_new, nwall):
             a += 1
         if a < n_old and np.int64(old.i[a]) * nwall + old.w[a] == kb:
             new.es[b] = old.es[a]
+            new.mr[b] = old.mr[a]
             new.flags[b] = old.flags[a]
             a += 1
         else:
             new.es[b] = 0.0
+            new.mr[b] = 0.0
             new.flags[b] = 0
     new.n[0] = n_new
 
@@ -217,6 +223,7 @@ def copy_pairs(src, dst):
     dst.es[:n] = src.es[:n]
     dst.ft[:n] = src.ft[:n]
     dst.sep[:n] = src.sep[:n]
+    dst.mr[:n] = src.mr[:n]
     dst.flags[:n] = src.flags[:n]
     dst.n[0] = n
 
@@ -227,5 +234,6 @@ def copy_wall_pairs(src, dst):
     dst.i[:n] = src.i[:n]
     dst.w[:n] = src.w[:n]
     dst.es[:n] = src.es[:n]
+    dst.mr[:n] = src.mr[:n]
     dst.flags[:n] = src.flags[:n]
     dst.n[0] = n

@@ -12,6 +12,8 @@ KT = 5       # tensile link spring k_t (N/m); 0 = no tension
 ETA_T = 6    # tensile link dashpot eta_t (N s/m); inf = plain spring
 CD = 7       # coefficient of distance c_d (-): link acts while D <= (1 + c_d)(r_i + r_j)
 FT_MAX = 8   # ultimate tensile force (N); inf = cut by distance only
-NPARAM = 9
+KR = 9       # rolling stiffness k_r (N m/rad); 0 = no rolling resistance
+MU_R = 10    # rolling friction coefficient mu_r (-): the rolling moment is capped at mu_r r_eff f_n
+NPARAM = 11
 
-NAMES = ("kn", "ks", "eta_n", "eta_s", "mu", "kt", "eta_t", "cd", "ft_max")
+NAMES = ("kn", "ks", "eta_n", "eta_s", "mu", "kt", "eta_t", "cd", "ft_max", "kr", "mu_r")

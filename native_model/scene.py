@@ -98,6 +98,10 @@ class Scene:
         names = self.particle_materials()
         if any(float(self.materials[m].get("kt", 0.0)) > 0.0 for m in names):
             used.append("maxwell_tension")
+        rolling = names + self.wall_materials()
+        if any(float(self.materials[m].get("mu_r", 0.0)) > 0.0 and float(self.materials[m].get("kr", 0.0)) > 0.0
+               for m in rolling) or any("kr" in v for _, v in self.pair_overrides):
+            used.append("rolling_resistance")
         return [law for law in LAWS if law in used]
 
     def particle_materials(self):
@@ -216,6 +220,9 @@ def _p_materials(v, ctx, out):
                 vals[k] = ctx.number(val, f"{key}.{k}", 0.0, strict=True)
             else:
                 vals[k] = ctx.number(val, f"{key}.{k}", 0.0)
+        if ("kr" in vals) != ("mu_r" in vals):
+            ctx.fail(f"{key}.{'mu_r' if 'kr' in vals else 'kr'}",
+                     "missing: rolling resistance needs both kr (N m/rad) and mu_r", "give both or neither")
         if vals.get("kt", 0.0) > 0.0 and "cd" not in vals:
             ctx.fail(f"{key}.cd", "missing: a material with kt needs the coefficient of distance",
                      "add cd (the paper uses 0.125)")

@@ -85,11 +85,15 @@ class Simulation:
             radius=scene.r.astype(np.float64).copy(), mass=mass, inertia=inertia,
             inv_mass=inv_m, inv_inertia=inv_i, material=scene.material.astype(np.int32),
             fixed=scene.fixed.astype(np.uint8), force=np.zeros((n, 2)), torque=np.zeros(n),
-            pos_ref=pos.copy())
+            pos_ref=pos.copy(), fcontact=np.zeros(n))
+        nw = len(scene.wall_a)
         self.walls = Walls(a=scene.wall_a.copy(), b=scene.wall_b.copy(), vel=scene.wall_vel.copy(),
                            material=scene.wall_material.astype(np.int32),
-                           force=np.zeros_like(scene.wall_a), a_ref=scene.wall_a.copy())
+                           force=np.zeros((nw, 2)), a_ref=scene.wall_a.copy(),
+                           active=np.ones(nw, np.uint8), group=np.zeros(nw, np.int32),
+                           fmeas=np.zeros((nw, 2)), impulse=np.zeros((nw, 2)))
         self.use_tension = "maxwell_tension" in scene.laws
+        self.use_rolling = "rolling_resistance" in scene.laws
         tension_cd = self.P[:, :, CD][self.P[:, :, KT] > 0.0]
         self.reach = 1.0 + (float(tension_cd.max()) if self.use_tension and tension_cd.size else 0.0)
         self.skin = scene.skin if scene.skin is not None else 0.25 * float(scene.r.min())
@@ -98,8 +102,12 @@ class Simulation:
         wcap = 2 * n + 16 if len(scene.wall_a) else 16
         self.wpairs, self.wscratch = empty_wall_pairs(wcap), empty_wall_pairs(wcap)
         self.broken = empty_broken(64)
-        self.settings = np.array([self.dt, scene.gravity[0], scene.gravity[1], self.skin, self.reach,
-                                  1.0 if self.use_tension else 0.0, 1.0 if scene.relink else 0.0])
+        self.settings = np.zeros(kernel.NSETTINGS)
+        self.settings[[kernel.S_DT, kernel.S_GX, kernel.S_GY, kernel.S_SKIN, kernel.S_REACH]] = (
+            self.dt, scene.gravity[0], scene.gravity[1], self.skin, self.reach)
+        self.settings[kernel.S_TENSION] = 1.0 if self.use_tension else 0.0
+        self.settings[kernel.S_RELINK] = 1.0 if scene.relink else 0.0
+        self.settings[kernel.S_ROLLING] = 1.0 if self.use_rolling else 0.0
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
         self.acc = np.zeros(4)

@@ -37,7 +37,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .params import ETA_N, ETA_S, ETA_T, KN, KS, KT
+from .params import ETA_N, ETA_S, ETA_T, KN, KR, KS, KT
 
 AUTO_FRACTION = 0.3
 WARN_FRACTION = 0.6
@@ -46,7 +46,7 @@ WARN_FRACTION = 0.6
 @dataclass
 class ContactBound:
     contact: str          # e.g. "soil-soil", "soil-root(fixed)", "soil-wall"
-    kind: str             # normal | tangential | tension
+    kind: str             # normal | tangential | tension | rolling (k in N m/rad, m_eff = I_eff in kg m^2)
     k: float              # N/m
     c: float              # N s/m (inf allowed for the tension dashpot)
     m_eff: float          # kg
@@ -123,7 +123,7 @@ def maxwell_bound(kt, eta_t, m, tol=1e-9):
 
 
 def _inverse_masses(scene, mass, inertia):
-    """Per material: (max 1/m, max 1/m + r^2/I) over its free elements, and whether it has fixed ones."""
+    """Per material: (max 1/m, max 1/m + r^2/I, max 1/I) over its free elements, and whether it has fixed ones."""
     out = {}
     free = ~scene.fixed
     for k, name in enumerate(scene.material_names):
@@ -133,13 +133,17 @@ def _inverse_masses(scene, mass, inertia):
         fsel = sel & free
         g_n = float(np.max(1.0 / mass[fsel])) if fsel.any() else None
         g_t = float(np.max(1.0 / mass[fsel] + scene.r[fsel] ** 2 / inertia[fsel])) if fsel.any() else None
-        out[name] = (g_n, g_t, bool((sel & scene.fixed).any()))
+        g_r = float(np.max(1.0 / inertia[fsel])) if fsel.any() else None
+        out[name] = (g_n, g_t, g_r, bool((sel & scene.fixed).any()))
     return out
 
 
-def _bounds_for(contact, vals, g_n, g_t, with_tension):
+def _bounds_for(contact, vals, g_n, g_t, g_r, with_tension):
     m_n, m_t = 1.0 / g_n, 1.0 / g_t
     out = []
+    if vals[KR] > 0.0:   # rolling spring on the relative rotation: k_r against 1/I = 1/I_i + 1/I_j
+        out.append(ContactBound(contact, "rolling", vals[KR], 0.0, 1.0 / g_r, 0.0,
+                                spring_dashpot_bound(vals[KR], 0.0, 1.0 / g_r)))
     for kind, k, c, m in (("normal", vals[KN], vals[ETA_N], m_n),
                           ("tangential", vals[KS], vals[ETA_S], m_t)):
         zeta = c / (2.0 * math.sqrt(k * m)) if k > 0 else math.inf
@@ -158,18 +162,18 @@ def contact_bounds(scene, P, PW, mass, inertia):
     names = [m for m in scene.material_names if m in inv]
     out = []
     for a_pos, a in enumerate(names):
-        ga_n, ga_t, _ = inv[a]
+        ga_n, ga_t, ga_r, _ = inv[a]
         if ga_n is None:
             continue
         for b in names:
-            gb_n, gb_t, b_fixed = inv[b]
+            gb_n, gb_t, gb_r, b_fixed = inv[b]
             vals = P[idx[a], idx[b]]
             if gb_n is not None and names.index(b) >= a_pos:
-                out += _bounds_for(f"{a}-{b}", vals, ga_n + gb_n, ga_t + gb_t, True)
+                out += _bounds_for(f"{a}-{b}", vals, ga_n + gb_n, ga_t + gb_t, ga_r + gb_r, True)
             if b_fixed:
-                out += _bounds_for(f"{a}-{b}(fixed)", vals, ga_n, ga_t, True)
+                out += _bounds_for(f"{a}-{b}(fixed)", vals, ga_n, ga_t, ga_r, True)
         for w in scene.wall_materials():
-            out += _bounds_for(f"{a}-{w}", PW[idx[a], idx[w]], ga_n, ga_t, False)
+            out += _bounds_for(f"{a}-{w}", PW[idx[a], idx[w]], ga_n, ga_t, ga_r, False)
     return out
 
 

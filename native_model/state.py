@@ -31,6 +31,7 @@ class Particles(NamedTuple):
     force: np.ndarray        # (N, 2) N, scratch
     torque: np.ndarray       # (N,) N m, scratch
     pos_ref: np.ndarray      # (N, 2) positions at the last neighbour-list build
+    fcontact: np.ndarray     # (N,) sum of |contact force| on the element at the last measured step, N
 
 
 class Walls(NamedTuple):
@@ -38,8 +39,12 @@ class Walls(NamedTuple):
     b: np.ndarray            # (W, 2) segment end, m
     vel: np.ndarray          # (W, 2) prescribed velocity, m/s
     material: np.ndarray     # (W,) int32
-    force: np.ndarray        # (W, 2) force the elements exert on the wall, N
+    force: np.ndarray        # (W, 2) force the elements exert on the wall, N (last step)
     a_ref: np.ndarray        # (W, 2) start point at the last neighbour-list build
+    active: np.ndarray       # (W,) uint8, 0 = removed (e.g. a container side after consolidation)
+    group: np.ndarray        # (W,) int32, 0 = static walls, 1 = the blade
+    fmeas: np.ndarray        # (W, 2) force at the last measured step, N
+    impulse: np.ndarray      # (W, 2) time integral of the force, N s
 
 
 class Pairs(NamedTuple):
@@ -48,7 +53,8 @@ class Pairs(NamedTuple):
     es: np.ndarray           # (cap,) tangential spring force, N
     ft: np.ndarray           # (cap,) tensile link force, N (> 0 pulls together)
     sep: np.ndarray          # (cap,) separation D - r_i - r_j of a link at the last step (0 in contact), m
-    flags: np.ndarray        # (cap,) uint8: BONDED, BROKEN
+    mr: np.ndarray           # (cap,) rolling-resistance moment, N m (on i: -mr, on j: +mr)
+    flags: np.ndarray        # (cap,) uint8: BONDED, BROKEN, TOUCHING
     n: np.ndarray            # (1,) int64 number in use
 
 
@@ -56,6 +62,7 @@ class WallPairs(NamedTuple):
     i: np.ndarray            # (cap,) int32 particle
     w: np.ndarray            # (cap,) int32 wall
     es: np.ndarray           # (cap,) tangential spring force, N
+    mr: np.ndarray           # (cap,) rolling-resistance moment, N m
     flags: np.ndarray        # (cap,) uint8: TOUCHING
     n: np.ndarray            # (1,) int64
 
@@ -69,13 +76,14 @@ class BrokenSet(NamedTuple):
 def empty_pairs(cap):
     cap = max(int(cap), 16)
     return Pairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
-                 np.zeros(cap), np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
+                 np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap, np.uint8),
+                 np.zeros(1, np.int64))
 
 
 def empty_wall_pairs(cap):
     cap = max(int(cap), 16)
     return WallPairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
-                     np.zeros(cap, np.uint8), np.zeros(1, np.int64))
+                     np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
 
 
 def empty_broken(cap):

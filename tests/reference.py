@@ -38,6 +38,8 @@ class Reference:
         self.es = {}        # tangential spring force
         self.ft = {}        # link force
         self.sep = {}       # separation of a link at the last step
+        self.mr = {}        # rolling moment
+        self.rolling = sim.use_rolling
         self.bonded = set()
         self.touching = set()
         self.broken = set()
@@ -72,12 +74,21 @@ class Reference:
         work = v * (f_old * tau * (1 - a) + eta * v * (dt - tau * (1 - a)))
         return f, work - (f * f - f_old * f_old) / (2 * kt)
 
+    @staticmethod
+    def rolling_law(m_old, dth, kr, mu_r, r_eff, fn):
+        m = m_old + kr * dth
+        cap = mu_r * r_eff * fn
+        if abs(m) > cap:
+            m_new = math.copysign(cap, m)
+            return m_new, 0.5 * (m_old + m_new) * (dth - (m_new - m_old) / kr)
+        return m, 0.0
+
     def step(self):
         n = len(self.rad)
         dt = self.dt
         F = [[0.0, 0.0] for _ in range(n)]
         T = [0.0] * n
-        KN, KS, ETA_N, ETA_S, MU, KT, ETA_T, CD, FT_MAX = range(9)
+        KN, KS, ETA_N, ETA_S, MU, KT, ETA_T, CD, FT_MAX, KR, MU_R = range(11)
         for i in range(n):
             for j in range(i + 1, n):
                 P = self.P[self.mat[i]][self.mat[j]]
@@ -87,7 +98,7 @@ class Reference:
                 sr = self.rad[i] + self.rad[j]
                 key = (i, j)
                 if D >= sr and key not in self.bonded:
-                    self._open(key, P[KS])
+                    self._open(key, P[KS], P[KR])
                     continue
                 nx, ny = dx / D, dy / D
                 dvx = self.vel[i][0] - self.vel[j][0]
@@ -109,8 +120,15 @@ class Reference:
                     F[j][0] -= fx; F[j][1] -= fy
                     T[i] -= self.rad[i] * fs
                     T[j] -= self.rad[j] * fs
+                    if self.rolling and P[KR] > 0:
+                        mr, d4 = self.rolling_law(self.mr.get(key, 0.0), (self.om[i] - self.om[j]) * dt,
+                                                  P[KR], P[MU_R], self.rad[i] * self.rad[j] / sr, fn)
+                        self.mr[key] = mr
+                        self.dissipated += d4
+                        T[i] -= mr
+                        T[j] += mr
                 else:
-                    self._open(key, P[KS])
+                    self._open(key, P[KS], P[KR])
                     sep = D - sr
                     f_old = self.ft.get(key, 0.0)
                     if sep > P[CD] * sr:
@@ -134,7 +152,7 @@ class Reference:
                 D = math.hypot(dx, dy)
                 P = self.PW[self.mat[i]][self.wmat[w]]
                 if D >= self.rad[i] or D == 0.0:
-                    self._open(key, P[1])
+                    self._open(key, P[1], P[9])
                     continue
                 nx, ny = dx / D, dy / D
                 dvx, dvy = self.vel[i]
@@ -148,6 +166,12 @@ class Reference:
                 F[i][0] += -fn * nx + fs * ny
                 F[i][1] += -fn * ny - fs * nx
                 T[i] -= self.rad[i] * fs
+                if self.rolling and P[9] > 0:
+                    mr, d4 = self.rolling_law(self.mr.get(key, 0.0), self.om[i] * dt, P[9], P[10],
+                                              self.rad[i], fn)
+                    self.mr[key] = mr
+                    self.dissipated += d4
+                    T[i] -= mr
         for i in range(n):
             if not self.fixed[i]:
                 self.vel[i][0] += dt * (F[i][0] / self.m[i] + self.g[0])
@@ -163,11 +187,14 @@ class Reference:
                 return du_s * overlap / du_n
         return du_s
 
-    def _open(self, key, ks):
+    def _open(self, key, ks, kr):
         self.touching.discard(key)
         e = self.es.pop(key, 0.0)
         if e != 0.0:
             self.dissipated += 0.5 * e * e / ks
+        m = self.mr.pop(key, 0.0)
+        if m != 0.0:
+            self.dissipated += 0.5 * m * m / kr
 
     def _cut(self, key, f_old, kt):
         self.dissipated += 0.5 * f_old * f_old / kt

@@ -27,8 +27,8 @@ def random_scene(seed, n_side=6, relink=True):
         "soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.05, "eta_s": 0.02, "mu": 0.3,
                  "kt": 800, "cd": 0.05},
         "root": {"density": 1000, "kn": 1300, "ks": 350, "eta_n": 0.04, "eta_s": 0.03, "mu": 0.6,
-                 "kt": 12500, "eta_t": 0.5, "cd": 0.1, "ft_max": 0.2},
-        "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5},
+                 "kt": 12500, "eta_t": 0.5, "cd": 0.1, "ft_max": 0.2, "kr": 2e-4, "mu_r": 0.05},
+        "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5, "kr": 1e-3, "mu_r": 0.1},
     }
     walls = [{"from": [-0.002, 0.0], "to": [0.014, 0.0], "material": "wall"},
              {"from": [-0.0015, -0.001], "to": [-0.0015, 0.02], "material": "wall"}]

@@ -137,3 +137,39 @@ def test_relink_setting(relink):
         linked |= sim.links()[0].size > 0
     assert touched                                    # they met again
     assert linked == relink
+
+
+@pytest.mark.parametrize("mass,inertia_ratio", [(MASS_MODELS[0], 0.4), (MASS_MODELS[1], 0.5)], ids=MASS_IDS)
+def test_rolling_resistance_decelerates_a_rolling_element(mass, inertia_ratio):
+    """Plastic rolling resistance, moment mu_r r m g: a = mu_r g / (1 + I / (m r^2))."""
+    m, I = mass_of(R, RHO, mass)
+    g, mu_r, v0 = 9.81, 0.05, 0.05
+    kn = 1e4 * m / 1.11e-5
+    cap = mu_r * R * m * g
+    kr = cap / 1e-4                       # yields after 1e-4 rad of rolling
+    eta = 2 * 0.5 * math.sqrt(kn * m)
+    mats = {"soil": {"density": RHO, "kn": kn, "ks": kn / 4, "eta_n": eta, "eta_s": eta / 4, "mu": 0.75,
+                     "kr": kr, "mu_r": mu_r},
+            "wall": {"kn": kn, "ks": kn / 4, "eta_n": eta, "eta_s": eta / 4, "mu": 0.75,
+                     "kr": kr, "mu_r": mu_r}}
+    a = mu_r * g / (1 + inertia_ratio)
+    t_half = 0.5 * v0 / a
+    sc = scene([{"x": 0.0, "y": R - m * g / kn, "r": R, "material": "soil", "vx": v0, "omega": -v0 / R}],
+               mats, [{"from": [-0.1, 0.0], "to": [0.5, 0.0], "material": "wall"}], mass=mass,
+               dt=2e-6, duration=t_half, every=t_half / 10, gravity=(0.0, -g),
+               checks={"initial_overlap_tolerance": 0.05})
+    sim, res = run(sc)
+    assert "rolling_resistance" in res.meta["laws"]
+    assert any(b.kind == "rolling" for b in sim.bounds)
+    vx, _, om = sim.vsync[0]
+    assert vx == pytest.approx(0.5 * v0, rel=1e-2)
+    assert -om * R == pytest.approx(vx, rel=1e-2)            # still rolling, not sliding
+    # without the law the element keeps rolling at v0
+    del mats["soil"]["kr"], mats["soil"]["mu_r"], mats["wall"]["kr"], mats["wall"]["mu_r"]
+    sc2 = scene([{"x": 0.0, "y": R - m * g / kn, "r": R, "material": "soil", "vx": v0, "omega": -v0 / R}],
+                mats, [{"from": [-0.1, 0.0], "to": [0.5, 0.0], "material": "wall"}], mass=mass,
+                dt=2e-6, duration=t_half, every=t_half / 10, gravity=(0.0, -g),
+                checks={"initial_overlap_tolerance": 0.05})
+    sim2, res2 = run(sc2)
+    assert "rolling_resistance" not in res2.meta["laws"]
+    assert sim2.vsync[0, 0] == pytest.approx(v0, rel=1e-3)

@@ -1,0 +1,24 @@
+"""Elastic-plastic rolling resistance (the paper's own proposal, sec. 4.2).
+
+Like YADE's ``momentRotationLaw`` and LIGGGHTS' ``rolling_friction epsd``: a
+rolling spring k_r (N m/rad) on the relative rotation of the two elements,
+capped at mu_r r_eff f_n.
+"""
+from ..jit import njit
+
+
+@njit
+def rolling_resistance(m_old, dtheta, kr, mu_r, r_eff, f_n):
+    """Rolling moment of a contact.
+
+    m_old  : rolling moment carried from the last step (N m), acting on i as -m.
+    dtheta : relative rotation of i against j in the last step (rad).
+    Returns (m_new, dissipated): past the cap mu_r r_eff f_n the contact rolls
+    plastically and the cap takes the mean moment times the plastic rotation.
+    """
+    m = m_old + kr * dtheta
+    cap = mu_r * r_eff * f_n
+    if m > cap or m < -cap:
+        m_new = cap if m > 0.0 else -cap
+        return m_new, 0.5 * (m_old + m_new) * (dtheta - (m_new - m_old) / kr)
+    return m, 0.0
