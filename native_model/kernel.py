@@ -32,8 +32,9 @@ DISS, WORK, NBROKEN, PENDING_WORK = 0, 1, 2, 3
 KE, EL, PE, NCONTACT, NLINK, MAXOVERLAP, M_DISS, M_WORK, M_NBROKEN = 0, 1, 2, 3, 4, 5, 6, 7, 8
 NMEAS = 9
 # settings
-S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING = 0, 1, 2, 3, 4, 5, 6, 7
-NSETTINGS = 8
+# S_TENSION: links act; S_FORM: a new contact of tension-capable elements forms a link
+S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING, S_FORM = 0, 1, 2, 3, 4, 5, 6, 7, 8
+NSETTINGS = 9
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
 # status codes returned by advance()
@@ -61,7 +62,7 @@ def _opened(es, mr, ks, kr):
 
 
 @njit
-def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, measure, acc, meas):
+def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas):
     pos = p.pos
     vel = p.vel
     om = p.omega
@@ -111,7 +112,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, measure, acc,
                                                    P[mi, mj, ETA_S], P[mi, mj, MU], fn)
             pairs.es[k] = es
             diss += dn + ds
-            if use_tension and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
+            if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
                 pairs.flags[k] |= BONDED
             pairs.ft[k] = 0.0
             pairs.sep[k] = 0.0
@@ -387,6 +388,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
     use_tension = settings[S_TENSION] != 0.0
     relink = settings[S_RELINK] != 0.0
     use_rolling = settings[S_ROLLING] != 0.0
+    form = use_tension and settings[S_FORM] != 0.0
     has_walls = walls.a.shape[0] > 0
     if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
         acc[WORK] += acc[PENDING_WORK]
@@ -407,7 +409,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         p.torque[:] = 0.0
         if has_walls:
             walls.force[:, :] = 0.0
-        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, measure, acc, meas)
+        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas)
         if has_walls:
             wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas)
             for w in range(walls.a.shape[0]):

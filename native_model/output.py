@@ -2,7 +2,10 @@
 
 DIR/timeseries.csv  one row per output interval (SI units):
     t, kinetic_energy, elastic_energy, potential_energy, dissipated_energy,
-    external_work, n_contacts, n_links, n_links_broken, max_overlap_ratio
+    external_work, n_contacts, n_links, n_links_broken, max_overlap_ratio,
+    stage; with a blade also blade_x, blade_y (front face, tip height) and
+    blade_fx, blade_fy (force of the elements on the blade, the mean over the
+    interval that ends at the row; 0 at the first row of the cut)
 DIR/final.csv       id, material, x, y, r, vx, vy, omega, theta, fixed
 DIR/meta.json       engine, engine_version, scene, dt, steps, wall_seconds,
                     n_particles, status ("running" while it runs, "ok" only
@@ -22,6 +25,8 @@ FINAL_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", 
 
 
 def fmt(v):
+    if isinstance(v, str):
+        return v
     if isinstance(v, (int,)) and not isinstance(v, bool):
         return str(v)
     return "%.17g" % v

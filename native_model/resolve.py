@@ -32,7 +32,9 @@ def resolved_scene(sim):
         "mass": {"model": s.mass_model, "thickness": s.thickness},
         "gravity": [float(g) for g in s.gravity],
         "time": {"dt": sim.dt, "dt_auto": sim.dt_auto, "dt_bound": _num(sim.dt_bound),
-                 "duration": s.duration, "steps": sim.n_steps},
+                 "duration": s.duration},
+        "stages": s.stages, "block": s.block, "roots": s.roots, "blade": s.blade,
+        "initial_links": [list(p) for p in s.initial_links],
         "output": {"every": s.output_every},
         "laws": s.laws, "links": {"relink": s.relink},
         "materials": {m: {k: _num(v) for k, v in vals.items()} for m, vals in s.materials.items()},
@@ -43,5 +45,6 @@ def resolved_scene(sim):
                        "mass": float(p.mass[k]), "inertia": float(p.inertia[k])}
                       for k in range(s.n_particles)],
         "walls": [{"from": [float(v) for v in s.wall_a[k]], "to": [float(v) for v in s.wall_b[k]],
-                   "material": names[s.wall_material[k]]} for k in range(len(s.wall_a))],
+                   "material": names[s.wall_material[k]], "tag": s.wall_tag[k]}
+                  for k in range(len(s.wall_a))],
     }

@@ -86,6 +86,14 @@ class Scene:
     relink: bool = True
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
+    wall_tag: List[str] = field(default_factory=list)      # "", container_bottom, container_side, blade
+    block: Optional[dict] = None
+    roots: Optional[dict] = None
+    blade: Optional[dict] = None
+    stages: List[dict] = field(default_factory=list)
+    initial_links: List[Tuple[str, str]] = field(default_factory=list)   # material pairs linked at t = 0
+    snapshot_every: Optional[float] = None
+    raw: dict = field(default_factory=dict, repr=False)     # the validated YAML, for signatures
 
     @property
     def n_particles(self):
@@ -190,19 +198,23 @@ def _p_gravity(v, ctx, out):
 
 
 def _p_time(v, ctx, out):
-    ctx.mapping(v, "time", ("dt", "duration"), ("dt", "duration"))
+    ctx.mapping(v, "time", ("dt", "duration"), ("dt",))
     if v["dt"] == "auto":
         out["dt"] = "auto"
     else:
         if isinstance(v["dt"], str):
             ctx.fail("time.dt", f"must be a number or \"auto\", got {v['dt']!r}", "write dt: auto or a step in s")
         out["dt"] = ctx.number(v["dt"], "time.dt", 0.0, strict=True)
-    out["duration"] = ctx.number(v["duration"], "time.duration", 0.0, strict=True)
+    if "duration" in v:
+        out["duration"] = ctx.number(v["duration"], "time.duration", 0.0, strict=True)
 
 
 def _p_output(v, ctx, out):
-    ctx.mapping(v, "output", ("every",), ("every",))
-    out["output_every"] = ctx.number(v["every"], "output.every", 0.0, strict=True)
+    ctx.mapping(v, "output", ("every", "snapshot_every"))
+    if "every" in v:
+        out["output_every"] = ctx.number(v["every"], "output.every", 0.0, strict=True)
+    if "snapshot_every" in v:
+        out["snapshot_every"] = ctx.number(v["snapshot_every"], "output.snapshot_every", 0.0, strict=True)
 
 
 def _p_materials(v, ctx, out):
@@ -245,8 +257,8 @@ PARTICLE_KEYS = ("x", "y", "r", "material", "vx", "vy", "omega", "fixed")
 
 
 def _p_particles(v, ctx, out):
-    if not isinstance(v, list) or not v:
-        ctx.fail("particles", "must be a non-empty list", "list elements as {x, y, r, material}")
+    if not isinstance(v, list):
+        ctx.fail("particles", "must be a list", "list elements as {x, y, r, material}")
     n = len(v)
     cols = {k: np.zeros(n) for k in ("x", "y", "r", "vx", "vy", "omega")}
     mat = np.zeros(n, np.int32)
@@ -280,6 +292,7 @@ def _p_walls(v, ctx, out):
         key = f"walls[{k}]"
         ctx.mapping(w, key, ("from", "to", "material"), ("from", "to", "material"))
         a[k] = ctx.vector2(w["from"], f"{key}.from")
+        out.setdefault("wall_tag", [])
         b[k] = ctx.vector2(w["to"], f"{key}.to")
         if np.allclose(a[k], b[k], rtol=0.0, atol=0.0):
             ctx.fail(key, "has zero length", "give distinct from and to points")
@@ -287,7 +300,198 @@ def _p_walls(v, ctx, out):
         if out["materials"][w["material"]].get("kt", 0.0) > 0.0:
             ctx.fail(f"materials.{w['material']}.kt", "a wall material carries no tension",
                      "remove kt (element-wall contacts have no tensile link)")
-    out.update(wall_a=a, wall_b=b, wall_vel=np.zeros_like(a), wall_material=mat)
+    out.update(wall_a=a, wall_b=b, wall_vel=np.zeros_like(a), wall_material=mat, wall_tag=[""] * len(v))
+
+
+def _add_walls(out, segments, material):
+    """Append generated walls: segments = [(from, to, tag)]."""
+    a = np.array([s_[0] for s_ in segments], float).reshape(-1, 2)
+    b = np.array([s_[1] for s_ in segments], float).reshape(-1, 2)
+    out["wall_a"] = np.vstack([out["wall_a"], a])
+    out["wall_b"] = np.vstack([out["wall_b"], b])
+    out["wall_vel"] = np.vstack([out["wall_vel"], np.zeros_like(a)])
+    out["wall_material"] = np.concatenate([out["wall_material"], np.full(len(a), material, np.int32)])
+    out["wall_tag"] = out["wall_tag"] + [s_[2] for s_ in segments]
+
+
+def _add_particles(out, x, y, r, material):
+    n = len(x)
+    for c, v in (("x", x), ("y", y), ("r", r)):
+        out[c] = np.concatenate([out[c], v])
+    for c in ("vx", "vy", "omega"):
+        out[c] = np.concatenate([out[c], np.zeros(n)])
+    out["material"] = np.concatenate([out["material"], np.full(n, material, np.int32)])
+    out["fixed"] = np.concatenate([out["fixed"], np.zeros(n, bool)])
+
+
+BLOCK_KEYS = ("packing", "origin", "size", "radius", "rows", "polydispersity", "seed", "material",
+              "container")
+
+
+def _p_block(v, ctx, out):
+    from . import builders
+    ctx.mapping(v, "block", BLOCK_KEYS, ("packing", "size", "radius", "material"))
+    if v["packing"] not in ("hex", "poured"):
+        ctx.fail("block.packing", f"unknown packing {v['packing']!r}", "use hex or poured")
+    origin = ctx.vector2(v.get("origin", [0.0, 0.0]), "block.origin")
+    size = ctx.vector2(v["size"], "block.size")
+    for c, val in zip("xy", size):
+        if val <= 0:
+            ctx.fail("block.size", "must be positive", "give [length, height] in m")
+    radius = ctx.number(v["radius"], "block.radius", 0.0, strict=True)
+    mat = _material_ref(v["material"], "block.material", ctx, out)
+    if "density" not in out["materials"][v["material"]]:
+        ctx.fail(f"materials.{v['material']}.density", "missing: free elements need a density",
+                 "add density (kg/m^3)")
+    info = {"packing": v["packing"], "origin": origin, "size": size, "radius": radius,
+            "material": v["material"]}
+    if v["packing"] == "hex":
+        for k in ("polydispersity", "seed"):
+            if k in v:
+                ctx.fail(f"block.{k}", "only a poured block has it", f"remove {k} or use packing: poured")
+        rows = None
+        if "rows" in v:
+            rows = int(ctx.number(v["rows"], "block.rows", 1.0))
+        x, y, r = builders.hex_block(origin, size, radius, rows)
+    else:
+        if "rows" in v:
+            ctx.fail("block.rows", "only a hex block has rows", "remove rows or use packing: hex")
+        poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
+        if poly >= 0.5:
+            ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
+        seed = v.get("seed", 0)
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            ctx.fail("block.seed", f"must be a non-negative integer, got {seed!r}", "write seed: 1")
+        info.update(polydispersity=poly, seed=seed)
+        x, y, r = builders.poured_block(origin, size, radius, poly, seed)
+    out["block_first"] = len(out["r"])
+    _add_particles(out, x, y, r, mat)
+    if "container" in v:
+        c = ctx.mapping(v["container"], "block.container", ("material", "height"), ("material",))
+        cmat = _material_ref(c["material"], "block.container.material", ctx, out)
+        top = float(np.max(y + r)) - origin[1]
+        height = ctx.number(c.get("height", 1.25 * top), "block.container.height", 0.0, strict=True)
+        _add_walls(out, builders.container_walls(origin, size, height, 0.5 * size[0]), cmat)
+        info["container"] = {"material": c["material"], "height": height}
+    out["block"] = info
+
+
+ROOT_KEYS = ("material", "diameter", "spacing", "orientation", "form", "first")
+
+
+def _p_roots(v, ctx, out):
+    from . import builders
+    if "block" not in out:
+        ctx.fail("roots", "needs a block to grow in", "add a block section")
+    ctx.mapping(v, "roots", ROOT_KEYS, ("material", "diameter", "spacing"))
+    mat = _material_ref(v["material"], "roots.material", ctx, out)
+    if "density" not in out["materials"][v["material"]]:
+        ctx.fail(f"materials.{v['material']}.density", "missing: root elements need a density",
+                 "add density (kg/m^3)")
+    d = ctx.number(v["diameter"], "roots.diameter", 0.0, strict=True)
+    sp = ctx.number(v["spacing"], "roots.spacing", 0.0, strict=True)
+    if sp < d:
+        ctx.fail("roots.spacing", f"{sp:g} m is less than the diameter {d:g} m", "space roots at least a diameter apart")
+    orient = v.get("orientation", "vertical")
+    if orient not in ("vertical", "horizontal"):
+        ctx.fail("roots.orientation", f"unknown orientation {orient!r}", "use vertical or horizontal")
+    form = v.get("form", "large")
+    if form not in ("large", "chain"):
+        ctx.fail("roots.form", f"unknown form {form!r}", "use large or chain")
+    first = ctx.number(v["first"], "roots.first", 0.0) if "first" in v else None
+    blk = out["block"]
+    rx, ry, rr, ids = builders.root_elements(blk["origin"], blk["size"], d, sp, orient, form, first)
+    if len(rx) == 0:
+        ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
+    # soil elements of the block that a root element overlaps make way
+    k0 = out["block_first"]
+    keep = np.ones(len(out["r"]), bool)
+    keep[k0:] = builders.clear_overlaps(out["x"][k0:], out["y"][k0:], out["r"][k0:], rx, ry, rr)
+    for c in ("x", "y", "r", "vx", "vy", "omega", "material", "fixed"):
+        out[c] = out[c][keep]
+    _add_particles(out, rx, ry, rr, mat)
+    out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "orientation": orient,
+                    "form": form, "count": int(ids.max()) + 1, "elements": int(len(rx))}
+    out["initial_links"] = [(v["material"], v["material"])]
+
+
+BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height")
+
+
+def _p_blade(v, ctx, out):
+    from . import builders
+    if "block" not in out:
+        ctx.fail("blade", "needs a block to cut", "add a block section")
+    ctx.mapping(v, "blade", BLADE_KEYS, ("material", "depth", "speed"))
+    mat = _material_ref(v["material"], "blade.material", ctx, out)
+    if out["materials"][v["material"]].get("kt", 0.0) > 0:
+        ctx.fail(f"materials.{v['material']}.kt", "a wall material carries no tension", "remove kt")
+    info = {"material": v["material"],
+            "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
+            "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
+            "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
+            "speed": ctx.number(v["speed"], "blade.speed", 0.0, strict=True),
+            "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
+            "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
+            "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
+    if info["tip_angle"] >= 90:
+        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg is not a tip angle", "give degrees below 90")
+    blk = out["block"]
+    top = blk["origin"][1] + blk["size"][1]
+    front = blk["origin"][0] - info["start_gap"]
+    segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
+                                  info["height"])
+    _add_walls(out, [(a, b, "blade") for a, b in segs], mat)
+    out["blade"] = info
+
+
+STAGE_KINDS = {
+    "consolidation": ("kind", "duration", "output_every", "snapshot_every"),
+    "form_links": ("kind", "tolerance", "remove_container_sides"),
+    "settle": ("kind", "duration", "output_every", "snapshot_every"),
+    "cutting": ("kind", "duration", "output_every", "snapshot_every"),
+}
+
+
+def _p_stages(v, ctx, out):
+    if not isinstance(v, list) or not v:
+        ctx.fail("stages", "must be a non-empty list", "list stages as {kind: consolidation, duration: 1.0}")
+    stages = []
+    for k, st in enumerate(v):
+        key = f"stages[{k}]"
+        if not isinstance(st, dict) or st.get("kind") not in STAGE_KINDS:
+            ctx.fail(f"{key}.kind", f"unknown stage kind {st.get('kind') if isinstance(st, dict) else st!r}",
+                     f"use one of: {', '.join(STAGE_KINDS)}")
+        kind = st["kind"]
+        ctx.mapping(st, key, STAGE_KINDS[kind], ("kind",))
+        spec = {"kind": kind}
+        if kind == "form_links":
+            spec["tolerance"] = ctx.number(st.get("tolerance", 0.02), f"{key}.tolerance", 0.0)
+            rc = st.get("remove_container_sides", True)
+            if not isinstance(rc, bool):
+                ctx.fail(f"{key}.remove_container_sides", "must be true or false", "write true")
+            spec["remove_container_sides"] = rc
+        else:
+            dur = st.get("duration", "auto" if kind == "cutting" else None)
+            if dur is None:
+                ctx.fail(f"{key}.duration", "missing", "give the stage's duration in s")
+            if dur == "auto" and kind == "cutting":
+                spec["duration"] = "auto"
+            else:
+                spec["duration"] = ctx.number(dur, f"{key}.duration", 0.0, strict=True)
+            if "output_every" not in st and "output_every" not in out:
+                ctx.fail(f"{key}.output_every", "missing", "give the stage's output interval in s")
+            spec["output_every"] = ctx.number(st.get("output_every", out.get("output_every")),
+                                              f"{key}.output_every", 0.0, strict=True)
+            if "snapshot_every" in st:
+                spec["snapshot_every"] = ctx.number(st["snapshot_every"], f"{key}.snapshot_every", 0.0,
+                                                    strict=True)
+        if kind == "cutting" and "blade" not in out:
+            ctx.fail(f"{key}", "a cutting stage needs a blade", "add a blade section")
+        stages.append(spec)
+    if "blade" in out and not any(st["kind"] == "cutting" for st in stages):
+        ctx.fail("blade", "given but no stage moves it", "add a stage {kind: cutting}")
+    out["stages"] = stages
 
 
 def _p_pairs(v, ctx, out):
@@ -340,12 +544,16 @@ SECTIONS = {
     "time": (_p_time, True),
     "output": (_p_output, True),
     "materials": (_p_materials, True),
-    "particles": (_p_particles, True),
+    "particles": (_p_particles, False),
     "walls": (_p_walls, False),
+    "block": (_p_block, False),
+    "roots": (_p_roots, False),
+    "blade": (_p_blade, False),
     "pairs": (_p_pairs, False),
     "links": (_p_links, False),
     "neighbor": (_p_neighbor, False),
     "checks": (_p_checks, False),
+    "stages": (_p_stages, False),
 }
 
 
@@ -359,16 +567,30 @@ def scene_from_dict(data, source="<dict>"):
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS)}")
     out = {"thickness": None, "gravity": np.zeros(2)}
     for key, (parser, required) in SECTIONS.items():
+        if key == "particles" and key not in data:
+            _p_particles([], ctx, out)
+        if key == "walls" and key not in data:
+            _p_walls([], ctx, out)
         if key in data:
             parser(data[key], ctx, out)
         elif required:
             ctx.fail(key, "missing", f"add the {key} section (see README: Scene format)")
-    if "wall_a" not in out:
-        _p_walls([], ctx, out)
-    if out["output_every"] > out["duration"]:
-        ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
-                 "make output.every <= time.duration")
-    return Scene(source=str(source), **out)
+    if len(out["r"]) == 0:
+        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
+    if not out.get("stages"):
+        if "duration" not in out:
+            ctx.fail("time.duration", "missing", "add duration (s), or stages")
+        if "output_every" not in out:
+            ctx.fail("output.every", "missing", "add every (s) to output, or stages")
+        if out["output_every"] > out["duration"]:
+            ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
+                     "make output.every <= time.duration")
+    elif "duration" in out:
+        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
+    out.setdefault("duration", None)
+    out.setdefault("output_every", None)
+    out.pop("block_first", None)
+    return Scene(source=str(source), raw=data, **out)
 
 
 def load_scene(path):

@@ -71,8 +71,6 @@ class Simulation:
             self.warnings.append(
                 f"time.dt = {self.dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
                 f"{self.dt_bound:.3g} s; an element held by several contacts may still go unstable")
-        self.n_steps = max(1, int(round(scene.duration / self.dt)))
-        self.steps_per_row = max(1, int(round(scene.output_every / self.dt)))
 
         n = scene.n_particles
         free = ~scene.fixed
@@ -92,6 +90,10 @@ class Simulation:
                            force=np.zeros((nw, 2)), a_ref=scene.wall_a.copy(),
                            active=np.ones(nw, np.uint8), group=np.zeros(nw, np.int32),
                            fmeas=np.zeros((nw, 2)), impulse=np.zeros((nw, 2)))
+        for w, tag in enumerate(scene.wall_tag):
+            if tag == "blade":                 # placed and switched on by the cutting stage
+                self.walls.active[w] = 0
+                self.walls.group[w] = 1
         self.use_tension = "maxwell_tension" in scene.laws
         self.use_rolling = "rolling_resistance" in scene.laws
         tension_cd = self.P[:, :, CD][self.P[:, :, KT] > 0.0]
@@ -108,6 +110,8 @@ class Simulation:
         self.settings[kernel.S_TENSION] = 1.0 if self.use_tension else 0.0
         self.settings[kernel.S_RELINK] = 1.0 if scene.relink else 0.0
         self.settings[kernel.S_ROLLING] = 1.0 if self.use_rolling else 0.0
+        self.settings[kernel.S_FORM] = self.settings[kernel.S_TENSION]
+        self._e0 = None
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
         self.acc = np.zeros(4)
@@ -228,88 +232,31 @@ class Simulation:
         }
 
     # ------------------------------------------------------------ run
-    def run(self, out_dir=None):
-        """Run the whole duration; write the result layout into out_dir if given.
+    def run(self, out_dir=None, save_state=None, resume=None):
+        """Run every stage; write the result layout into out_dir if given.
 
-        Returns a RunResult; raises UnstableRun (after writing what there is,
-        with status "unstable") when the integration blows up.
+        save_state: file to save the state in right before the first cutting
+        stage (a speed sweep reuses it with ``resume``).  Returns a RunResult;
+        raises UnstableRun (after writing what there is, with status
+        "unstable") when the integration blows up.
         """
-        out = Path(out_dir) if out_dir is not None else None
-        writer = None
-        if out is not None:
-            out.mkdir(parents=True, exist_ok=True)
-            for name in ("timeseries.csv", "final.csv"):
-                (out / name).unlink(missing_ok=True)
-            write_meta(out / "meta.json", self.meta("running", 0.0))
-            writer = TimeseriesWriter(out / "timeseries.csv")
-        rows: List[dict] = []
-        t_start = time.perf_counter()
-        last_print = t_start
-        status, message = "ok", ""
-        e0 = None
-        N, spr = self.n_steps, self.steps_per_row
-        marks = list(range(0, N, spr)) + [N]
-        try:
-            for k, step in enumerate(marks):
-                last = k == len(marks) - 1
-                chunk = 1 if last else marks[k + 1] - step
-                finite = self._advance_rows(chunk, drift_last=not last)
-                row = self.row()
-                row["t"] = step * self.dt
-                self.steps_done = marks[k + 1] if not last else N
-                if not finite or not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
-                    status = "unstable"
-                    message = (f"non-finite state near t = {step * self.dt:.6g} s (dt = {self.dt:.3g} s, "
-                               f"bound {self.dt_bound:.3g} s): the integration blew up")
-                    break
-                total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
-                         + row["dissipated_energy"] - row["external_work"])
-                if e0 is None:
-                    e0, pe0 = total, row["potential_energy"]
-                    scale0 = abs(row["kinetic_energy"]) + abs(row["elastic_energy"])
-                rows.append(row)
-                if writer:
-                    writer.write(row)
-                scale = (scale0 + abs(row["external_work"]) + abs(row["dissipated_energy"])
-                         + abs(row["potential_energy"] - pe0) + 1e-300)
-                if total - e0 > 0.5 * scale:
-                    status = "unstable"
-                    message = (f"runaway energy at t = {row['t']:.6g} s: the budget gained "
-                               f"{total - e0:.3g} J against {scale:.3g} J of physical energy "
-                               f"(dt = {self.dt:.3g} s, one-contact bound {self.dt_bound:.3g} s)")
-                    break
-                now = time.perf_counter()
-                if self.progress and (now - last_print > 5.0 or last):
-                    last_print = now
-                    rate = self.steps_done * self.scene.n_particles / max(now - t_start, 1e-9)
-                    frac = self.steps_done / N
-                    eta = (now - t_start) * (1.0 - frac) / max(frac, 1e-9)
-                    print(f"[native] {self.scene.name}: t = {row['t']:.4g} / {self.scene.duration:.4g} s "
-                          f"({100 * frac:.0f} %), {rate:.3g} element-steps/s, ETA {eta:.0f} s",
-                          file=sys.stderr, flush=True)
-        finally:
-            if writer:
-                writer.close()
-        wall = time.perf_counter() - t_start
-        meta = self.meta(status, wall, message)
-        if out is not None:
-            write_final(out / "final.csv", self.final_rows())
-            write_meta(out / "meta.json", meta)
-        ts = {c: np.array([r[c] for r in rows]) for c in TIMESERIES_COLUMNS}
-        result = RunResult(status, ts, meta, message)
-        if status != "ok":
-            raise UnstableRun(f"{self.scene.source}: {message}")
-        return result
+        from .runner import run_stages
+        return run_stages(self, out_dir, save_state=save_state, resume=resume)
 
-    def _advance_rows(self, nsteps, drift_last):
-        """One output interval, in sub-chunks so a long interval still reports progress."""
-        first = True
-        left = nsteps
-        while left > 0:
-            n = min(left, 200_000)
-            ok = self._advance(n, measure=first, drift_last=drift_last or left > n)
-            if not ok:
-                return False
-            first = False
-            left -= n
+    def step_rows(self, nsteps):
+        """One output interval: measure at its start (state exactly at that time),
+        then the remaining steps.  Returns False on NaN/inf."""
+        if not self._advance(1, measure=True, drift_last=False):
+            return False
+        if nsteps > 1:
+            left = nsteps - 1
+            while left > 0:
+                n = min(left, 200_000)
+                if not self._advance(n, measure=False, drift_last=True):
+                    return False
+                left -= n
         return True
+
+    def finish_row(self):
+        """The closing row of a run: force pass and measurement, no drift."""
+        return self._advance(1, measure=True, drift_last=False)

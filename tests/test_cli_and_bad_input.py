@@ -76,7 +76,7 @@ def _scene(**changes):
 
 DELETE = object()
 BAD = {
-    "unknown_top_key": (_scene(blade={"speed": 1}), "blade: unknown key"),
+    "unknown_top_key": (_scene(plough={"speed": 1}), "plough: unknown key"),
     "unknown_material_key": (_scene(materials__soil__kN=5), "materials.soil.kN: unknown key"),
     "unknown_particle_key": (_scene(particles__0__radius=1e-3), "particles[0].radius: unknown key"),
     "missing_parameter": (_scene(materials__soil__ks=DELETE), "materials.soil.ks: missing"),

@@ -1,0 +1,127 @@
+"""Scene building blocks: soil blocks, roots, container walls, the blade polygon.
+
+Pure functions of explicit parameters returning arrays (SI units); the scene
+loader (scene.py) validates the YAML and calls them.
+"""
+import math
+
+import numpy as np
+
+
+def hex_block(origin, size, radius, rows=None):
+    """Hexagonal lattice of equal elements filling [x0, x0+L] x [y0, ...].
+
+    Rows alternate n = floor(L / 2r) and n - 1 elements (the second row offset by
+    r); row pitch sqrt(3) r.  ``rows`` defaults to as many as fit the height.
+    The paper's 2856 elements of r = 1 mm are 48 rows of 60/59 across 120 mm.
+    """
+    x0, y0 = origin
+    L, H = size
+    n = int(math.floor(L / (2.0 * radius) + 1e-9))
+    dy = math.sqrt(3.0) * radius
+    if rows is None:
+        rows = int(math.floor((H - 2.0 * radius) / dy + 1e-9)) + 1
+    xs, ys = [], []
+    for k in range(rows):
+        m = n if k % 2 == 0 else n - 1
+        off = radius if k % 2 == 0 else 2.0 * radius
+        xs.append(x0 + off + 2.0 * radius * np.arange(m))
+        ys.append(np.full(m, y0 + radius + k * dy))
+    x = np.concatenate(xs)
+    return x, np.concatenate(ys), np.full(len(x), radius)
+
+
+def poured_block(origin, size, radius, polydispersity, seed, solid_fraction=0.82):
+    """Elements for a poured block: as many as fill L x H at ``solid_fraction``
+    (random 2D packings settle near 0.82), placed on a loose jittered grid that
+    rises above H; the consolidation stage lets them settle.  Radii are uniform
+    in r (1 +- polydispersity).  Reproducible for a given seed."""
+    x0, y0 = origin
+    L, H = size
+    rng = np.random.default_rng(seed)
+    p = float(polydispersity)
+    mean_area = math.pi * radius ** 2 * (1.0 + p * p / 3.0)
+    count = int(round(solid_fraction * L * H / mean_area))
+    r = radius * (1.0 + p * rng.uniform(-1.0, 1.0, count))
+    pitch = 2.0 * radius * (1.0 + p) * 1.05
+    ncol = max(1, int(math.floor(L / pitch)))
+    col_pitch = L / ncol
+    k = np.arange(count)
+    cx = x0 + (k % ncol + 0.5) * col_pitch
+    cy = y0 + (k // ncol + 0.5) * pitch
+    room_x = np.maximum(0.5 * col_pitch - r, 0.0)
+    room_y = np.maximum(0.5 * pitch - r, 0.0)
+    x = cx + 0.9 * room_x * rng.uniform(-1.0, 1.0, count)
+    y = cy + 0.9 * room_y * rng.uniform(-1.0, 1.0, count)
+    return x, y, r
+
+
+def root_elements(origin, size, diameter, spacing, orientation, form, first=None):
+    """Centres and radii of root elements: straight roots across the block.
+
+    vertical: roots at x = x0 + first + k spacing from the bottom to the top;
+    horizontal: at y = y0 + first + k spacing from the left edge to the right.
+    form "large": one element of the root's diameter per step of one diameter;
+    form "chain": two touching elements of a quarter of the diameter side by
+    side, a pair per half diameter.  Returns (x, y, r, root_index).
+    """
+    x0, y0 = origin
+    L, H = size
+    first = 0.5 * spacing if first is None else first
+    along = H if orientation == "vertical" else L
+    across = L if orientation == "vertical" else H
+    xs, ys, rs, ids = [], [], [], []
+    k = 0
+    pos = first
+    while pos <= across - 0.5 * diameter + 1e-12:
+        if form == "large":
+            rr = 0.5 * diameter
+            t = np.arange(rr, along - rr + 1e-12, 2.0 * rr)
+            offs = [0.0]
+        else:
+            rr = 0.25 * diameter
+            t = np.arange(rr, along - rr + 1e-12, 2.0 * rr)
+            offs = [-rr, rr]
+        for o in offs:
+            if orientation == "vertical":
+                xs.append(np.full(len(t), x0 + pos + o))
+                ys.append(y0 + t)
+            else:
+                xs.append(x0 + t)
+                ys.append(np.full(len(t), y0 + pos + o))
+            rs.append(np.full(len(t), rr))
+            ids.append(np.full(len(t), k))
+        k += 1
+        pos += spacing
+    if not xs:
+        return np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0, int)
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(rs), np.concatenate(ids)
+
+
+def clear_overlaps(x, y, r, keep_x, keep_y, keep_r, gap=0.0):
+    """Mask of the elements (x, y, r) that do not overlap any of (keep_*)."""
+    ok = np.ones(len(x), bool)
+    for cx, cy, cr in zip(keep_x, keep_y, keep_r):
+        d2 = (x - cx) ** 2 + (y - cy) ** 2
+        ok &= d2 >= (r + cr + gap) ** 2 * (1.0 - 1e-12)
+    return ok
+
+
+def container_walls(origin, size, height, margin):
+    """Bottom + left and right sides: list of (from, to, tag)."""
+    x0, y0 = origin
+    L, _ = size
+    return [((x0 - margin, y0), (x0 + L + margin, y0), "container_bottom"),
+            ((x0, y0), (x0, y0 + height), "container_side"),
+            ((x0 + L, y0 + height), (x0 + L, y0), "container_side")]
+
+
+def blade_polygon(front_x, tip_y, thickness, tip_angle_deg, height):
+    """A vertical tine moving in +x, side view: the front face is vertical from the
+    tip up; the bottom is a single bevel rising from the tip to the back face over
+    thickness / tan(tip angle) (5 mm at 11.3 deg: 25 mm).  Returns the four
+    segments (from, to), counter-clockwise."""
+    bevel = thickness / math.tan(math.radians(tip_angle_deg))
+    pts = [(front_x, tip_y), (front_x, tip_y + height), (front_x - thickness, tip_y + height),
+           (front_x - thickness, tip_y + min(bevel, height))]
+    return [(pts[k], pts[(k + 1) % 4]) for k in range(4)]

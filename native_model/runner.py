@@ -1,0 +1,375 @@
+"""Stages and outputs of a run: consolidation, link formation, settling, cutting.
+
+A scene without ``stages`` is one stage of ``time.duration`` with rows every
+``output.every``.  With stages, each has its own duration and output interval;
+rows run on across stages (column ``stage``).  The state right before the
+first cutting stage can be saved and a later run resumed from it, so a sweep
+over cutting speeds consolidates once.
+"""
+import hashlib
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import kernel
+from .errors import SceneError, UnstableRun
+from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
+from .snapshots import write_links, write_snapshot
+from .state import BONDED, BROKEN
+
+BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
+STATE_FORMAT = "native_model state 1"
+
+
+def _stages(scene):
+    if scene.stages:
+        return scene.stages
+    return [{"kind": "run", "duration": scene.duration, "output_every": scene.output_every,
+             **({"snapshot_every": scene.snapshot_every} if scene.snapshot_every else {})}]
+
+
+# ------------------------------------------------------------------ blade
+def block_surface(sim):
+    """Height of the consolidated surface: the median over columns (4 r wide, the
+    middle 80 % of the block) of the highest element top."""
+    blk = sim.scene.block
+    x0, L, r = blk["origin"][0], blk["size"][0], blk["radius"]
+    p = sim.particles
+    free = p.fixed == 0
+    x, top = p.pos[free, 0], p.pos[free, 1] + p.radius[free]
+    edges = np.arange(x0 + 0.1 * L, x0 + 0.9 * L + 1e-12, 4 * r)
+    tops = [top[(x >= a) & (x < b)].max() for a, b in zip(edges[:-1], edges[1:])
+            if np.any((x >= a) & (x < b))]
+    return float(np.median(tops))
+
+
+def blade_walls(sim):
+    return np.array([k for k, t in enumerate(sim.scene.wall_tag) if t == "blade"], int)
+
+
+def place_blade(sim):
+    """Put the blade at its start: front face start_gap before the block, tip at
+    the cutting depth below the consolidated surface.  Returns (x0, tip_y)."""
+    from .builders import blade_polygon
+    b, blk = sim.scene.blade, sim.scene.block
+    tip_y = block_surface(sim) - b["depth"]
+    front = blk["origin"][0] - b["start_gap"]
+    idx = blade_walls(sim)
+    for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"])):
+        sim.walls.a[k] = a
+        sim.walls.b[k] = c
+    sim.walls.active[idx] = 1
+    sim.ctrl[kernel.C_REBUILD] = 1
+    return front, tip_y
+
+
+def set_blade_speed(sim, v):
+    idx = blade_walls(sim)
+    sim.walls.vel[idx, 0] = v
+    sim.walls.vel[idx, 1] = 0.0
+
+
+def cutting_duration(sim):
+    """Until the back face has passed the block's far edge (plus the ramp's lag)."""
+    b, blk = sim.scene.blade, sim.scene.block
+    travel = b["start_gap"] + blk["size"][0] + b["thickness"]
+    return travel / b["speed"] + 0.5 * b["ramp"]
+
+
+# ------------------------------------------------------------------ links
+def form_links(sim, tolerance):
+    """Link every pair of tension-capable elements closer than (1 + tol)(r_i + r_j),
+    stress-free (the link's rest separation is the current one)."""
+    p, pr = sim.particles, sim.pairs
+    n = pr.n[0]
+    i, j = pr.i[:n], pr.j[:n]
+    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+    sr = p.radius[i] + p.radius[j]
+    kt = sim.P[p.material[i], p.material[j], 5]
+    sel = (d <= (1.0 + tolerance) * sr) & (kt > 0) & ((pr.flags[:n] & BROKEN) == 0)
+    pr.flags[:n][sel] |= BONDED
+    pr.ft[:n][sel] = 0.0
+    pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
+    return int(np.count_nonzero(sel))
+
+
+def link_material_pairs(sim, pairs, tolerance=1e-6):
+    """Initial links (roots): touching pairs of the given material pairs."""
+    names = sim.scene.material_names
+    wanted = {tuple(sorted((names.index(a), names.index(b)))) for a, b in pairs}
+    p, pr = sim.particles, sim.pairs
+    n = pr.n[0]
+    i, j = pr.i[:n], pr.j[:n]
+    mi, mj = p.material[i], p.material[j]
+    ok = np.array([tuple(sorted((a, b))) in wanted for a, b in zip(mi.tolist(), mj.tolist())], bool)
+    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+    sr = p.radius[i] + p.radius[j]
+    sel = ok & (d <= (1.0 + tolerance) * sr)
+    pr.flags[:n][sel] |= BONDED
+    pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
+    return int(np.count_nonzero(sel))
+
+
+# ------------------------------------------------------------------ state
+def signature(scene):
+    """Hash of everything that shapes the state before cutting."""
+    raw = json.loads(json.dumps(scene.raw, default=str))
+    raw.pop("name", None)
+    if "blade" in raw:
+        for k in ("speed", "ramp"):
+            raw["blade"].pop(k, None)
+    stages = raw.get("stages", [])
+    cut = next((k for k, st in enumerate(stages) if st.get("kind") == "cutting"), len(stages))
+    raw["stages"] = stages[:cut]
+    return hashlib.sha256(json.dumps(raw, sort_keys=True).encode()).hexdigest()
+
+
+def write_state(sim, path, stage_index, rows):
+    n, nw, nb = sim.pairs.n[0], sim.wpairs.n[0], sim.broken.n[0]
+    arrays = {f"p_{k}": v for k, v in sim.particles._asdict().items()}
+    arrays.update({f"w_{k}": v for k, v in sim.walls._asdict().items()})
+    arrays.update({f"pr_{k}": v[:n] for k, v in sim.pairs._asdict().items() if k != "n"})
+    arrays.update({f"wp_{k}": v[:nw] for k, v in sim.wpairs._asdict().items() if k != "n"})
+    arrays["broken_keys"] = sim.broken.keys[:nb]
+    arrays.update(acc=sim.acc, ctrl=sim.ctrl, settings=sim.settings, meas=sim.meas, vsync=sim.vsync)
+    header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "stage_index": stage_index,
+              "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
+              "rows": rows, "e0": sim._e0}
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays)
+    tmp.replace(path)
+
+
+def load_state(sim, path):
+    from .state import grow
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, "(state)", "no such state file", "run the consolidation first (--save-state)")
+    z = np.load(path, allow_pickle=False)
+    header = json.loads(str(z["header"]))
+    if header.get("format") != STATE_FORMAT:
+        raise SceneError(path, "(state)", "not a native_model state file", "give a file written by --save-state")
+    if header["signature"] != signature(sim.scene) or header["dt"] != sim.dt:
+        raise SceneError(sim.scene.source, "(resume)", f"the state {path} was consolidated from a different "
+                         "scene (blocks, materials, dt or earlier stages differ)",
+                         "consolidate this scene first, or resume the scene that wrote it")
+    for k, arr in sim.particles._asdict().items():
+        arr[...] = z[f"p_{k}"]
+    for k, arr in sim.walls._asdict().items():
+        arr[...] = z[f"w_{k}"]
+    n = len(z["pr_i"])
+    if n > len(sim.pairs.i):
+        sim.pairs, sim.scratch = grow(sim.pairs, 2 * n), grow(sim.scratch, 2 * n)
+    for k, arr in sim.pairs._asdict().items():
+        if k != "n":
+            arr[:n] = z[f"pr_{k}"]
+    sim.pairs.n[0] = n
+    nw = len(z["wp_i"])
+    if nw > len(sim.wpairs.i):
+        sim.wpairs, sim.wscratch = grow(sim.wpairs, 2 * nw), grow(sim.wscratch, 2 * nw)
+    for k, arr in sim.wpairs._asdict().items():
+        if k != "n":
+            arr[:nw] = z[f"wp_{k}"]
+    sim.wpairs.n[0] = nw
+    nb = len(z["broken_keys"])
+    if nb > len(sim.broken.keys):
+        sim.broken = grow(sim.broken, 2 * nb)
+    sim.broken.keys[:nb] = z["broken_keys"]
+    sim.broken.n[0] = nb
+    for k in ("acc", "ctrl", "settings", "meas", "vsync"):
+        getattr(sim, k)[...] = z[k]
+    sim.steps_done = header["steps_done"]
+    sim._e0 = header["e0"]
+    return header
+
+
+# ------------------------------------------------------------------ the run
+def run_stages(sim, out_dir=None, save_state=None, resume=None):
+    scene = sim.scene
+    out = Path(out_dir) if out_dir is not None else None
+    has_blade = scene.blade is not None
+    columns = TIMESERIES_COLUMNS + ("stage",) + (BLADE_COLUMNS if has_blade else ())
+    stages = _stages(scene)
+    first_stage = 0
+    rows = []
+    if resume is not None:
+        header = load_state(sim, resume)
+        first_stage = header["stage_index"]
+        rows = header["rows"]
+    writer = None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        for name in ("timeseries.csv", "final.csv", "links.csv"):
+            (out / name).unlink(missing_ok=True)
+        if (out / "snapshots").is_dir():
+            for f in (out / "snapshots").iterdir():
+                f.unlink()
+        write_meta(out / "meta.json", sim.meta("running", 0.0))
+        writer = TimeseriesWriter(out / "timeseries.csv", columns)
+        for row in rows:
+            writer.write(row)
+    # totals over the whole run (N element-steps) for progress lines
+    durations = [cutting_duration(sim) if st.get("duration") == "auto" else st.get("duration", 0.0)
+                 for st in stages]
+    total_steps = sum(int(round(d / sim.dt)) for d in durations if d)
+    t_start = time.perf_counter()
+    steps_at_start = sim.steps_done
+    last_print = [t_start]
+    status, message = "ok", ""
+    blade = {"x0": 0.0, "y": 0.0, "impulse": np.zeros(2), "t": 0.0}
+    snap_index = [0]
+    stage_info = []
+
+    def blade_row(row):
+        if not has_blade:
+            return
+        idx = blade_walls(sim)
+        x = float(sim.walls.a[idx[0], 0])
+        imp = sim.walls.impulse[idx].sum(axis=0)
+        dt_row = row["t"] - blade["t"]
+        f = (imp - blade["impulse"]) / dt_row if dt_row > 0 else np.zeros(2)
+        blade["impulse"], blade["t"] = imp.copy(), row["t"]
+        row.update(blade_x=x, blade_y=float(sim.walls.a[idx[0], 1]), blade_fx=float(f[0]),
+                   blade_fy=float(f[1]))
+
+    def emit(stage, snap, t):
+        nonlocal status, message
+        row = sim.row()
+        row["t"] = t
+        row["stage"] = stage["kind"]
+        blade_row(row)
+        if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS if c != "t"):
+            status = "unstable"
+            message = (f"non-finite state near t = {row['t']:.6g} s (dt = {sim.dt:.3g} s, "
+                       f"bound {sim.dt_bound:.3g} s): the integration blew up")
+            return False
+        total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
+                 + row["dissipated_energy"] - row["external_work"])
+        if sim._e0 is None:
+            sim._e0 = {"total": total, "pe": row["potential_energy"],
+                       "scale": abs(row["kinetic_energy"]) + abs(row["elastic_energy"])}
+        rows.append(row)
+        if writer:
+            writer.write(row)
+        if snap and out is not None:
+            write_snapshot(sim, out / "snapshots", snap_index[0], row)
+            snap_index[0] += 1
+        e0 = sim._e0
+        scale = (e0["scale"] + abs(row["external_work"]) + abs(row["dissipated_energy"])
+                 + abs(row["potential_energy"] - e0["pe"]) + 1e-300)
+        if total - e0["total"] > 0.5 * scale:
+            status = "unstable"
+            message = (f"runaway energy at t = {row['t']:.6g} s: the budget gained "
+                       f"{total - e0['total']:.3g} J against {scale:.3g} J of physical energy "
+                       f"(dt = {sim.dt:.3g} s, one-contact bound {sim.dt_bound:.3g} s)")
+            return False
+        now = time.perf_counter()
+        if sim.progress and now - last_print[0] > 5.0:
+            last_print[0] = now
+            done = sim.steps_done - steps_at_start
+            rate = done * scene.n_particles / max(now - t_start, 1e-9)
+            left = max(total_steps - sim.steps_done, 0)
+            eta = left * scene.n_particles / max(rate, 1e-9)
+            print(f"[native] {scene.name}: {stage['kind']} t = {row['t']:.4g} s "
+                  f"({100 * sim.steps_done / max(total_steps, 1):.0f} %), {rate:.3g} element-steps/s, "
+                  f"ETA {eta:.0f} s", file=sys.stderr, flush=True)
+        return True
+
+    try:
+        if resume is None:
+            sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension else 0.0
+            if scene.initial_links:
+                link_material_pairs(sim, scene.initial_links)
+        for k in range(first_stage, len(stages)):
+            st = stages[k]
+            last = k == len(stages) - 1
+            kind = st["kind"]
+            if kind == "cutting" and save_state is not None:
+                write_state(sim, save_state, k, rows)
+            info = {"kind": kind, "t_start": sim.steps_done * sim.dt}
+            if kind == "form_links":
+                info["links_formed"] = form_links(sim, st["tolerance"])
+                sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension else 0.0
+                if st["remove_container_sides"]:
+                    for w, tag in enumerate(scene.wall_tag):
+                        if tag == "container_side":
+                            sim.walls.active[w] = 0
+                    sim.ctrl[kernel.C_REBUILD] = 1
+                stage_info.append(info)
+                if last:
+                    sim.finish_row()
+                    emit(st, True, sim.steps_done * sim.dt)
+                continue
+            if kind == "consolidation":
+                sim.settings[kernel.S_FORM] = 0.0      # the block settles before links form
+            if kind == "cutting":
+                blade["x0"], blade["y"] = place_blade(sim)
+                info.update(blade_x0=blade["x0"], tip_y=blade["y"], surface=blade["y"] + scene.blade["depth"])
+                blade["impulse"] = sim.walls.impulse[blade_walls(sim)].sum(axis=0).copy()
+                blade["t"] = sim.steps_done * sim.dt
+            duration = cutting_duration(sim) if st["duration"] == "auto" else st["duration"]
+            n_steps = max(1, int(round(duration / sim.dt)))
+            spr = max(1, int(round(st["output_every"] / sim.dt)))
+            snap_every = st.get("snapshot_every")
+            sps = max(1, int(round(snap_every / sim.dt))) if snap_every else None
+            marks = list(range(0, n_steps, spr))
+            stage_step0 = sim.steps_done
+            next_snap = 0
+            ok = True
+            for m, step in enumerate(marks):
+                n = (marks[m + 1] if m + 1 < len(marks) else n_steps) - step
+                if kind == "cutting":
+                    ramp = scene.blade["ramp"]
+                    t_mid = (step + 0.5 * n) * sim.dt
+                    set_blade_speed(sim, scene.blade["speed"] * (min(1.0, t_mid / ramp) if ramp > 0 else 1.0))
+                snap = sps is not None and step >= next_snap
+                if snap:
+                    next_snap = (step // sps + 1) * sps
+                t_row = sim.steps_done * sim.dt
+                if not sim.step_rows(n):            # measures at the interval's first step
+                    status = "unstable"
+                    message = (f"non-finite state in {kind} near t = {t_row:.6g} s "
+                               f"(dt = {sim.dt:.3g} s, bound {sim.dt_bound:.3g} s): the integration blew up")
+                    ok = False
+                    break
+                good = emit(st, snap, t_row)
+                sim.steps_done += n
+                if not good:
+                    ok = False
+                    break
+            if not ok:
+                break
+            assert sim.steps_done == stage_step0 + n_steps
+            if kind == "cutting":
+                set_blade_speed(sim, 0.0)
+            info["t_end"] = sim.steps_done * sim.dt
+            stage_info.append(info)
+            if last:
+                if not sim.finish_row():
+                    status, message = "unstable", f"non-finite state at the end, t = {sim.steps_done * sim.dt:.6g} s"
+                else:
+                    emit(st, sps is not None, sim.steps_done * sim.dt)
+    finally:
+        if writer:
+            writer.close()
+    wall = time.perf_counter() - t_start
+    meta = sim.meta(status, wall, message)
+    meta["stages"] = stage_info
+    meta["columns"] = list(columns)
+    if out is not None:
+        write_final(out / "final.csv", sim.final_rows())
+        write_links(sim, out / "links.csv")
+        write_meta(out / "meta.json", meta)
+    ts = {c: np.array([r[c] for r in rows]) for c in columns}
+    from .simulation import RunResult
+    result = RunResult(status, ts, meta, message)
+    if status != "ok":
+        raise UnstableRun(f"{scene.source}: {message}")
+    return result
+
