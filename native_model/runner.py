@@ -270,9 +270,9 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
                        f"(dt = {sim.dt:.3g} s, one-contact bound {sim.dt_bound:.3g} s)")
             return False
         now = time.perf_counter()
-        if sim.progress and now - last_print[0] > 5.0:
+        done = sim.steps_done - steps_at_start
+        if sim.progress and now - last_print[0] > 5.0 and done > 0:
             last_print[0] = now
-            done = sim.steps_done - steps_at_start
             rate = done * scene.n_particles / max(now - t_start, 1e-9)
             left = max(total_steps - sim.steps_done, 0)
             eta = left * scene.n_particles / max(rate, 1e-9)

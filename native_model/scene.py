@@ -542,7 +542,7 @@ SECTIONS = {
     "mass": (_p_mass, True),
     "gravity": (_p_gravity, False),
     "time": (_p_time, True),
-    "output": (_p_output, True),
+    "output": (_p_output, False),
     "materials": (_p_materials, True),
     "particles": (_p_particles, False),
     "walls": (_p_walls, False),
