@@ -12,8 +12,9 @@ Every kernel in the engine is compiled with these options:
 Numba's cache checks only the timestamp of the file that holds a function,
 not of the functions it inlines from other files (a kernel would keep a stale
 contact law).  The cache therefore lives in a directory named after a hash of
-all of this package's sources: any edit starts a fresh cache.  A user-set
-NUMBA_CACHE_DIR is honoured as the parent directory.
+the sources that hold jitted code (``JIT_SOURCES``): an edit of any of them
+starts a fresh cache.  A user-set NUMBA_CACHE_DIR is honoured as the parent
+directory.
 """
 import hashlib
 import os
@@ -27,9 +28,13 @@ JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True)
 _PKG = Path(__file__).resolve().parent
 
 
+JIT_SOURCES = ("jit.py", "params.py", "state.py", "neighbors.py", "kernel.py", "laws/*.py")
+
+
 def _source_hash():
     h = hashlib.sha256()
-    for f in sorted(_PKG.rglob("*.py")):
+    files = sorted({f for pattern in JIT_SOURCES for f in _PKG.glob(pattern)})
+    for f in files:
         h.update(str(f.relative_to(_PKG)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]

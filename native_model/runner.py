@@ -52,12 +52,15 @@ def blade_walls(sim):
 
 
 def place_blade(sim):
-    """Put the blade at its start: front face start_gap before the block, tip at
-    the cutting depth below the consolidated surface.  Returns (x0, tip_y)."""
+    """Put the blade at its start: tip at the cutting depth below the consolidated
+    surface, front face start_gap before the leftmost element above the tip (the
+    block may have spread once its container sides were removed).  Returns (x0, tip_y)."""
     from .builders import blade_polygon
-    b, blk = sim.scene.blade, sim.scene.block
+    b = sim.scene.blade
     tip_y = block_surface(sim) - b["depth"]
-    front = blk["origin"][0] - b["start_gap"]
+    p = sim.particles
+    above = (p.fixed == 0) & (p.pos[:, 1] + p.radius > tip_y)
+    front = float(np.min(p.pos[above, 0] - p.radius[above])) - b["start_gap"]
     idx = blade_walls(sim)
     for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"])):
         sim.walls.a[k] = a
@@ -74,9 +77,10 @@ def set_blade_speed(sim, v):
 
 
 def cutting_duration(sim):
-    """Until the back face has passed the block's far edge (plus the ramp's lag)."""
+    """Until the back face has passed the block's far edge (plus the ramp's lag);
+    the start is at most 10 % of the block length before its edge."""
     b, blk = sim.scene.blade, sim.scene.block
-    travel = b["start_gap"] + blk["size"][0] + b["thickness"]
+    travel = b["start_gap"] + 1.1 * blk["size"][0] + b["thickness"]
     return travel / b["speed"] + 0.5 * b["ramp"]
 
 
@@ -362,6 +366,7 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
     meta = sim.meta(status, wall, message)
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
+    meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness)
     if out is not None:
         write_final(out / "final.csv", sim.final_rows())
         write_links(sim, out / "links.csv")

@@ -20,5 +20,5 @@ blade: {material: wall, thickness: 5.0e-3, tip_angle: 11.3, depth: 10.0e-3, spee
 stages:
   - {kind: consolidation, duration: 0.2, output_every: 1.0e-2}
   - {kind: form_links, tolerance: 0.02}
-  - {kind: settle, duration: 0.05, output_every: 1.0e-2}
+  - {kind: settle, duration: 0.05, output_every: 1.0e-2, snapshot_every: 2.5e-2}
   - {kind: cutting, output_every: 1.0e-3, snapshot_every: 2.5e-2}

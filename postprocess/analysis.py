@@ -1,0 +1,239 @@
+"""What a soil-tillage engineer reads off a cut: draft, clods, loosening, rotation."""
+import math
+
+import numpy as np
+import pandas as pd
+
+
+def smooth(y, window):
+    """Centred moving average over ``window`` samples (odd), edges by shrinking windows."""
+    y = np.asarray(y, float)
+    w = max(1, int(window) | 1)
+    if w == 1 or len(y) < 3:
+        return y.copy()
+    c = np.cumsum(np.insert(y, 0, 0.0))
+    h = w // 2
+    out = np.empty_like(y)
+    for k in range(len(y)):
+        a, b = max(0, k - h), min(len(y), k + h + 1)
+        out[k] = (c[b] - c[a]) / (b - a)
+    return out
+
+
+def cutting_window(run, skip_fraction=0.25):
+    """Rows of the cut with the blade inside the block: from when the front face has
+    entered by ``skip_fraction`` of the block length to when its back face leaves."""
+    ts = run.timeseries
+    cut = ts[ts["stage"] == "cutting"]
+    blk = run.meta.get("block") or {}
+    st = run.stage("cutting")
+    if cut.empty or st is None:
+        return cut
+    x0 = blk.get("origin", [0, 0])[0] if blk else st["blade_x0"] + 0.0
+    L = blk.get("size", [0.0, 0.0])[0] if blk else 0.0
+    lo = x0 + skip_fraction * L
+    hi = x0 + L
+    return cut[(cut["blade_x"] >= lo) & (cut["blade_x"] <= hi)]
+
+
+def draft(run, skip_fraction=0.25):
+    """Mean and peak draft (N, the soil's resistance against the blade's motion:
+    minus the x force of the elements on the blade) while the blade is in the block,
+    and the mean vertical force (N, positive up)."""
+    w = cutting_window(run, skip_fraction)
+    if w.empty:
+        return {"mean_draft": float("nan"), "peak_draft": float("nan"), "mean_vertical": float("nan")}
+    return {"mean_draft": float(-w["blade_fx"].mean()), "peak_draft": float((-w["blade_fx"]).max()),
+            "mean_vertical": float(w["blade_fy"].mean())}
+
+
+def clods(final, links):
+    """Connected groups of linked elements: (sizes sorted descending, label per element)."""
+    n = len(final)
+    parent = np.arange(n)
+
+    def find(a):
+        root = a
+        while parent[root] != root:
+            root = parent[root]
+        while parent[a] != root:
+            parent[a], a = root, parent[a]
+        return root
+
+    if links is not None:
+        for a, b in zip(links["i"].to_numpy(), links["j"].to_numpy()):
+            ra, rb = find(int(a)), find(int(b))
+            if ra != rb:
+                parent[max(ra, rb)] = min(ra, rb)
+    labels = np.array([find(k) for k in range(n)])
+    free = final["fixed"].to_numpy() == 0 if "fixed" in final else np.ones(n, bool)
+    _, counts = np.unique(labels[free], return_counts=True)
+    return np.sort(counts)[::-1], labels
+
+
+def clod_summary(final, links):
+    sizes, _ = clods(final, links)
+    return {"n_groups": int(len(sizes)), "largest_group": int(sizes[0]) if len(sizes) else 0,
+            "detached_elements": int(np.sum(sizes == 1)),
+            "clods": int(np.sum((sizes > 1) & (sizes < sizes[0]))) if len(sizes) else 0,
+            "mean_clod_size": float(np.mean(sizes[(sizes > 1) & (sizes < sizes[0])]))
+            if np.any((sizes > 1) & (sizes < sizes[0])) else 0.0}
+
+
+def solid_fraction(df, box, resolution=2.5e-4):
+    """Area fraction covered by the element disks inside box (x0, x1, y0, y1), by sampling."""
+    x0, x1, y0, y1 = box
+    xs = np.arange(x0 + 0.5 * resolution, x1, resolution)
+    ys = np.arange(y0 + 0.5 * resolution, y1, resolution)
+    gx, gy = np.meshgrid(xs, ys)
+    covered = np.zeros(gx.shape, bool)
+    sel = df[(df["x"] + df["r"] > x0) & (df["x"] - df["r"] < x1) & (df["y"] + df["r"] > y0) & (df["y"] - df["r"] < y1)]
+    for x, y, r in zip(sel["x"], sel["y"], sel["r"]):
+        i0, i1 = np.searchsorted(xs, [x - r, x + r])
+        j0, j1 = np.searchsorted(ys, [y - r, y + r])
+        sub = (gx[j0:j1, i0:i1] - x) ** 2 + (gy[j0:j1, i0:i1] - y) ** 2 <= r * r
+        covered[j0:j1, i0:i1] |= sub
+    return float(covered.mean()) if covered.size else float("nan")
+
+
+def occupied_porosity(df, reach=2.0, resolution=None):
+    """Porosity of the ground a set of elements covers: sample a grid (r/4), the
+    ground is every point within ``reach`` radii of an element centre, the solid
+    every point inside an element; porosity = 1 - solid / ground."""
+    if df.empty:
+        return float("nan")
+    r_mean = float(df["r"].mean())
+    h = resolution or r_mean / 4.0
+    x, y, r = df["x"].to_numpy(), df["y"].to_numpy(), df["r"].to_numpy()
+    pad = reach * r.max()
+    xs = np.arange(x.min() - pad, x.max() + pad, h)
+    ys = np.arange(y.min() - pad, y.max() + pad, h)
+    ground = np.zeros((len(ys), len(xs)), bool)
+    solid = np.zeros_like(ground)
+    for cx, cy, cr in zip(x, y, r):
+        i0, i1 = np.searchsorted(xs, [cx - reach * cr, cx + reach * cr])
+        j0, j1 = np.searchsorted(ys, [cy - reach * cr, cy + reach * cr])
+        d2 = (xs[None, i0:i1] - cx) ** 2 + (ys[j0:j1, None] - cy) ** 2
+        ground[j0:j1, i0:i1] |= d2 <= (reach * cr) ** 2
+        solid[j0:j1, i0:i1] |= d2 <= cr * cr
+    return float(1.0 - solid.sum() / ground.sum())
+
+
+def loosening(run):
+    """Loosening of the disturbed zone: the elements that sat in the cut band (block
+    length x [tip, surface]) before the cut, and the porosity of the ground they
+    cover before and after it (``occupied_porosity``); the links broken in the cut."""
+    st = run.stage("cutting")
+    if st is None or run.snapshots is None:
+        return {}
+    blk = run.meta["block"]
+    x0, L = blk["origin"][0], blk["size"][0]
+    snaps = run.snapshots
+    cut = snaps[snaps["stage"] == "cutting"]
+    if cut.empty:
+        return {}
+    before = run.snapshot(cut["index"].iloc[0])
+    zone = ((before["x"] >= x0) & (before["x"] <= x0 + L) & (before["y"] >= st["tip_y"])
+            & (before["y"] <= st["surface"])).to_numpy()
+    ts = run.timeseries
+    c = ts[ts["stage"] == "cutting"]
+    return {"zone_elements": int(zone.sum()),
+            "porosity_before": occupied_porosity(before[zone]),
+            "porosity_after": occupied_porosity(run.final[zone]),
+            "links_broken_in_cut": int(c["n_links_broken"].iloc[-1] - c["n_links_broken"].iloc[0])}
+
+
+def blade_polygon_at(run, blade_x):
+    """The blade's four corners at front-face position blade_x (from the resolved geometry in meta)."""
+    st = run.stage("cutting")
+    b = run.meta["blade"]
+    tip = st["tip_y"]
+    bevel = b["thickness"] / math.tan(math.radians(b["tip_angle"]))
+    return np.array([(blade_x, tip), (blade_x, tip + b["height"]), (blade_x - b["thickness"], tip + b["height"]),
+                     (blade_x - b["thickness"], tip + min(bevel, b["height"]))])
+
+
+def _dist_to_polygon(px, py, poly):
+    d = np.full(len(px), np.inf)
+    for k in range(len(poly)):
+        a, b = poly[k], poly[(k + 1) % len(poly)]
+        e = b - a
+        t = np.clip(((px - a[0]) * e[0] + (py - a[1]) * e[1]) / (e @ e), 0, 1)
+        d = np.minimum(d, np.hypot(px - a[0] - t * e[0], py - a[1] - t * e[1]))
+    return d
+
+
+def blade_rotation(run, margin=0.1):
+    """Rotation of the elements that touched the blade during the cut (any cutting
+    snapshot with the element within (1 + margin) r of the blade), against the others."""
+    if run.snapshots is None or run.stage("cutting") is None:
+        return {}
+    cut = run.snapshots[run.snapshots["stage"] == "cutting"]
+    if cut.empty:
+        return {}
+    first = run.snapshot(cut["index"].iloc[0])
+    touched = np.zeros(len(first), bool)
+    for _, s in cut.iterrows():
+        snap = run.snapshot(s["index"])
+        d = _dist_to_polygon(snap["x"].to_numpy(), snap["y"].to_numpy(), blade_polygon_at(run, s["blade_x"]))
+        touched |= d < (1.0 + margin) * snap["r"].to_numpy()
+    rot = np.abs(run.final["theta"].to_numpy() - first["theta"].to_numpy())
+    return {"n_touching_blade": int(touched.sum()),
+            "mean_rotation_touching": float(rot[touched].mean()) if touched.any() else float("nan"),
+            "mean_rotation_others": float(rot[~touched].mean()) if (~touched).any() else float("nan"),
+            "touched": touched}
+
+
+def shape_change(run):
+    """Slump of the block once its container sides are gone: drop of the surface height and
+    spread beyond the original edges, between the start and the end of the settle stage."""
+    st = run.stage("settle")
+    blk = run.meta.get("block")
+    if st is None or run.snapshots is None or blk is None:
+        return {}
+    snaps = run.snapshots
+    s = snaps[snaps["stage"] == "settle"]
+    if s.empty:
+        return {}
+    a = run.snapshot(s["index"].iloc[0])
+    later = snaps[snaps["t"] >= st["t_end"] - 1e-12]
+    b = run.snapshot(later["index"].iloc[0]) if not later.empty else run.final
+    x0, L = blk["origin"][0], blk["size"][0]
+
+    def top(df):
+        mid = df[(df["x"] > x0 + 0.25 * L) & (df["x"] < x0 + 0.75 * L)]
+        return float((mid["y"] + mid["r"]).max())
+
+    def spread(df):
+        return float(max(x0 - (df["x"] - df["r"]).min(), (df["x"] + df["r"]).max() - (x0 + L), 0.0))
+
+    h0 = top(a)
+    return {"height_before": h0, "height_after": top(b), "slump": (h0 - top(b)) / h0,
+            "spread": spread(b) - spread(a)}
+
+
+def element_forces(snapshot):
+    """Mean contact-force magnitude per material in a snapshot."""
+    return snapshot.groupby("material")["fcontact"].mean().to_dict()
+
+
+def summary(run):
+    out = {"engine": run.meta.get("engine"), "scene": run.meta.get("scene"),
+           "wall_seconds": run.meta.get("wall_seconds"), "status": run.meta.get("status"),
+           "n_particles": run.meta.get("n_particles"),
+           "n_links_broken": int(run.timeseries["n_links_broken"].iloc[-1])}
+    if run.has_blade:
+        out.update(draft(run))
+        out.update(loosening(run))
+        rot = blade_rotation(run)
+        rot.pop("touched", None)
+        out.update(rot)
+    if run.links is not None:
+        out.update(clod_summary(run.final, run.links))
+    out.update(shape_change(run))
+    if run.snapshots is not None and run.has_blade:
+        cut = run.snapshots[run.snapshots["stage"] == "cutting"]
+        if not cut.empty:
+            f = element_forces(run.snapshot(cut["index"].iloc[len(cut) // 2]))
+            out.update({f"mean_force_{k}": float(v) for k, v in f.items()})
+    return out

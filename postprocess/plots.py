@@ -1,0 +1,157 @@
+"""Figures of a cut (matplotlib, Agg): force curves, snapshots, animation."""
+import shutil
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import PatchCollection  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from . import analysis  # noqa: E402
+
+SOIL_COLOUR, ROOT_COLOUR = "#d9b38c", "#4a2f1b"
+
+
+def force_curve(runs, out, labels=None, window=15):
+    """Blade draft against blade displacement (the paper's Fig. 11b): raw and smoothed.
+    ``runs``: one or several loaded runs overlaid."""
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, run in enumerate(runs):
+        cut = run.timeseries[run.timeseries["stage"] == "cutting"]
+        if cut.empty:
+            continue
+        disp = (cut["blade_x"] - cut["blade_x"].iloc[0]) * 1e3
+        lab = labels[k] if labels else f"{run.meta.get('engine')}: {run.meta.get('scene')}"
+        draft = -cut["blade_fx"].to_numpy()
+        line, = ax.plot(disp, draft, lw=0.6, alpha=0.35)
+        ax.plot(disp, analysis.smooth(draft, window), lw=1.8, color=line.get_color(),
+                label=f"{lab} (smoothed, {window} rows)")
+    ax.set_xlabel("blade displacement (mm)")
+    ax.set_ylabel("draft: soil resistance to the blade (N)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Cutting resistance (raw: thin, smoothed: thick)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+
+
+def _blade_patch(run, blade_x):
+    if run.stage("cutting") is None or blade_x is None or not np.isfinite(blade_x):
+        return None
+    return Polygon(analysis.blade_polygon_at(run, blade_x), closed=True, fc="#7a8896", ec="k", lw=0.8)
+
+
+def draw_elements(ax, df, colour_by="material", vmax=None, cmap="viridis"):
+    circles = [Circle((x, y), r) for x, y, r in zip(df["x"], df["y"], df["r"])]
+    if colour_by == "material":
+        cols = [ROOT_COLOUR if m == "root" else SOIL_COLOUR for m in df["material"]]
+        pc = PatchCollection(circles, facecolors=cols, edgecolors="k", linewidths=0.1)
+    else:
+        pc = PatchCollection(circles, cmap=cmap, edgecolors="none")
+        pc.set_array(df[colour_by].to_numpy())
+        pc.set_clim(0, vmax if vmax else max(df[colour_by].max(), 1e-30))
+    ax.add_collection(pc)
+    return pc
+
+
+def _frame(ax, run):
+    blk = run.meta.get("block")
+    if blk:
+        x0, y0 = blk["origin"]
+        L, H = blk["size"]
+        ax.set_xlim(x0 - 0.35 * L, x0 + 1.35 * L)
+        ax.set_ylim(y0 - 0.05 * H, y0 + 1.6 * H)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def snapshots(run, out, indices=None, colour_by="material", ncols=3):
+    """Several snapshots of the block side by side (Fig. 9: soil and roots in two colours;
+    colour_by='fcontact': the contact force each element carries, Figs. 10, 12-14)."""
+    snaps = run.snapshots
+    if indices is None:
+        cut = snaps[snaps["stage"] == "cutting"]
+        pick = cut if len(cut) else snaps
+        indices = pick["index"].to_numpy()[np.linspace(0, len(pick) - 1, min(6, len(pick))).astype(int)]
+    frames = [run.snapshot(i) for i in indices]
+    vmax = np.percentile(np.concatenate([f["fcontact"].to_numpy() for f in frames]), 99) if colour_by != "material" else None
+    nrows = int(np.ceil(len(frames) / ncols))
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
+    pc = None
+    for ax, df, i in zip(axes.flat, frames, indices):
+        row = snaps[snaps["index"] == i].iloc[0]
+        pc = draw_elements(ax, df, colour_by, vmax)
+        patch = _blade_patch(run, row["blade_x"]) if row["stage"] == "cutting" else None
+        if patch is not None:
+            ax.add_patch(patch)
+        _frame(ax, run)
+        ax.set_title(f"t = {row['t']:.3f} s ({row['stage']})", fontsize=9)
+    for ax in list(axes.flat)[len(frames):]:
+        ax.axis("off")
+    if colour_by != "material" and pc is not None:
+        fig.colorbar(pc, ax=axes, shrink=0.8, label="contact force carried, sum of |f| (N)")
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def animation(run, out_stem, colour_by="material", fps=12):
+    """The cut as mp4 when ffmpeg is there, GIF otherwise. Returns the file written."""
+    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    snaps = run.snapshots
+    fig, ax = plt.subplots(figsize=(6, 4))
+
+    def draw(k):
+        ax.clear()
+        row = snaps.iloc[k]
+        draw_elements(ax, run.snapshot(row["index"]), colour_by)
+        patch = _blade_patch(run, row["blade_x"]) if row["stage"] == "cutting" else None
+        if patch is not None:
+            ax.add_patch(patch)
+        _frame(ax, run)
+        ax.set_title(f"{run.meta.get('scene')}: t = {row['t']:.3f} s ({row['stage']})", fontsize=9)
+
+    anim = FuncAnimation(fig, draw, frames=len(snaps))
+    if shutil.which("ffmpeg"):
+        path = Path(str(out_stem) + ".mp4")
+        anim.save(path, writer=FFMpegWriter(fps=fps))
+    else:
+        path = Path(str(out_stem) + ".gif")
+        anim.save(path, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path
+
+
+def clod_histogram(run, out):
+    sizes, _ = analysis.clods(run.final, run.links)
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    if len(sizes) > 1:
+        ax.hist(sizes[1:], bins=np.arange(0.5, max(sizes[1:]) + 1.5), color="#8c6d4f")
+    ax.set_xlabel("clod size (elements), the main block left out")
+    ax.set_ylabel("count")
+    ax.set_title(f"{len(sizes)} linked groups, largest {sizes[0] if len(sizes) else 0} elements", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
+
+
+def rotation_plot(runs, labels, out):
+    """Rotation of the elements touching the blade, e.g. with and without rolling resistance."""
+    fig, ax = plt.subplots(figsize=(5.5, 3.5))
+    for run, lab in zip(runs, labels):
+        r = analysis.blade_rotation(run)
+        if not r:
+            continue
+        first = run.snapshot(run.snapshots[run.snapshots["stage"] == "cutting"]["index"].iloc[0])
+        rot = np.abs(run.final["theta"].to_numpy() - first["theta"].to_numpy())[r["touched"]]
+        ax.hist(np.degrees(rot), bins=30, alpha=0.5, label=f"{lab}: mean {np.degrees(rot.mean()):.0f} deg")
+    ax.set_xlabel("|rotation| during the cut of elements that touched the blade (deg)")
+    ax.set_ylabel("elements")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    plt.close(fig)
