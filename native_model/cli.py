@@ -24,7 +24,7 @@ def cmd_run(args):
     sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
-    res = sim.run(args.out)
+    res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "
@@ -63,6 +63,11 @@ def main(argv=None):
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     r.add_argument("--allow-unstable-dt", action="store_true",
                    help="run even when dt exceeds a contact's stable bound (stability studies)")
+    r.add_argument("--save-state", metavar="FILE",
+                   help="save the state right before the cutting stage (npz), for --resume")
+    r.add_argument("--resume", metavar="FILE",
+                   help="start from a state saved by --save-state of a scene that differs at most in "
+                        "the blade's speed and the cutting stage")
     r.set_defaults(fn=cmd_run)
     s = sub.add_parser("resolve", help="write the scene with every element and parameter as JSON")
     s.add_argument("scene")

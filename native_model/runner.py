@@ -71,6 +71,7 @@ def place_blade(sim):
 
 
 def set_blade_speed(sim, v):
+    sim.flush_drift()
     idx = blade_walls(sim)
     sim.walls.vel[idx, 0] = v
     sim.walls.vel[idx, 1] = 0.0
@@ -101,6 +102,28 @@ def form_links(sim, tolerance):
     return int(np.count_nonzero(sel))
 
 
+def fix_base(sim):
+    """The soil bin's floor: elements of the block's bottom layer (lower edge within half
+    a radius of the floor) become fixed, at rest.  Their energy leaves the budget."""
+    blk = sim.scene.block
+    p = sim.particles
+    y0, r = blk["origin"][1], blk["radius"]
+    sel = (p.fixed == 0) & (p.pos[:, 1] - p.radius < y0 + 0.5 * r)
+    g = sim.scene.gravity
+    removed = float(np.sum(0.5 * p.mass[sel] * np.sum(p.vel[sel] ** 2, axis=1)
+                           + 0.5 * p.inertia[sel] * p.omega[sel] ** 2
+                           - p.mass[sel] * (p.pos[sel] @ g)))
+    p.fixed[sel] = 1
+    p.inv_mass[sel] = 0.0
+    p.inv_inertia[sel] = 0.0
+    p.vel[sel] = 0.0
+    p.omega[sel] = 0.0
+    if sim._e0 is not None:
+        sim._e0["total"] -= removed
+        sim._e0["pe"] += float(np.sum(p.mass[sel] * (p.pos[sel] @ g)))
+    return int(sel.sum())
+
+
 def link_material_pairs(sim, pairs, tolerance=1e-6):
     """Initial links (roots): touching pairs of the given material pairs."""
     names = sim.scene.material_names
@@ -112,7 +135,7 @@ def link_material_pairs(sim, pairs, tolerance=1e-6):
     ok = np.array([tuple(sorted((a, b))) in wanted for a, b in zip(mi.tolist(), mj.tolist())], bool)
     d = np.hypot(*(p.pos[j] - p.pos[i]).T)
     sr = p.radius[i] + p.radius[j]
-    sel = ok & (d <= (1.0 + tolerance) * sr)
+    sel = ok & (d <= (1.0 + tolerance) * sr) & (sim.P[mi, mj, 5] > 0)
     pr.flags[:n][sel] |= BONDED
     pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
     return int(np.count_nonzero(sel))
@@ -299,6 +322,8 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
             info = {"kind": kind, "t_start": sim.steps_done * sim.dt}
             if kind == "form_links":
                 info["links_formed"] = form_links(sim, st["tolerance"])
+                if scene.block and scene.block.get("fixed_base"):
+                    info["fixed_base_elements"] = fix_base(sim)
                 sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension else 0.0
                 if st["remove_container_sides"]:
                     for w, tag in enumerate(scene.wall_tag):
@@ -336,17 +361,22 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
                 if snap:
                     next_snap = (step // sps + 1) * sps
                 t_row = sim.steps_done * sim.dt
-                if not sim.step_rows(n):            # measures at the interval's first step
+                emitted = []
+
+                def on_measure(st=st, snap=snap, t_row=t_row):
+                    emitted.append(emit(st, snap, t_row))
+                    return emitted[-1]
+                finite = sim.step_rows(n, on_measure)     # the row is taken at the interval's start
+                if emitted and not emitted[-1]:
+                    ok = False
+                    break
+                if not finite:
                     status = "unstable"
-                    message = (f"non-finite state in {kind} near t = {t_row:.6g} s "
+                    message = (f"non-finite state in {kind} after t = {t_row:.6g} s "
                                f"(dt = {sim.dt:.3g} s, bound {sim.dt_bound:.3g} s): the integration blew up")
                     ok = False
                     break
-                good = emit(st, snap, t_row)
                 sim.steps_done += n
-                if not good:
-                    ok = False
-                    break
             if not ok:
                 break
             assert sim.steps_done == stage_step0 + n_steps

@@ -325,7 +325,7 @@ def _add_particles(out, x, y, r, material):
 
 
 BLOCK_KEYS = ("packing", "origin", "size", "radius", "rows", "polydispersity", "seed", "material",
-              "container")
+              "container", "fixed_base")
 
 
 def _p_block(v, ctx, out):
@@ -343,8 +343,11 @@ def _p_block(v, ctx, out):
     if "density" not in out["materials"][v["material"]]:
         ctx.fail(f"materials.{v['material']}.density", "missing: free elements need a density",
                  "add density (kg/m^3)")
+    fb = v.get("fixed_base", False)
+    if not isinstance(fb, bool):
+        ctx.fail("block.fixed_base", f"must be true or false, got {fb!r}", "write fixed_base: true")
     info = {"packing": v["packing"], "origin": origin, "size": size, "radius": radius,
-            "material": v["material"]}
+            "material": v["material"], "fixed_base": fb}
     if v["packing"] == "hex":
         for k in ("polydispersity", "seed"):
             if k in v:

@@ -243,10 +243,14 @@ class Simulation:
         from .runner import run_stages
         return run_stages(self, out_dir, save_state=save_state, resume=resume)
 
-    def step_rows(self, nsteps):
-        """One output interval: measure at its start (state exactly at that time),
-        then the remaining steps.  Returns False on NaN/inf."""
+    def step_rows(self, nsteps, on_measure=None):
+        """One output interval: measure at its start, call ``on_measure()`` while the
+        state is exactly at that time (positions, synchronous velocities, contact
+        forces), then run the remaining steps.  Returns False on NaN/inf or when
+        on_measure returns False."""
         if not self._advance(1, measure=True, drift_last=False):
+            return False
+        if on_measure is not None and not on_measure():
             return False
         if nsteps > 1:
             left = nsteps - 1
@@ -256,6 +260,12 @@ class Simulation:
                     return False
                 left -= n
         return True
+
+    def flush_drift(self):
+        """Apply a pending drift (the last call stopped between kick and drift) now,
+        so that a change of prescribed velocities does not alter it."""
+        if self.ctrl[kernel.C_PENDING_DRIFT]:
+            self._call(0, False, True)
 
     def finish_row(self):
         """The closing row of a run: force pass and measurement, no drift."""

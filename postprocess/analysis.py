@@ -230,7 +230,8 @@ def summary(run):
         out.update(rot)
     if run.links is not None:
         out.update(clod_summary(run.final, run.links))
-    out.update(shape_change(run))
+    if not run.has_blade:
+        out.update(shape_change(run))
     if run.snapshots is not None and run.has_blade:
         cut = run.snapshots[run.snapshots["stage"] == "cutting"]
         if not cut.empty:

@@ -1,0 +1,108 @@
+"""Write the paper's scenes (scenes/paper/) and their small twins (scenes/small/).
+
+    python scenes/make_scenes.py        # rewrites the YAML files beside this script
+
+Mass model: disk, 1 m thick (the paper worked per metre of depth: with that mass every
+element-element dashpot of Table 3 is 0.29 of critical and dt = 1e-5 s is 0.7 % of the
+smallest stable bound; with sphere mass the same dashpots are 5-15 x critical and
+1e-5 s is refused, see scenes/verification/table3_sphere_dt1e-5.yaml).  The price of
+the per-metre mass: gravity presses the lower elements of the 80 mm block deep into
+each other (max_overlap_ratio in timeseries.csv says how deep).
+"""
+import copy
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+
+TABLE3 = {
+    "soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 1.30, "eta_s": 0.65, "mu": 0.75,
+             "kt": 800, "cd": 0.125},
+    "root": {"density": 2650, "kn": 1300, "ks": 350, "eta_n": 1.35, "eta_s": 0.70, "mu": 0.75,
+             "kt": 12500, "cd": 0.125},
+    "wall": {"kn": 12000, "ks": 3000, "eta_n": 4.10, "eta_s": 2.05, "mu": 0.75},
+}
+
+SIZES = {
+    # block, depth, consolidation, settle, snapshot interval of the cut
+    "paper": {"size": [0.120, 0.080], "rows": 48, "depth": 0.035, "consolidation": 1.0, "settle": 0.05,
+              "snap": 0.05},
+    "small": {"size": [0.040, 0.030], "rows": None, "depth": 0.012, "consolidation": 0.2, "settle": 0.05,
+              "snap": 0.025},
+}
+
+
+def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=True, packing="hex",
+         seed=None, rolling=False):
+    s = SIZES[size]
+    mats = copy.deepcopy(TABLE3)
+    for m in ("soil", "root"):
+        if tension:
+            mats[m]["cd"] = cd
+        else:
+            mats[m].pop("kt")
+            mats[m].pop("cd")
+    if rolling:
+        for m in ("soil", "root", "wall"):
+            mats[m].update(kr=1.0e-3, mu_r=0.1)
+    block = {"packing": packing, "size": s["size"], "radius": 1.0e-3, "material": "soil",
+             "container": {"material": "wall"}, "fixed_base": True}
+    if packing == "hex" and s["rows"]:
+        block["rows"] = s["rows"]
+    if packing == "poured":
+        block.update(seed=seed, polydispersity=0.15)
+    d = {"name": name, "mass": {"model": "disk", "thickness": 1.0}, "gravity": [0.0, -9.81],
+         "time": {"dt": 1.0e-5}, "materials": mats, "block": block}
+    if roots:
+        d["roots"] = {"material": "root", "diameter": 4.0e-3, "spacing": roots, "orientation": "vertical"}
+    stages = [{"kind": "consolidation", "duration": s["consolidation"], "output_every": 1.0e-2},
+              {"kind": "form_links", "tolerance": 0.02},
+              {"kind": "settle", "duration": s["settle"], "output_every": 1.0e-2,
+               "snapshot_every": s["settle"] / 2}]
+    if blade:
+        d["blade"] = {"material": "wall", "thickness": 5.0e-3, "tip_angle": 11.3, "depth": s["depth"],
+                      "speed": speed, "start_gap": 3.0e-3}
+        stages.append({"kind": "cutting", "output_every": 1.0e-3, "snapshot_every": s["snap"]})
+    else:
+        stages[-1]["duration"] = 4 * s["settle"]
+        stages[-1]["snapshot_every"] = s["settle"]
+    d["stages"] = stages
+    return d
+
+
+def family(size):
+    """name -> scene dict: the paper's figures."""
+    out = {
+        "fig07_no_tension": base(size, "fig07_no_tension", tension=False, blade=False),
+        "fig07_tension": base(size, "fig07_tension", blade=False),
+        "fig09_root12_v04": base(size, "fig09_root12_v04"),
+        "fig12_simple_soil": base(size, "fig12_simple_soil", roots=None),
+        "fig13_root12_v08": base(size, "fig13_root12_v08", speed=0.8),
+        "fig14_root08": base(size, "fig14_root08", roots=8.0e-3),
+        "fig14_root20": base(size, "fig14_root20", roots=20.0e-3),
+        "rolling_root12_v04": base(size, "rolling_root12_v04", rolling=True),
+    }
+    for cd in (0.04, 0.08, 0.12, 0.16):
+        key = f"fig08_cd{int(round(cd * 100)):02d}"
+        out[key] = base(size, key, cd=cd)
+    return out
+
+
+HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
+# Mass: disk 1 m thick (the paper worked per metre of depth; see make_scenes.py).
+"""
+
+
+def main():
+    for size in SIZES:
+        folder = HERE / size
+        folder.mkdir(exist_ok=True)
+        for name, d in family(size).items():
+            d["name"] = f"{size}_{name}"
+            text = HEADER.format(size=size) + yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
+            (folder / f"{name}.yaml").write_text(text)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,110 @@
+"""Scene building blocks: generators, roots, blade, stages, saved states."""
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from native_model import SceneError, Simulation, load_scene, scene_from_dict
+from native_model.builders import blade_polygon, hex_block, root_elements
+
+ROOT = Path(__file__).resolve().parents[1]
+SMALL = ROOT / "scenes" / "small"
+
+
+def test_paper_block_is_48_rows_of_60_and_59():
+    x, y, r = hex_block((0.0, 0.0), (0.12, 0.08), 1e-3, rows=48)
+    assert len(x) == 2856 == 24 * (60 + 59)
+    assert x.min() - 1e-3 == pytest.approx(0.0, abs=1e-12) and x.max() + 1e-3 == pytest.approx(0.12, abs=1e-12)
+    d = np.hypot(x[60] - x[0], y[60] - y[0])            # first element of row 2 touches row 1
+    assert d == pytest.approx(2e-3, rel=1e-12)
+
+
+def test_roots_replace_soil_and_are_linked_from_the_start():
+    sc = load_scene(SMALL / "fig09_root12_v04.yaml")
+    roots = sc.material == sc.material_names.index("root")
+    assert sc.roots["count"] == 3 and roots.sum() == sc.roots["elements"]
+    # no element overlaps a root element
+    sim = Simulation(sc)
+    n = sim.pairs.n[0]
+    i, j = sim.pairs.i[:n], sim.pairs.j[:n]
+    d = np.hypot(*(sim.particles.pos[j] - sim.particles.pos[i]).T)
+    assert np.all(d >= (sim.particles.radius[i] + sim.particles.radius[j]) * (1 - 1e-9))
+    from native_model.runner import link_material_pairs
+    linked = link_material_pairs(sim, sc.initial_links)
+    # consecutive elements of each root: (per root elements - 1) links
+    per_root = sc.roots["elements"] // sc.roots["count"]
+    assert linked == sc.roots["count"] * (per_root - 1)
+
+
+def test_blade_polygon_has_the_tip_angle():
+    segs = blade_polygon(0.0, 0.0, 5e-3, 11.3, 0.06)
+    (tip, _), _, _, (bevel_end, tip2) = segs
+    assert tip2 == tip
+    angle = math.degrees(math.atan2(tip[0] - bevel_end[0], bevel_end[1] - tip[1]))
+    assert angle == pytest.approx(11.3, abs=1e-9)
+    assert bevel_end[1] - tip[1] == pytest.approx(5e-3 / math.tan(math.radians(11.3)))    # 25 mm
+
+
+def test_cut_records_blade_force_and_passes_through(tmp_path):
+    sc = load_scene(SMALL / "fig09_root12_v04.yaml")
+    res = Simulation(sc).run(tmp_path)
+    ts = pd.read_csv(tmp_path / "timeseries.csv")
+    cut = ts[ts["stage"] == "cutting"]
+    meta = json.loads((tmp_path / "meta.json").read_text())
+    st = [s for s in meta["stages"] if s["kind"] == "cutting"][0]
+    # the blade moved at its speed and ended past the block's far edge
+    v = np.diff(cut["blade_x"]) / np.diff(cut["t"])
+    assert np.allclose(v, 0.4, rtol=1e-9)
+    assert cut["blade_x"].iloc[-1] - 5e-3 > sc.block["origin"][0] + sc.block["size"][0]
+    assert st["surface"] - st["tip_y"] == pytest.approx(0.012)
+    # the soil resists: the mean x force on the blade is against its motion
+    assert cut["blade_fx"].mean() < 0
+    # the blade's work is the external work: integral of -F.v dt
+    w = -(cut["blade_fx"].iloc[1:] * 0.4 * np.diff(cut["t"])).sum()
+    dw = cut["external_work"].iloc[-1] - cut["external_work"].iloc[0]
+    assert w == pytest.approx(dw, rel=2e-3)
+    assert (tmp_path / "snapshots" / "snap_0000.vtu").exists()
+    links = pd.read_csv(tmp_path / "links.csv")
+    assert len(links) == ts["n_links"].iloc[-1]
+
+
+def test_resume_from_the_consolidated_state_is_bit_identical(tmp_path):
+    a, b, c = tmp_path / "a", tmp_path / "b", tmp_path / "c"
+    state = tmp_path / "state.npz"
+    Simulation(load_scene(SMALL / "fig09_root12_v04.yaml")).run(a, save_state=state)
+    fast = load_scene(SMALL / "fig13_root12_v08.yaml")
+    Simulation(fast).run(b, resume=state)
+    Simulation(load_scene(SMALL / "fig13_root12_v08.yaml")).run(c)
+    for name in ("timeseries.csv", "final.csv", "links.csv"):
+        assert (b / name).read_bytes() == (c / name).read_bytes()
+    with pytest.raises(SceneError, match="consolidated from a different scene"):
+        Simulation(load_scene(SMALL / "fig14_root08.yaml")).run(tmp_path / "d", resume=state)
+
+
+def test_poured_block_is_reproducible_and_polydisperse():
+    from native_model.builders import poured_block
+    x1, y1, r1 = poured_block((0, 0), (0.04, 0.03), 1e-3, 0.15, 7)
+    x2, y2, r2 = poured_block((0, 0), (0.04, 0.03), 1e-3, 0.15, 7)
+    assert np.array_equal(x1, x2) and np.array_equal(r1, r2)
+    assert r1.min() >= 0.85e-3 and r1.max() <= 1.15e-3 and r1.std() > 0.05e-3
+    d = np.hypot(x1[:, None] - x1[None], y1[:, None] - y1[None]) + np.eye(len(x1))
+    assert np.all(d >= (r1[:, None] + r1[None]) * (1 - 1e-12))       # no overlaps
+
+
+@pytest.mark.parametrize("section,value,msg", [
+    ("roots", {"material": "root", "diameter": 4e-3, "spacing": 2e-3}, "roots.spacing"),
+    ("blade", {"material": "wall", "depth": 0.01, "speed": 0.4, "tip_angle": 95}, "blade.tip_angle"),
+    ("block", {"packing": "hex", "size": [0.04, 0.03], "radius": 1e-3, "material": "soil", "seed": 3},
+     "block.seed: only a poured block has it"),
+])
+def test_bad_building_blocks(section, value, msg):
+    import yaml
+    d = yaml.safe_load((SMALL / "fig09_root12_v04.yaml").read_text())
+    d[section] = value
+    with pytest.raises(SceneError, match=msg.replace(".", r"\.")):
+        scene_from_dict(d, "<test>")
