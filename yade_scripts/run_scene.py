@@ -1,0 +1,323 @@
+# Run a resolved scene (python -m native_model resolve SCENE.yaml --out SCENE.json) in YADE.
+#
+#     yade -n -x yade_scripts/run_scene.py SCENE.json --out DIR
+#
+# Writes the common result layout (timeseries.csv, final.csv, meta.json with engine "yade").
+# Runs on the system Python of Debian's yade package: standard library only, no project imports.
+#
+# What it expresses: the conventional DEM (linear spring + dashpot + Coulomb slider) with
+# ViscElMat + Law2_ScGeom_ViscElPhys_Basic, 2D by blockedDOFs = 'zXY' and the scene's own mass and
+# inertia, walls and the blade as facets, the stages consolidation / form_links (container sides
+# removed, fixed base) / settle / cutting.  It refuses, with one line and exit code 2, scenes with
+# tensile links (YADE has no tensile dashpot; ViscEl no tension) or rolling resistance.
+#
+# Parameters: Ip2_ViscElMat_ViscElMat_ViscElPhys gives a contact a1 a2 / (a1 + a2) of the two
+# materials' values (measured here; the docs say 2 a1 a2 / (a1 + a2)).  Each material therefore
+# gets twice its Table value: equal materials then give their value, two materials the harmonic
+# mean, which is the native mixing rule.  Element-wall contacts get the wall's values by a
+# per-contact override (a labelled PyRunner, every step, on the interactions of wall bodies only).
+import json
+import math
+import os
+import random
+import sys
+import time
+
+from yade import O, utils
+from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Facet_Aabb,
+                          InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom,
+                          Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
+                          NewtonIntegrator, PyRunner, ViscElMat)
+
+SUPPORTED_LAWS = {"normal_spring_dashpot", "tangential_history_slider"}
+COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
+           "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
+BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
+
+
+def refuse(path, what, fix):
+    sys.stderr.write(f"error: {path}: {what}; {fix}\n")
+    sys.exit(2)
+
+
+def num(v):
+    return float("inf") if v == "inf" else float(v)
+
+
+def fmt(v):
+    if isinstance(v, str):
+        return v
+    if isinstance(v, int) and not isinstance(v, bool):
+        return str(v)
+    return "%.17g" % v
+
+
+def args():
+    a = sys.argv[1:]
+    if len(a) != 3 or a[1] != "--out":
+        sys.stderr.write("usage: yade -n -x yade_scripts/run_scene.py SCENE.json --out DIR\n")
+        sys.exit(2)
+    return a[0], a[2]
+
+
+def main():
+    scene_path, out = args()
+    try:
+        scene = json.load(open(scene_path))
+    except (OSError, ValueError) as exc:
+        refuse(scene_path, f"cannot read the resolved scene ({exc})", "write it with python -m native_model resolve")
+    missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS]
+    if missing:
+        refuse(scene_path, f"scene uses {', '.join(missing)}, which this YADE adapter cannot express "
+               "(ViscEl has no tension and no tensile dashpot, no rolling resistance here)",
+               "run it on the native engine, or drop those laws for a cross-check")
+    os.makedirs(out, exist_ok=True)
+    rng = random.Random(0)            # utils.sphere without color= would reseed the global RNG
+
+    # ------------------------------------------------------------ materials and bodies
+    mats = {}
+    pair = {tuple(p["materials"]): p for p in scene["contact_pairs"]}
+    for name, m in scene["materials"].items():
+        own = pair.get((name, name))
+        if own is None:
+            continue
+        mats[name] = O.materials.append(ViscElMat(
+            kn=2 * num(own["kn"]), ks=2 * num(own["ks"]), cn=2 * num(own["eta_n"]), cs=2 * num(own["eta_s"]),
+            frictionAngle=math.atan(num(own["mu"])), density=float(m.get("density", 1000.0)), label=name))
+    for w in scene["walls"]:               # wall materials (their values come from the override)
+        if w["material"] not in mats:
+            m = scene["materials"][w["material"]]
+            mats[w["material"]] = O.materials.append(ViscElMat(
+                kn=2 * num(m["kn"]), ks=2 * num(m["ks"]), cn=2 * num(m["eta_n"]), cs=2 * num(m["eta_s"]),
+                frictionAngle=math.atan(num(m["mu"])), density=1000.0, label=w["material"]))
+    wall_params = {tuple(p["materials"]): p for p in scene["wall_pairs"]}
+
+    particles = scene["particles"]
+    ids = []
+    for p in particles:
+        b = utils.sphere((p["x"], p["y"], 0.0), p["r"], material=mats[p["material"]],
+                         color=(rng.random(), rng.random(), rng.random()), fixed=False)
+        b.state.mass = p["mass"]
+        b.state.inertia = (p["inertia"],) * 3
+        b.state.vel = (p["vx"], p["vy"], 0.0)
+        b.state.angVel = (0.0, 0.0, p["omega"])
+        b.state.blockedDOFs = "xyzXYZ" if p["fixed"] else "zXY"
+        ids.append(O.bodies.append(b))
+    rmax = max(p["r"] for p in particles)
+    half = 4 * rmax
+
+    def facet_for(a, b, material):
+        # one triangle whose section by the plane z = 0 is exactly the segment a-b
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        v1 = (a[0] - 0.5 * dx, a[1] - 0.5 * dy, -half)
+        v2 = (b[0] + 0.5 * dx, b[1] + 0.5 * dy, -half)
+        v3 = (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), half)
+        return utils.facet((v1, v2, v3), material=mats[material], color=(0.5, 0.5, 0.5), wire=False)
+
+    walls = []      # (body id, tag, material)
+    for w in scene["walls"]:
+        f = facet_for(w["from"], w["to"], w["material"])
+        walls.append((O.bodies.append(f), w["tag"], w["material"], w))
+    blade_ids = [bid for bid, tag, _, _ in walls if tag == "blade"]
+    # the blade waits far away until the cutting stage places it
+    for bid in blade_ids:
+        O.bodies[bid].state.pos = O.bodies[bid].state.pos + (0.0, 10.0, 0.0)
+
+    g = scene["gravity"]
+    dt = scene["time"]["dt"]
+    O.dt = dt
+    O.engines = [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], label="collider"),
+        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+                        [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()],
+                        label="interactions"),
+        PyRunner(command="wall_override()", iterPeriod=1, label="wallOverride"),
+        NewtonIntegrator(damping=0.0, gravity=(g[0], g[1], 0.0), label="newton"),
+    ]
+    wall_material = {bid: m for bid, _, m, _ in walls}
+    particle_material = {bid: p["material"] for bid, p in zip(ids, particles)}
+    acc = {"work": 0.0, "impulse": [0.0, 0.0]}
+
+    def wall_override():
+        # element-wall contacts take the wall's values; the blade's force and work accumulate
+        for bid, m in wall_material.items():
+            for i in O.interactions.withBody(bid):
+                if not i.isReal:
+                    continue
+                other = i.id2 if i.id1 == bid else i.id1
+                vals = wall_params[(particle_material[other], m)]
+                if i.phys.kn != num(vals["kn"]):
+                    i.phys.kn, i.phys.ks = num(vals["kn"]), num(vals["ks"])
+                    i.phys.cn, i.phys.cs = num(vals["eta_n"]), num(vals["eta_s"])
+                    i.phys.tangensOfFrictionAngle = num(vals["mu"])
+        for bid in blade_ids:
+            f = O.forces.f(bid)
+            v = O.bodies[bid].state.vel
+            acc["impulse"][0] += f[0] * O.dt
+            acc["impulse"][1] += f[1] * O.dt
+            acc["work"] -= (f[0] * v[0] + f[1] * v[1]) * O.dt
+    builtins = __import__("builtins")
+    builtins.wall_override = wall_override
+
+    # ------------------------------------------------------------ measurements
+    def measure():
+        ke = pe = 0.0
+        for bid in ids:
+            b = O.bodies[bid]
+            if b.state.blockedDOFs == "xyzXYZ":
+                continue
+            v, w = b.state.vel, b.state.angVel
+            ke += 0.5 * b.state.mass * (v[0] ** 2 + v[1] ** 2) + 0.5 * b.state.inertia[2] * w[2] ** 2
+            pe -= b.state.mass * (g[0] * b.state.pos[0] + g[1] * b.state.pos[1])
+        el = 0.0
+        nc = 0
+        maxov = 0.0
+        for i in O.interactions:
+            if not i.isReal:
+                continue
+            un = i.geom.penetrationDepth
+            if un <= 0:
+                continue
+            nc += 1
+            fs = i.phys.shearForce
+            el += 0.5 * i.phys.kn * un * un
+            if i.phys.ks > 0:
+                el += 0.5 * (fs[0] ** 2 + fs[1] ** 2 + fs[2] ** 2) / i.phys.ks
+            r = min(O.bodies[k].shape.radius for k in (i.id1, i.id2) if hasattr(O.bodies[k].shape, "radius"))
+            maxov = max(maxov, un / r)
+        return {"kinetic_energy": ke, "elastic_energy": el, "potential_energy": pe,
+                "dissipated_energy": float("nan"),      # ViscEl does not track its dissipation
+                "external_work": acc["work"], "n_contacts": nc, "n_links": 0, "n_links_broken": 0,
+                "max_overlap_ratio": maxov}
+
+    has_blade = bool(blade_ids)
+    cols = COLUMNS + (BLADE_COLUMNS if has_blade else ())
+    ts = open(os.path.join(out, "timeseries.csv"), "w")
+    ts.write(",".join(cols) + "\n")
+    blade_state = {"x": float("nan"), "y": float("nan"), "impulse": [0.0, 0.0], "t": 0.0}
+
+    def row(stage):
+        r = measure()
+        r["t"] = O.iter * dt
+        r["stage"] = stage
+        if has_blade:
+            d = r["t"] - blade_state["t"]
+            imp = acc["impulse"]
+            f = [(imp[k] - blade_state["impulse"][k]) / d if d > 0 else 0.0 for k in range(2)]
+            blade_state["impulse"], blade_state["t"] = list(imp), r["t"]
+            front = O.bodies[blade_ids[0]]
+            r.update(blade_x=blade_state["x"] + (front.state.pos[0] - blade_state.get("p0", front.state.pos[0])),
+                     blade_y=blade_state["y"], blade_fx=f[0], blade_fy=f[1])
+        ts.write(",".join(fmt(r[c]) for c in cols) + "\n")
+        ts.flush()
+        for c in ("kinetic_energy", "elastic_energy"):
+            if not math.isfinite(r[c]):
+                return False
+        return True
+
+    meta = {"engine": "yade", "engine_version": "2023.02a", "scene": scene["name"], "dt": dt,
+            "steps": 0, "wall_seconds": 0.0, "n_particles": len(particles), "status": "running",
+            "laws": scene["laws"], "mass_model": scene["mass"]["model"], "threads": 1,
+            "block": scene.get("block"), "blade": scene.get("blade"), "stages": []}
+
+    def write_meta():
+        tmp = os.path.join(out, "meta.json.tmp")
+        with open(tmp, "w") as fh:
+            json.dump(meta, fh, indent=2, sort_keys=True)
+        os.replace(tmp, os.path.join(out, "meta.json"))
+    write_meta()
+
+    stages = scene.get("stages") or [{"kind": "run", "duration": scene["time"]["duration"],
+                                      "output_every": scene["output"]["every"]}]
+    block = scene.get("block")
+    t0 = time.time()
+    status, message = "ok", ""
+    for k, st in enumerate(stages):
+        info = {"kind": st["kind"], "t_start": O.iter * dt}
+        if st["kind"] == "form_links":
+            if st.get("remove_container_sides", True):
+                for bid, tag, _, _ in walls:
+                    if tag == "container_side":
+                        O.bodies.erase(bid)
+                        del wall_material[bid]
+            if block and block.get("fixed_base"):
+                y0, r0 = block["origin"][1], block["radius"]
+                for bid in ids:
+                    b = O.bodies[bid]
+                    if b.state.pos[1] - b.shape.radius < y0 + 0.5 * r0:
+                        b.state.blockedDOFs = "xyzXYZ"
+                        b.state.vel = (0, 0, 0)
+                        b.state.angVel = (0, 0, 0)
+            meta["stages"].append(info)
+            continue
+        duration = st["duration"]
+        if st["kind"] == "cutting":
+            bl = scene["blade"]
+            # surface: median of the column tops over the middle 80 % of the block (as native)
+            x0, L, r0 = block["origin"][0], block["size"][0], block["radius"]
+            tops = {}
+            for bid in ids:
+                b = O.bodies[bid]
+                x = b.state.pos[0]
+                if x0 + 0.1 * L <= x < x0 + 0.9 * L:
+                    c = int((x - x0 - 0.1 * L) // (4 * r0))
+                    tops[c] = max(tops.get(c, -1e9), b.state.pos[1] + b.shape.radius)
+            vals = sorted(tops.values())
+            n = len(vals)
+            surface = vals[n // 2] if n % 2 else 0.5 * (vals[n // 2 - 1] + vals[n // 2])
+            tip_y = surface - bl["depth"]
+            left = min(O.bodies[bid].state.pos[0] - O.bodies[bid].shape.radius for bid in ids
+                       if O.bodies[bid].state.pos[1] + O.bodies[bid].shape.radius > tip_y)
+            front = left - bl["start_gap"]
+            bevel = bl["thickness"] / math.tan(math.radians(bl["tip_angle"]))
+            pts = [(front, tip_y), (front, tip_y + bl["height"]), (front - bl["thickness"], tip_y + bl["height"]),
+                   (front - bl["thickness"], tip_y + min(bevel, bl["height"]))]
+            for j, bid in enumerate(blade_ids):
+                O.bodies.erase(bid)
+                f = facet_for(pts[j], pts[(j + 1) % 4], bl["material"])
+                f.state.vel = (bl["speed"], 0.0, 0.0)
+                nid = O.bodies.append(f)
+                wall_material[nid] = bl["material"]
+                del wall_material[bid]
+                blade_ids[j] = nid
+            blade_state.update(x=front, y=tip_y, p0=O.bodies[blade_ids[0]].state.pos[0], t=O.iter * dt,
+                               impulse=list(acc["impulse"]))
+            info.update(blade_x0=front, tip_y=tip_y, surface=surface)
+            if duration == "auto":
+                duration = (bl["start_gap"] + 1.1 * L + bl["thickness"]) / bl["speed"] + 0.5 * bl["ramp"]
+        n_steps = max(1, int(round(duration / dt)))
+        every = max(1, int(round(st["output_every"] / dt)))
+        done = 0
+        while done < n_steps:
+            if not row(st["kind"]):
+                status, message = "unstable", f"non-finite energy at t = {O.iter * dt:.6g} s"
+                break
+            n = min(every, n_steps - done)
+            O.run(n, True)
+            done += n
+        info["t_end"] = O.iter * dt
+        meta["stages"].append(info)
+        if status != "ok":
+            break
+        if st["kind"] == "cutting":
+            for bid in blade_ids:
+                O.bodies[bid].state.vel = (0, 0, 0)
+    if status == "ok":
+        row(stages[-1]["kind"])
+    ts.close()
+    with open(os.path.join(out, "final.csv"), "w") as fh:
+        fh.write("id,material,x,y,r,vx,vy,omega,theta,fixed\n")
+        for k, (bid, p) in enumerate(zip(ids, particles)):
+            b = O.bodies[bid]
+            fh.write(",".join([str(k), p["material"], fmt(b.state.pos[0]), fmt(b.state.pos[1]), fmt(p["r"]),
+                               fmt(b.state.vel[0]), fmt(b.state.vel[1]), fmt(b.state.angVel[2]),
+                               fmt(b.state.rot()[2]), str(int(b.state.blockedDOFs == "xyzXYZ"))]) + "\n")
+    meta.update(steps=O.iter, wall_seconds=time.time() - t0, status=status, message=message)
+    write_meta()
+    if status != "ok":
+        sys.stderr.write(f"unstable: {scene_path}: {message}\n")
+        sys.exit(3)
+
+
+main()
