@@ -104,7 +104,10 @@ def main():
         b.state.blockedDOFs = "xyzXYZ" if p["fixed"] else "zXY"
         ids.append(O.bodies.append(b))
     rmax = max(p["r"] for p in particles)
-    half = 4 * rmax
+    # a facet is a triangle; its section by z = 0 is the segment, and a sphere (|z| < r) also sees
+    # its sections nearby, which are longer by (length) * |z| / (2 half): half = 1000 r keeps that
+    # below 0.05 % of the segment's length
+    half = 1000 * rmax
 
     def facet_for(a, b, material):
         # one triangle whose section by the plane z = 0 is exactly the segment a-b

@@ -1,0 +1,172 @@
+"""Independent cross-checks: the same scenes in YADE and LIGGGHTS (real binaries).
+
+Verification scenes (sphere mass, the engine issue's analytic answers): every engine within
+the native tests' tolerance of the analytic answer, and within 1 % of each other.
+Cohesionless blade cut (native vs YADE, disk mass, same resolved packing): mean draft within 10 %.
+"""
+import json
+import math
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from native_model import Simulation, scene_from_dict
+from native_model.resolve import resolved_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+HAVE_YADE = shutil.which("yade") is not None
+HAVE_LIGGGHTS = shutil.which("liggghts") is not None
+R, RHO = 1e-3, 2650.0
+M = 4 / 3 * math.pi * R ** 3 * RHO
+I = 0.4 * M * R * R
+
+
+def run_engine(engine, d, tmp):
+    """Run a scene dict on an engine; returns (exit code, final DataFrame or None, stderr)."""
+    sim = Simulation(scene_from_dict(d, f"<{d['name']}>"))
+    scene_json = tmp / f"{d['name']}.json"
+    scene_json.write_text(json.dumps(resolved_scene(sim)))
+    out = tmp / f"{d['name']}_{engine}"
+    if engine == "native":
+        sim.run(out)
+        return 0, pd.read_csv(out / "final.csv"), ""
+    if engine == "yade":
+        cmd = ["yade", "-n", "-x", str(ROOT / "yade_scripts" / "run_scene.py"), str(scene_json), "--out", str(out)]
+    else:
+        cmd = [sys.executable, "-m", "liggghts_scripts", "run", str(scene_json), "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    final = pd.read_csv(out / "final.csv") if p.returncode == 0 else None
+    return p.returncode, final, p.stderr
+
+
+ENGINES = ["native"] + (["yade"] if HAVE_YADE else []) + (["liggghts"] if HAVE_LIGGGHTS else [])
+pytestmark = pytest.mark.skipif(not (HAVE_YADE and HAVE_LIGGGHTS),
+                                reason="yade and liggghts binaries are needed (bash tools/setup.sh)")
+
+
+def materials(kn, ks, eta_n=0.0, eta_s=0.0, mu=0.3):
+    m = {"kn": kn, "ks": ks, "eta_n": eta_n, "eta_s": eta_s, "mu": mu}
+    return {"soil": {"density": RHO, **m}, "wall": dict(m)}
+
+
+def wall_scene(name, vx, vy, omega=0.0, kn=1200.0, ks=300.0, eta_n=0.0, mu=0.3, gravity=(0, 0), t=None, y0=None):
+    tc = math.pi * math.sqrt(M / kn)
+    return {"name": name, "mass": {"model": "sphere"}, "gravity": list(gravity),
+            "time": {"dt": tc / 2000, "duration": t or 1.6 * tc}, "output": {"every": (t or 1.6 * tc) / 20},
+            "materials": materials(kn, ks, eta_n, mu=mu),
+            "particles": [{"x": 0.0, "y": y0 if y0 is not None else R + 1e-7, "r": R, "material": "soil",
+                           "vx": vx, "vy": vy, "omega": omega}],
+            "walls": [{"from": [-0.2, 0.0], "to": [0.2, 0.0], "material": "wall"}],
+            "checks": {"initial_overlap_tolerance": 0.05}}
+
+
+CASES = {}
+
+
+def case(f):
+    CASES[f.__name__] = f
+    return f
+
+
+@case
+def normal_damped():
+    zeta = 0.3
+    eta = 2 * zeta * math.sqrt(1200 * M)
+    theta = math.pi - 2 * math.asin(zeta)
+    e = math.exp(-zeta * theta / math.sqrt(1 - zeta ** 2))
+    return wall_scene("normal_damped", 0.0, -0.05, eta_n=eta), {"vx": 0.0, "vy": 0.05 * e, "omega": 0.0}
+
+
+@case
+def oblique_sliding():
+    mu, vn, vt = 0.3, 0.05, 0.25
+    jn = 2 * M * vn
+    return wall_scene("oblique_sliding", vt, -vn, mu=mu), {"vx": vt - mu * jn / M, "vy": vn,
+                                                           "omega": -R * mu * jn / I}
+
+
+@case
+def oblique_sticking():
+    vn, vt = 0.05, 0.025
+    return (wall_scene("oblique_sticking", vt, -vn, ks=1200 / 3.5, mu=1e6),
+            {"vx": vt * (1 - 2 / 3.5), "vy": vn, "omega": -2 * vt / 3.5 * M * R / I})
+
+
+@case
+def rolling():
+    kn = 1e4
+    eta = 2 * 0.5 * math.sqrt(kn * M)
+    d = wall_scene("rolling", 0.2, 0.0, kn=kn, ks=kn / 4, eta_n=eta, mu=0.3, gravity=(0, -9.81), t=0.03,
+                   y0=R - M * 9.81 / kn)
+    for m in d["materials"].values():
+        m["eta_s"] = 2 * 0.5 * math.sqrt(kn / 4 * M / 3.5)
+    d["time"]["dt"] = 2e-6
+    return d, {"vx": 0.2 * 5 / 7, "vy": 0.0, "omega": -0.2 * 5 / 7 / R}
+
+
+@pytest.fixture(scope="module")
+def finals(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("xcheck")
+    out = {}
+    for name, make in CASES.items():
+        d, expected = make()
+        for eng in ENGINES:
+            rc, final, err = run_engine(eng, d, tmp)
+            assert rc == 0, f"{eng} {name}: {err}"
+            out[(name, eng)] = final.iloc[0]
+        out[(name, "expected")] = expected
+    return out
+
+
+@pytest.mark.parametrize("name", list(CASES))
+@pytest.mark.parametrize("engine", ENGINES)
+def test_engine_matches_the_analytic_answer(finals, name, engine):
+    got, want = finals[(name, engine)], finals[(name, "expected")]
+    tol = 1e-2 if name == "rolling" else 5e-3
+    for k in ("vx", "vy", "omega"):
+        scale = max(abs(want[k]), 1e-3 * (abs(want["vx"]) + abs(want["vy"])) / (R if k == "omega" else 1))
+        assert abs(got[k] - want[k]) <= tol * scale + (1e-6 if k != "omega" else 1e-3), (engine, name, k, got[k], want[k])
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_engines_agree_within_one_percent(finals, name):
+    ref = finals[(name, "native")]
+    for eng in ENGINES[1:]:
+        got = finals[(name, eng)]
+        for k in ("vx", "vy", "omega"):
+            scale = max(abs(ref[k]), 1e-2 * abs(ref["vx"]) + 1e-2 * abs(ref["vy"]) + 1e-9)
+            assert abs(got[k] - ref[k]) <= 1e-2 * scale + 1e-9, (eng, name, k, got[k], ref[k])
+
+
+def test_adapters_refuse_what_they_cannot_express(tmp_path):
+    d = wall_scene("with_tension", 0.1, -0.05)
+    d["materials"]["soil"].update(kt=800, cd=0.125)
+    for eng in ("yade", "liggghts"):
+        rc, _, err = run_engine(eng, d, tmp_path)
+        lines = [l for l in err.strip().splitlines() if l.startswith("error:")]
+        assert rc == 2 and len(lines) == 1 and "maxwell_tension" in lines[0], err
+    d = wall_scene("disk_mass", 0.1, -0.05)
+    d["mass"] = {"model": "disk", "thickness": 0.01}
+    rc, _, err = run_engine("liggghts", d, tmp_path)
+    assert rc == 2 and "inertia is always that of a sphere" in err
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_cohesionless_cut_native_vs_yade_mean_draft(tmp_path, seed):
+    sys.path.insert(0, str(ROOT / "scenes"))
+    import make_scenes
+    from postprocess.analysis import summary
+    from postprocess.io import load_run
+    d = make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed)
+    drafts = {}
+    for eng in ("native", "yade"):
+        rc, _, err = run_engine(eng, d, tmp_path)
+        assert rc == 0, err
+        drafts[eng] = summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"]
+    print(f"seed {seed}: mean draft native {drafts['native']:.4g} N, yade {drafts['yade']:.4g} N")
+    assert drafts["yade"] == pytest.approx(drafts["native"], rel=0.10)
