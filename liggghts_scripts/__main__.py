@@ -11,7 +11,8 @@ from pathlib import Path
 
 from .template import deck, stl_rectangle
 
-SUPPORTED_LAWS = {"normal_spring_dashpot", "tangential_history_slider"}
+CAPABILITIES = json.loads((Path(__file__).parent / "capabilities.json").read_text())
+SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
 

@@ -24,6 +24,13 @@ def cmd_run(args):
     sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
+    if args.consolidate_only:
+        sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
+        if not args.quiet:
+            print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
+        return 0
+    if args.out is None:
+        raise SceneError(args.scene, "--out", "no result directory given", "add --out DIR")
     res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
     if not args.quiet:
         m = res.meta
@@ -59,12 +66,14 @@ def main(argv=None):
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run a scene and write timeseries.csv, final.csv, meta.json")
     r.add_argument("scene")
-    r.add_argument("--out", required=True, help="result directory")
+    r.add_argument("--out", help="result directory")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
     r.add_argument("--allow-unstable-dt", action="store_true",
                    help="run even when dt exceeds a contact's stable bound (stability studies)")
     r.add_argument("--save-state", metavar="FILE",
                    help="save the state right before the cutting stage (npz), for --resume")
+    r.add_argument("--consolidate-only", metavar="FILE",
+                   help="run the stages before cutting, save the state in FILE and stop (no --out needed)")
     r.add_argument("--resume", metavar="FILE",
                    help="start from a state saved by --save-state of a scene that differs at most in "
                         "the blade's speed and the cutting stage")

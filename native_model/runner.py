@@ -217,7 +217,7 @@ def load_state(sim, path):
 
 
 # ------------------------------------------------------------------ the run
-def run_stages(sim, out_dir=None, save_state=None, resume=None):
+def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
     scene = sim.scene
     out = Path(out_dir) if out_dir is not None else None
     has_blade = scene.blade is not None
@@ -319,6 +319,8 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
             kind = st["kind"]
             if kind == "cutting" and save_state is not None:
                 write_state(sim, save_state, k, rows)
+                if stop_at_cut:
+                    break
             info = {"kind": kind, "t_start": sim.steps_done * sim.dt}
             if kind == "form_links":
                 info["links_formed"] = form_links(sim, st["tolerance"])
@@ -404,6 +406,8 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None):
     ts = {c: np.array([r[c] for r in rows]) for c in columns}
     from .simulation import RunResult
     result = RunResult(status, ts, meta, message)
+    if stop_at_cut and save_state is not None and not Path(save_state).exists() and status == "ok":
+        raise SceneError(scene.source, "stages", "no cutting stage to stop before", "drop --consolidate-only")
     if status != "ok":
         raise UnstableRun(f"{scene.source}: {message}")
     return result

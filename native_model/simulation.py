@@ -232,16 +232,17 @@ class Simulation:
         }
 
     # ------------------------------------------------------------ run
-    def run(self, out_dir=None, save_state=None, resume=None):
+    def run(self, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
         """Run every stage; write the result layout into out_dir if given.
 
         save_state: file to save the state in right before the first cutting
-        stage (a speed sweep reuses it with ``resume``).  Returns a RunResult;
+        stage (a speed sweep reuses it with ``resume``); with stop_at_cut the run ends
+        there (the state is all it produces).  Returns a RunResult;
         raises UnstableRun (after writing what there is, with status
         "unstable") when the integration blows up.
         """
         from .runner import run_stages
-        return run_stages(self, out_dir, save_state=save_state, resume=resume)
+        return run_stages(self, out_dir, save_state=save_state, resume=resume, stop_at_cut=stop_at_cut)
 
     def step_rows(self, nsteps, on_measure=None):
         """One output interval: measure at its start, call ``on_measure()`` while the

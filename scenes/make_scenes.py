@@ -82,6 +82,8 @@ def family(size):
         "fig14_root08": base(size, "fig14_root08", roots=8.0e-3),
         "fig14_root20": base(size, "fig14_root20", roots=20.0e-3),
         "rolling_root12_v04": base(size, "rolling_root12_v04", rolling=True),
+        # the cross-check scene: no tension, no roots (YADE can run it too)
+        "cut_no_tension": base(size, "cut_no_tension", roots=None, tension=False),
     }
     for cd in (0.04, 0.08, 0.12, 0.16):
         key = f"fig08_cd{int(round(cd * 100)):02d}"

@@ -29,7 +29,11 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
                           NewtonIntegrator, PyRunner, ViscElMat)
 
-SUPPORTED_LAWS = {"normal_spring_dashpot", "tangential_history_slider"}
+# yade -x runs this file with __file__ set to the yade binary: find the script by its argument
+_HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.argv if a.endswith("run_scene.py")),
+                                              "yade_scripts/run_scene.py")))
+CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
+SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")

@@ -1,0 +1,18 @@
+# Written by scenes/make_verification.py; analytic answer in expected.yaml
+name: rolling
+mass: {model: sphere}
+gravity: [0.0, -9.81]
+time: {dt: 2.0e-06, duration: 0.03}
+output: {every: 0.00075}
+materials:
+  soil: {density: 2650.0, kn: 10000.0, ks: 2500.0, eta_n: 0.3331710377971641, eta_s: 0.08904370533092136,
+    mu: 0.3}
+  wall: {kn: 10000.0, ks: 2500.0, eta_n: 0.3331710377971641, eta_s: 0.08904370533092136,
+    mu: 0.3}
+particles:
+- {x: 0.0, y: 0.0009999891106115442, r: 0.001, material: soil, vx: 0.2, vy: 0.0, omega: 0.0}
+walls:
+- from: [-0.2, 0.0]
+  to: [0.2, 0.0]
+  material: wall
+checks: {initial_overlap_tolerance: 0.05}
