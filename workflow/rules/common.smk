@@ -1,0 +1,107 @@
+# Scenes, engines and what each engine can express.  Read at DAG-building time.
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+from native_model import load_scene
+from native_model.runner import signature
+
+PY = sys.executable
+ENGINES = list(config["engines"])
+STUDIES = config.get("studies") or {}
+CAPS = {e: json.loads(Path(f"{e}_scripts/capabilities.json").read_text()) for e in ("yade", "liggghts")}
+
+
+def scene_id(path):
+    p = Path(path)
+    return f"{p.parent.name}_{p.stem}"
+
+
+SCENE_FILES = {scene_id(p): p for p in config["scenes"]}
+SCENES = {sid: load_scene(p) for sid, p in SCENE_FILES.items()}
+
+
+def scene_yaml(sid):
+    """The YAML of a configured scene, or of a generated study variant (results/scenes/)."""
+    return SCENE_FILES.get(sid, f"results/scenes/{sid}.yaml")
+
+
+def base_scene(sid):
+    return SCENES[sid.split("__")[0]]
+
+
+def can_run(engine, sid):
+    """(True, "") or (False, why): the capability check the adapters also apply."""
+    if engine == "native":
+        return True, ""
+    sc, cap = base_scene(sid), CAPS[engine]
+    missing = [law for law in sc.laws if law not in cap["laws"]]
+    if missing:
+        return False, f"uses {', '.join(missing)}"
+    if sc.mass_model not in cap["mass_models"]:
+        return False, f"mass model {sc.mass_model}"
+    if sc.stages and not cap["stages"]:
+        return False, "staged scene"
+    if not cap["moving_fixed_elements"] and any(
+            f and (vx or vy or w) for f, vx, vy, w in zip(sc.fixed, sc.vx, sc.vy, sc.omega)):
+        return False, "fixed elements with a prescribed velocity"
+    return True, ""
+
+
+def engines_for(sid):
+    return [e for e in ENGINES if can_run(e, sid)[0]]
+
+
+def result(sid, engine, name="meta.json"):
+    return f"results/{sid}/{engine}/{name}"
+
+
+# scenes that share everything before cutting share one consolidation (results/states/)
+_GROUPS = {}
+for _sid, _sc in SCENES.items():
+    if any(st["kind"] == "cutting" for st in _sc.stages) and len(_sc.stages) > 1:
+        _GROUPS.setdefault(signature(_sc)[:16], []).append(_sid)
+STATE_OF = {sid: sig for sig, members in _GROUPS.items() if len(members) > 1 for sid in members}
+STATE_OWNER = {sig: members[0] for sig, members in _GROUPS.items() if len(members) > 1}
+
+
+def has_blade(sid):
+    return base_scene(sid).blade is not None
+
+
+def convergence_variants():
+    conv = STUDIES.get("convergence") or {}
+    out = []
+    for base in conv.get("scenes", []):
+        out += [f"verification_{base}__dt{f:g}" for f in conv["dt_factors"]]
+    cut = conv.get("cut_scene")
+    if cut:
+        out += [f"small_{cut}__dt{f:g}" for f in conv.get("cut_dt_factors", [])]
+        out.append(f"small_{cut}__dt{conv['cut_reference_factor']:g}")
+    return out
+
+
+def study_targets():
+    t = []
+    conv = STUDIES.get("convergence")
+    if conv:
+        t.append("results/studies/convergence/error_vs_time.png")
+        if conv.get("cut_scene"):
+            t.append("results/studies/convergence/cut_error_vs_time.png")
+    if STUDIES.get("stability"):
+        t.append("results/studies/stability/map.png")
+    if STUDIES.get("extreme_cases"):
+        t.append("results/studies/extreme_cases.html")
+    return t
+
+
+def all_targets():
+    return ([f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
+            + ["results/compare/summary.html"] + study_targets())
+
+
+wildcard_constraints:
+    scene=r"[A-Za-z0-9_.\-]+",
+    engine="native|yade|liggghts",

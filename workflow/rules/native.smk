@@ -1,0 +1,48 @@
+# The native engine.
+
+
+rule native_consolidate:
+    """One consolidation for scenes that differ only in the cut (e.g. a speed sweep)."""
+    input:
+        lambda wc: scene_yaml(STATE_OWNER[wc.sig]),
+    output:
+        "results/states/{sig}.npz",
+    log:
+        "results/logs/native_consolidate_{sig}.log",
+    shell:
+        "{PY} -m native_model run {input} --consolidate-only {output} --quiet 2> {log}"
+
+
+rule run_native:
+    input:
+        scene=lambda wc: scene_yaml(wc.scene),
+        state=lambda wc: [f"results/states/{STATE_OF[wc.scene]}.npz"] if wc.scene in STATE_OF else [],
+    output:
+        timeseries="results/{scene}/native/timeseries.csv",
+        final="results/{scene}/native/final.csv",
+        meta="results/{scene}/native/meta.json",
+    log:
+        "results/logs/native_{scene}.log",
+    params:
+        resume=lambda wc, input: f"--resume {input.state[0]}" if input.state else "",
+    shell:
+        "{PY} -m native_model run {input.scene} --out results/{wildcards.scene}/native {params.resume} "
+        "--quiet 2> {log} || (cat {log} >&2; exit 1)"
+
+
+rule resolve_scene:
+    """The scene with every element written out: what YADE and LIGGGHTS read."""
+    input:
+        lambda wc: scene_yaml(wc.scene),
+    output:
+        "results/{scene}/scene.json",
+    log:
+        "results/logs/resolve_{scene}.log",
+    shell:
+        "{PY} -m native_model resolve {input} --out {output} 2> {log} || (cat {log} >&2; exit 1)"
+
+
+rule native:
+    """Every configured scene on the native engine alone."""
+    input:
+        [result(sid, "native") for sid in SCENES],

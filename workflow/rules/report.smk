@@ -1,0 +1,2 @@
+# The report: snakemake --report results/report.zip (every report() output above, captioned).
+report: "../report/workflow.rst"

@@ -1,0 +1,21 @@
+# YADE 2023.02a (Debian), headless, on the system Python.
+
+
+rule run_yade:
+    input:
+        "results/{scene}/scene.json",
+    output:
+        timeseries="results/{scene}/yade/timeseries.csv",
+        final="results/{scene}/yade/final.csv",
+        meta="results/{scene}/yade/meta.json",
+    log:
+        "results/logs/yade_{scene}.log",
+    shell:
+        "yade -n -x yade_scripts/run_scene.py {input} --out results/{wildcards.scene}/yade > {log} 2>&1 "
+        "|| (grep -E '^(error|unstable):' {log} >&2; exit 1)"
+
+
+rule yade:
+    """Every configured scene YADE can express, on YADE alone."""
+    input:
+        [result(sid, "yade") for sid in SCENES if can_run("yade", sid)[0]],

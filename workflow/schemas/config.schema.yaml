@@ -1,0 +1,34 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: configuration of the root-matted soil cutting pipeline
+type: object
+additionalProperties: false
+required: [engines, scenes]
+properties:
+  engines:
+    type: array
+    items: {enum: [native, yade, liggghts]}
+    minItems: 1
+    uniqueItems: true
+  scenes:
+    type: array
+    items: {type: string, pattern: "\\.ya?ml$"}
+    minItems: 1
+  expected: {type: string}
+  studies:
+    type: object
+    additionalProperties: false
+    properties:
+      convergence:
+        oneOf:
+          - type: "null"
+          - type: object
+            additionalProperties: false
+            required: [scenes, dt_factors]
+            properties:
+              scenes: {type: array, items: {type: string}}
+              dt_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2}
+              cut_scene: {type: ["string", "null"]}
+              cut_dt_factors: {type: array, items: {type: number, exclusiveMinimum: 0}}
+              cut_reference_factor: {type: number, exclusiveMinimum: 0}
+      stability: {type: boolean}
+      extreme_cases: {type: boolean}

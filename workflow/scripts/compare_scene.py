@@ -1,0 +1,80 @@
+"""One scene, every engine that ran it: metrics table and an overview figure (snakemake script)."""
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from postprocess import analysis, plots  # noqa: E402
+from postprocess.io import load_run  # noqa: E402
+
+scene = snakemake.wildcards.scene
+engines = snakemake.params.engines
+runs = {e: load_run(Path(f"results/{scene}/{e}")) for e in engines}
+expected = {}
+if snakemake.params.expected and Path(snakemake.params.expected).exists():
+    expected = yaml.safe_load(open(snakemake.params.expected)).get(scene.split("_", 1)[1], {})
+
+rows = []
+for e, run in runs.items():
+    ts = run.timeseries
+    row = {"engine": e, "status": run.meta.get("status"), "wall_seconds": run.meta.get("wall_seconds"),
+           "steps": run.meta.get("steps"), "n_particles": run.meta.get("n_particles"),
+           "n_links_broken": int(ts["n_links_broken"].iloc[-1])}
+    budget = (ts["kinetic_energy"] + ts["elastic_energy"] + ts["potential_energy"] + ts["dissipated_energy"]
+              - ts["external_work"])
+    flowed = abs(ts["dissipated_energy"].iloc[-1]) + abs(ts["external_work"]).max() + abs(budget.iloc[0])
+    row["energy_residual"] = float(np.nanmax(np.abs(budget - budget.iloc[0])) / flowed) if np.isfinite(budget).all() else float("nan")
+    if run.has_blade:
+        row.update(analysis.draft(run))
+    f0 = run.final.iloc[0]
+    for k in ("vx", "vy", "omega"):
+        row[f"final_{k}"] = float(f0[k])
+        if k in expected:
+            ref = expected[k]
+            scale = max(abs(ref), 1e-3 * (abs(expected.get("vx", 0)) + abs(expected.get("vy", 0))) / (1e-3 if k == "omega" else 1))
+            row[f"error_{k}"] = abs(float(f0[k]) - ref) / scale
+    rows.append(row)
+df = pd.DataFrame(rows)
+if "native" in engines:
+    ref = df[df["engine"] == "native"].iloc[0]
+    for col in ("mean_draft", "peak_draft", "final_vx", "final_omega", "n_links_broken"):
+        if col in df:
+            df[f"{col}_vs_native"] = (df[col] - ref[col]) / (abs(ref[col]) if ref[col] else 1.0)
+df.to_csv(snakemake.output.metrics, index=False)
+
+fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+ax = axes[0]
+if any(r.has_blade for r in runs.values()):
+    for e, run in runs.items():
+        cut = run.timeseries[run.timeseries["stage"] == "cutting"]
+        if len(cut):
+            d = (cut["blade_x"] - cut["blade_x"].iloc[0]) * 1e3
+            ax.plot(d, analysis.smooth(-cut["blade_fx"].to_numpy(), 15), label=f"{e}")
+    ax.set_xlabel("blade displacement (mm)")
+    ax.set_ylabel("draft, smoothed (N)")
+    ax.set_title("force curves")
+else:
+    for e, run in runs.items():
+        ts = run.timeseries
+        ax.plot(ts["t"], ts["kinetic_energy"], label=e)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("kinetic energy (J)")
+    ax.set_title("kinetic energy")
+ax.legend()
+ax.grid(alpha=0.3)
+ax = axes[1]
+for k, (e, run) in enumerate(runs.items()):
+    f = run.final
+    ax.scatter(f["x"], f["y"], s=(f["r"] / f["r"].max() * 6) ** 2, alpha=0.5, label=e)
+ax.set_aspect("equal")
+ax.set_title("final positions")
+ax.legend()
+fig.suptitle(scene)
+fig.tight_layout()
+fig.savefig(snakemake.output.overview, dpi=120)
