@@ -20,9 +20,9 @@ scenes:
 expected: scenes/verification/expected.yaml
 studies:
   convergence:
-    scenes: [oblique_sliding, normal_damped]
+    scenes: [scenes/verification/oblique_sliding.yaml, scenes/verification/normal_damped.yaml]
     dt_factors: [1.0, 0.5, 0.25, 0.125]
-    cut_scene: cut_no_tension          # force-curve error against a fine-dt native reference
+    cut_scene: scenes/small/cut_no_tension.yaml   # force-curve error against a fine-dt native reference
     cut_dt_factors: [1.0, 0.5]
     cut_reference_factor: 0.25
   stability: true

@@ -8,7 +8,7 @@ scenes:
 expected: scenes/verification/expected.yaml
 studies:
   convergence:
-    scenes: [oblique_sliding]
+    scenes: [scenes/verification/oblique_sliding.yaml]
     dt_factors: [1.0, 0.5]
     cut_scene: null
   stability: true

@@ -21,6 +21,10 @@ def scene_id(path):
 
 SCENE_FILES = {scene_id(p): p for p in config["scenes"]}
 SCENES = {sid: load_scene(p) for sid, p in SCENE_FILES.items()}
+_CONV = STUDIES.get("convergence") or {}
+# scenes the studies vary (they need not be among the configured scenes)
+BASE_FILES = {**SCENE_FILES, **{scene_id(p): p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")] if p}}
+_LOADED = dict(SCENES)
 
 
 def scene_yaml(sid):
@@ -29,7 +33,10 @@ def scene_yaml(sid):
 
 
 def base_scene(sid):
-    return SCENES[sid.split("__")[0]]
+    base = sid.split("__")[0]
+    if base not in _LOADED:
+        _LOADED[base] = load_scene(BASE_FILES[base])
+    return _LOADED[base]
 
 
 def can_run(engine, sid):
@@ -71,18 +78,6 @@ def has_blade(sid):
     return base_scene(sid).blade is not None
 
 
-def convergence_variants():
-    conv = STUDIES.get("convergence") or {}
-    out = []
-    for base in conv.get("scenes", []):
-        out += [f"verification_{base}__dt{f:g}" for f in conv["dt_factors"]]
-    cut = conv.get("cut_scene")
-    if cut:
-        out += [f"small_{cut}__dt{f:g}" for f in conv.get("cut_dt_factors", [])]
-        out.append(f"small_{cut}__dt{conv['cut_reference_factor']:g}")
-    return out
-
-
 def study_targets():
     t = []
     conv = STUDIES.get("convergence")
@@ -100,6 +95,19 @@ def study_targets():
 def all_targets():
     return ([f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
             + ["results/compare/summary.html"] + study_targets())
+
+
+def conv_inputs(wc):
+    conv = STUDIES["convergence"]
+    bases = [scene_id(p) for p in conv["scenes"]]
+    return [result(f"{b}__dt{f:g}", e) for b in bases for f in conv["dt_factors"] for e in engines_for(b)]
+
+
+def cut_inputs(wc):
+    conv = STUDIES["convergence"]
+    base = scene_id(conv["cut_scene"])
+    runs = [result(f"{base}__dt{f:g}", e, "timeseries.csv") for f in conv["cut_dt_factors"] for e in engines_for(base)]
+    return runs + [result(f"{base}__dt{conv['cut_reference_factor']:g}", "native", "timeseries.csv")]
 
 
 wildcard_constraints:

@@ -9,9 +9,13 @@ rule compare_scene:
                        category="Scenes", subcategory="{scene}", labels={"scene": "{scene}", "figure": "metrics"}),
         overview=report("results/compare/{scene}/overview.png", caption="../report/overview.rst",
                         category="Scenes", subcategory="{scene}", labels={"scene": "{scene}", "figure": "overview"}),
+    log:
+        "results/logs/compare_{scene}.log",
     params:
         engines=lambda wc: engines_for(wc.scene),
         expected=config.get("expected"),
+    conda:
+        "../envs/python.yaml"
     script:
         "../scripts/compare_scene.py"
 
@@ -23,8 +27,12 @@ rule summary_table:
         csv="results/compare/summary.csv",
         html=report("results/compare/summary.html", caption="../report/summary.rst", category="Summary",
                     labels={"table": "agreement"}),
+    log:
+        "results/logs/summary_table.log",
     params:
         skipped=lambda wc: {sid: {e: can_run(e, sid)[1] for e in ENGINES if not can_run(e, sid)[0]}
                             for sid in SCENES},
+    conda:
+        "../envs/python.yaml"
     script:
         "../scripts/summary_table.py"

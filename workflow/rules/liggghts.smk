@@ -10,8 +10,12 @@ rule run_liggghts:
         meta="results/{scene}/liggghts/meta.json",
     log:
         "results/logs/liggghts_{scene}.log",
+    params:
+        py=PY,
+    conda:
+        "../envs/liggghts.yaml"
     shell:
-        "{PY} -m liggghts_scripts run {input} --out results/{wildcards.scene}/liggghts > {log} 2>&1 "
+        "{params.py} -m liggghts_scripts run {input} --out results/{wildcards.scene}/liggghts > {log} 2>&1 "
         "|| (grep -E '^error:' {log} >&2; exit 1)"
 
 

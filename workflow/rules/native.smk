@@ -9,8 +9,13 @@ rule native_consolidate:
         "results/states/{sig}.npz",
     log:
         "results/logs/native_consolidate_{sig}.log",
+    params:
+        py=PY,
+    conda:
+        "../envs/python.yaml"
     shell:
-        "{PY} -m native_model run {input} --consolidate-only {output} --quiet 2> {log}"
+        "{params.py} -m native_model run {input} --consolidate-only {output} --quiet 2> {log} "
+        "|| (cat {log} >&2; exit 1)"
 
 
 rule run_native:
@@ -24,9 +29,12 @@ rule run_native:
     log:
         "results/logs/native_{scene}.log",
     params:
+        py=PY,
         resume=lambda wc, input: f"--resume {input.state[0]}" if input.state else "",
+    conda:
+        "../envs/python.yaml"
     shell:
-        "{PY} -m native_model run {input.scene} --out results/{wildcards.scene}/native {params.resume} "
+        "{params.py} -m native_model run {input.scene} --out results/{wildcards.scene}/native {params.resume} "
         "--quiet 2> {log} || (cat {log} >&2; exit 1)"
 
 
@@ -38,8 +46,12 @@ rule resolve_scene:
         "results/{scene}/scene.json",
     log:
         "results/logs/resolve_{scene}.log",
+    params:
+        py=PY,
+    conda:
+        "../envs/python.yaml"
     shell:
-        "{PY} -m native_model resolve {input} --out {output} 2> {log} || (cat {log} >&2; exit 1)"
+        "{params.py} -m native_model resolve {input} --out {output} 2> {log} || (cat {log} >&2; exit 1)"
 
 
 rule native:

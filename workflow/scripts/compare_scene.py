@@ -1,4 +1,6 @@
 """One scene, every engine that ran it: metrics table and an overview figure (snakemake script)."""
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 import json
 from pathlib import Path
 

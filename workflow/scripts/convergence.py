@@ -1,4 +1,6 @@
 """Error against run time over a dt sweep, verification scenes, every engine (snakemake script)."""
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 import json
 from pathlib import Path
 
@@ -55,7 +57,7 @@ for ax, s in zip(axes[0], scenes):
     ax.loglog(front["wall_seconds"], front["error"].clip(lower=1e-16), "k--", lw=0.8, label="Pareto front")
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel("relative error of the final velocities")
-    ax.set_title(f"{s}: dt x {', '.join(f'{f:g}' for f in conv['dt_factors'])}")
+    ax.set_title(f"{s}: dt x {', '.join(f'{f:g}' for f in conv['dt_factors'])}", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
 fig.tight_layout()

@@ -1,4 +1,6 @@
 """Cutting scene: error of the smoothed force curve and of the mean draft against a fine-dt
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 native reference, against wall time, per engine (snakemake script)."""
 import json
 from pathlib import Path
@@ -48,7 +50,7 @@ for ax in axes:
     ax.set_xlabel("wall time (s)")
     ax.grid(alpha=0.3, which="both")
     ax.legend()
-fig.suptitle(f"{conv['cut_scene']}: against native at dt x {conv['cut_reference_factor']:g} "
+fig.suptitle(f"{Path(conv['cut_scene']).stem}: against native at dt x {conv['cut_reference_factor']:g} "
              f"(mean draft {draft_ref:.3g} N)")
 fig.tight_layout()
 fig.savefig(snakemake.output.plot, dpi=120)

@@ -79,8 +79,14 @@ rows = []
 for k, (name, d) in enumerate(cases().items()):
     scene = OUT / f"case{k}.yaml"
     scene.write_text(yaml.safe_dump(d, sort_keys=False))
+    # the other engines get the scene resolved as it is written (overlaps allowed): whether
+    # to refuse it is their call
+    relaxed = OUT / f"case{k}_resolve.yaml"
+    rd = copy.deepcopy(d)
+    rd.setdefault("checks", {})["initial_overlap_tolerance"] = 2.0
+    relaxed.write_text(yaml.safe_dump(rd, sort_keys=False))
     resolved = OUT / f"case{k}.json"
-    r = subprocess.run([PY, "-m", "native_model", "resolve", str(scene), "--out", str(resolved)],
+    r = subprocess.run([PY, "-m", "native_model", "resolve", str(relaxed), "--out", str(resolved)],
                        capture_output=True, text=True)
     for eng in snakemake.params.engines:
         out = OUT / f"case{k}_{eng}"

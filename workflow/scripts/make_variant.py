@@ -1,4 +1,6 @@
 """A scene with its time step scaled (snakemake script)."""
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 import yaml
 
 src, dst = snakemake.input[0], snakemake.output[0]

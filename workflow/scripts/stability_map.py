@@ -1,4 +1,6 @@
 """Stable / unstable over dt and damping ratio for the element-wall normal contact, with the
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 predicted bound drawn over it (native engine; snakemake script)."""
 import math
 

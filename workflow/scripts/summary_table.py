@@ -1,4 +1,6 @@
 """All scenes' metrics in one table (csv + html) (snakemake script)."""
+import sys
+sys.stderr = open(snakemake.log[0], "w")
 import html
 from pathlib import Path
 

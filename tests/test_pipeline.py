@@ -1,0 +1,112 @@
+"""The pipeline end to end with the real engines (real snakemake, yade, liggghts).
+
+Each test runs in a copy of the repository's workflow files, on config/tiny.yaml.
+"""
+import os
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = str(Path(sys.executable).parent / "snakemake")
+pytestmark = pytest.mark.skipif(not (shutil.which("yade") and shutil.which("liggghts")),
+                                reason="yade and liggghts binaries are needed (bash tools/setup.sh)")
+
+
+def workdir(tmp):
+    for name in ("Snakefile", "workflow", "config", "scenes", "yade_scripts", "liggghts_scripts", "profiles"):
+        src = ROOT / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp / name)
+    return tmp
+
+
+def smk(cwd, *args, check=True):
+    p = subprocess.run([SNAKEMAKE, "--cores", "2", *args], cwd=cwd, capture_output=True, text=True,
+                       env={**os.environ, "PYTHONPATH": str(ROOT)})
+    if check and p.returncode != 0:
+        raise AssertionError(p.stdout[-3000:] + p.stderr[-3000:])
+    return p
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    wd = workdir(tmp_path_factory.mktemp("pipeline"))
+    smk(wd, "--configfile", "config/tiny.yaml", "-q")
+    return wd
+
+
+def test_lint_is_clean():
+    p = subprocess.run([SNAKEMAKE, "--lint"], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_pipeline_end_to_end_and_report(tiny):
+    import pandas as pd
+    summary = pd.read_csv(tiny / "results/compare/summary.csv")
+    ran = set(zip(summary["scene"], summary["engine"]))
+    # every engine where it can express the scene, and only there
+    assert ("verification_oblique_sliding", "yade") in ran and ("verification_oblique_sliding", "liggghts") in ran
+    assert ("small_fig09_root12_v04", "native") in ran
+    assert ("small_fig09_root12_v04", "yade") not in ran and ("verification_two_disks", "liggghts") not in ran
+    html = (tiny / "results/compare/summary.html").read_text()
+    assert "uses maxwell_tension" in html
+    # the speed pair shares one consolidation
+    assert len(list((tiny / "results/states").glob("*.npz"))) == 1
+    m = pd.read_csv(tiny / "results/compare/verification_oblique_sliding/metrics.csv")
+    assert (m["error_vx"] < 5e-3).all() and (m["final_omega_vs_native"].abs() < 1e-2).all()
+    smk(tiny, "--configfile", "config/tiny.yaml", "--report", "report.zip")
+    names = zipfile.ZipFile(tiny / "report.zip").namelist()
+    for f in ("overview.png", "metrics.csv", "summary.html", "error_vs_time.png", "map.png"):
+        assert any(n.endswith(f) for n in names), f
+
+
+def jobs_of(dry_run_stdout):
+    counts, table = {}, False
+    for line in dry_run_stdout.splitlines():
+        parts = line.split()
+        if parts[:2] == ["job", "count"]:
+            table = True
+            continue
+        if table and len(parts) == 2 and parts[1].isdigit():
+            if parts[0] == "total":
+                break
+            counts[parts[0]] = int(parts[1])
+    return counts
+
+
+def test_rerun_one_engine_reruns_exactly_its_jobs_and_what_depends_on_them(tiny):
+    dry = smk(tiny, "--configfile", "config/tiny.yaml", "-n", "--forcerun", "run_yade")
+    jobs = jobs_of(dry.stdout)
+    assert jobs.get("run_yade") == 3
+    assert "run_native" not in jobs and "run_liggghts" not in jobs and "native_consolidate" not in jobs
+    assert {"compare_scene", "convergence", "summary_table"} <= set(jobs)
+    native = tiny / "results/verification_oblique_sliding/native/final.csv"
+    yade = tiny / "results/verification_oblique_sliding/yade/final.csv"
+    t_native, t_yade = native.stat().st_mtime_ns, yade.stat().st_mtime_ns
+    smk(tiny, "--configfile", "config/tiny.yaml", "--forcerun", "run_yade", "-q")
+    assert native.stat().st_mtime_ns == t_native and yade.stat().st_mtime_ns > t_yade
+    # a config key runs one engine alone
+    dry = smk(tiny, "--configfile", "config/tiny.yaml", "--config", "engines=[yade]", "-n", "--forcerun", "run_yade")
+    assert "run_native" not in jobs_of(dry.stdout)
+
+
+def test_a_failing_engine_job_fails_alone(tmp_path):
+    wd = workdir(tmp_path)
+    bad = yaml.safe_load((ROOT / "scenes/verification/oblique_sliding.yaml").read_text())
+    bad["time"]["dt"] = 1e-3                    # far beyond the stable limit
+    (wd / "scenes/verification/unstable_dt.yaml").write_text(yaml.safe_dump(bad))
+    cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
+    cfg["scenes"] = ["scenes/verification/oblique_sliding.yaml", "scenes/verification/unstable_dt.yaml"]
+    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False}
+    (wd / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
+    p = smk(wd, "--configfile", "config/bad.yaml", "--keep-going", check=False)
+    assert p.returncode != 0
+    out = p.stdout + p.stderr
+    assert "exceeds the stable limit" in out
+    assert not (wd / "results/verification_unstable_dt/native/meta.json").exists()
+    assert (wd / "results/compare/verification_oblique_sliding/metrics.csv").exists()
