@@ -14,14 +14,14 @@ from . import __version__
 from .errors import SceneError, UnstableRun
 
 
-def _load(path, allow_unstable_dt=False, progress=False):
+def _load(path, allow_unstable_dt=False, progress=False, threads=1):
     from .scene import load_scene
     from .simulation import Simulation
-    return Simulation(load_scene(path), allow_unstable_dt=allow_unstable_dt, progress=progress)
+    return Simulation(load_scene(path), allow_unstable_dt=allow_unstable_dt, progress=progress, threads=threads)
 
 
 def cmd_run(args):
-    sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet)
+    sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet, threads=args.threads)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
     if args.consolidate_only:
@@ -68,6 +68,8 @@ def main(argv=None):
     r.add_argument("scene")
     r.add_argument("--out", help="result directory")
     r.add_argument("--quiet", action="store_true", help="no progress lines")
+    r.add_argument("--threads", type=int, default=1,
+                   help="threads for the pair loop (default 1); the same count gives bit-identical output")
     r.add_argument("--allow-unstable-dt", action="store_true",
                    help="run even when dt exceeds a contact's stable bound (stability studies)")
     r.add_argument("--save-state", metavar="FILE",

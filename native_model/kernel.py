@@ -16,7 +16,9 @@ import math
 
 import numpy as np
 
-from .jit import njit
+from numba import prange
+
+from .jit import njit, njit_parallel
 from .laws.normal import normal_spring_dashpot
 from .laws.rolling import rolling_resistance
 from .laws.tangential import tangential_history_slider
@@ -62,20 +64,20 @@ def _opened(es, mr, ks, kr):
 
 
 @njit
-def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas):
+def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+                F, T, FC, lo, hi):
+    """Contact forces of pairs lo..hi-1, accumulated into F, T (and FC when measuring)."""
     pos = p.pos
     vel = p.vel
     om = p.omega
     rad = p.radius
     mat = p.material
-    F = p.force
-    T = p.torque
     diss = 0.0
     elastic = 0.0
     ncontact = 0
     nlink = 0
     maxov = 0.0
-    for k in range(pairs.n[0]):
+    for k in range(lo, hi):
         i = pairs.i[k]
         j = pairs.j[k]
         dx = pos[j, 0] - pos[i, 0]
@@ -142,8 +144,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
                 if overlap / min(rad[i], rad[j]) > maxov:
                     maxov = overlap / min(rad[i], rad[j])
                 fm = math.sqrt(fn * fn + fs * fs)
-                p.fcontact[i] += fm
-                p.fcontact[j] += fm
+                FC[i] += fm
+                FC[j] += fm
         else:                                                               # linked, apart
             if pairs.flags[k] & TOUCHING:
                 diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
@@ -177,8 +179,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             F[j, 1] -= ft * ny
             if measure:
                 elastic += 0.5 * ft * ft / kt
-                p.fcontact[i] += abs(ft)
-                p.fcontact[j] += abs(ft)
+                FC[i] += abs(ft)
+                FC[j] += abs(ft)
         if measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
@@ -188,6 +190,50 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
         meas[NLINK] += nlink
         if maxov > meas[MAXOVERLAP]:
             meas[MAXOVERLAP] = maxov
+
+
+@njit_parallel
+def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas, work):
+    """The pair loop split into as many chunks as work.F has rows, one per thread, each
+    into its own force buffers, reduced in chunk order: race-free and, for a given chunk
+    count, bit-reproducible."""
+    nc = work.F.shape[0]
+    n = pairs.n[0]
+    N = p.pos.shape[0]
+    for c in prange(nc):
+        work.F[c, :, :] = 0.0
+        work.T[c, :] = 0.0
+        work.acc[c, :] = 0.0
+        work.meas[c, :] = 0.0
+        if measure:
+            work.FC[c, :] = 0.0
+        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, work.acc[c],
+                    work.meas[c], work.F[c], work.T[c], work.FC[c], (n * c) // nc, (n * (c + 1)) // nc)
+    for i in prange(N):
+        fx = 0.0
+        fy = 0.0
+        t = 0.0
+        fc = 0.0
+        for c in range(nc):
+            fx += work.F[c, i, 0]
+            fy += work.F[c, i, 1]
+            t += work.T[c, i]
+            if measure:
+                fc += work.FC[c, i]
+        p.force[i, 0] += fx
+        p.force[i, 1] += fy
+        p.torque[i] += t
+        if measure:
+            p.fcontact[i] += fc
+    for c in range(nc):
+        acc[DISS] += work.acc[c, DISS]
+        acc[NBROKEN] += work.acc[c, NBROKEN]
+        if measure:
+            meas[EL] += work.meas[c, EL]
+            meas[NCONTACT] += work.meas[c, NCONTACT]
+            meas[NLINK] += work.meas[c, NLINK]
+            if work.meas[c, MAXOVERLAP] > meas[MAXOVERLAP]:
+                meas[MAXOVERLAP] = work.meas[c, MAXOVERLAP]
 
 
 @njit
@@ -273,17 +319,14 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
 
 
 @njit
-def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf):
-    """v_{n+1/2} from F_n; measures kinetic and potential energy at t_n.
-
-    ``vhalf`` receives the synchronous velocity (v_{n-1/2} + v_{n+1/2}) / 2
-    when measuring (it is what final.csv reports).  Returns False on NaN/inf.
-    """
+def kick_range(p, dt, gx, gy, measure, vhalf, lo, hi):
+    """v_{n+1/2} from F_n for elements lo..hi-1.  Returns (work of the kinematic ones,
+    kinetic energy, potential energy, 1 if all finite else 0); energies only when measuring."""
     work = 0.0
     ke = 0.0
     pe = 0.0
-    finite = True
-    for i in range(p.pos.shape[0]):
+    finite = 1
+    for i in range(lo, hi):
         if p.fixed[i]:
             # power of the kinematic body on the elements: minus the force they exert on it
             work -= (p.force[i, 0] * p.vel[i, 0] + p.force[i, 1] * p.vel[i, 1]
@@ -304,10 +347,46 @@ def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf):
             vhalf[i, 1] = 0.5 * (vy + p.vel[i, 1])
             vhalf[i, 2] = 0.5 * (w + p.omega[i])
         if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(w)):
-            finite = False
+            finite = 0
         p.vel[i, 0] = vx
         p.vel[i, 1] = vy
         p.omega[i] = w
+    return work, ke, pe, finite
+
+
+@njit_parallel
+def kick_chunked(p, dt, gx, gy, measure, vhalf, red):
+    nc = red.shape[0]
+    n = p.pos.shape[0]
+    for c in prange(nc):
+        w, ke, pe, fin = kick_range(p, dt, gx, gy, measure, vhalf, (n * c) // nc, (n * (c + 1)) // nc)
+        red[c, 0] = w
+        red[c, 1] = ke
+        red[c, 2] = pe
+        red[c, 3] = fin
+
+
+@njit
+def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf, tw):
+    """v_{n+1/2} from F_n; measures kinetic and potential energy at t_n.
+
+    ``vhalf`` receives the synchronous velocity (v_{n-1/2} + v_{n+1/2}) / 2
+    when measuring (it is what final.csv reports).  Returns (work, finite).
+    """
+    if tw.F.shape[0] > 1:
+        kick_chunked(p, dt, gx, gy, measure, vhalf, tw.red)
+        work = 0.0
+        ke = 0.0
+        pe = 0.0
+        finite = True
+        for c in range(tw.red.shape[0]):        # chunk order: reproducible
+            work += tw.red[c, 0]
+            ke += tw.red[c, 1]
+            pe += tw.red[c, 2]
+            finite = finite and tw.red[c, 3] > 0.5
+    else:
+        work, ke, pe, fin = kick_range(p, dt, gx, gy, measure, vhalf, 0, p.pos.shape[0])
+        finite = fin == 1
     for w_ in range(walls.a.shape[0]):
         work += (walls.force[w_, 0] * walls.vel[w_, 0] + walls.force[w_, 1] * walls.vel[w_, 1]) * dt * -1.0
     if measure:
@@ -317,18 +396,38 @@ def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf):
 
 
 @njit
-def drift(p, walls, dt, half_skin):
-    """x_{n+1} = x_n + dt v_{n+1/2}; returns True when the neighbour lists need a rebuild."""
-    lim = half_skin * half_skin
-    rebuild = False
-    for i in range(p.pos.shape[0]):
+def drift_range(p, dt, lim, lo, hi):
+    rebuild = 0
+    for i in range(lo, hi):
         p.pos[i, 0] += dt * p.vel[i, 0]
         p.pos[i, 1] += dt * p.vel[i, 1]
         p.theta[i] += dt * p.omega[i]
         ex = p.pos[i, 0] - p.pos_ref[i, 0]
         ey = p.pos[i, 1] - p.pos_ref[i, 1]
         if ex * ex + ey * ey > lim:
-            rebuild = True
+            rebuild = 1
+    return rebuild
+
+
+@njit_parallel
+def drift_chunked(p, dt, lim, red):
+    nc = red.shape[0]
+    n = p.pos.shape[0]
+    for c in prange(nc):
+        red[c, 0] = drift_range(p, dt, lim, (n * c) // nc, (n * (c + 1)) // nc)
+
+
+@njit
+def drift(p, walls, dt, half_skin, tw):
+    """x_{n+1} = x_n + dt v_{n+1/2}; returns True when the neighbour lists need a rebuild."""
+    lim = half_skin * half_skin
+    if tw.F.shape[0] > 1:
+        drift_chunked(p, dt, lim, tw.red)
+        rebuild = False
+        for c in range(tw.red.shape[0]):
+            rebuild = rebuild or tw.red[c, 0] > 0.5
+    else:
+        rebuild = drift_range(p, dt, lim, 0, p.pos.shape[0]) == 1
     for w in range(walls.a.shape[0]):
         walls.a[w, 0] += dt * walls.vel[w, 0]
         walls.a[w, 1] += dt * walls.vel[w, 1]
@@ -371,7 +470,7 @@ def rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl):
 
 @njit
 def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
-            acc, meas, vhalf, nsteps, measure_first, drift_last):
+            acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
     """Advance ``nsteps`` steps.  Returns (steps_done, status).
 
     The first step measures the energies (``meas``) at its time; the last
@@ -394,7 +493,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         acc[WORK] += acc[PENDING_WORK]
         acc[PENDING_WORK] = 0.0
         ctrl[C_PENDING_DRIFT] = 0
-        if drift(p, walls, dt, 0.5 * skin):
+        if drift(p, walls, dt, 0.5 * skin, tw):
             ctrl[C_REBUILD] = 1
     for step in range(nsteps):
         if ctrl[C_REBUILD]:
@@ -409,7 +508,12 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         p.torque[:] = 0.0
         if has_walls:
             walls.force[:, :] = 0.0
-        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas)
+        if tw.F.shape[0] > 1:
+            pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+                                tw)
+        else:
+            pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+                        p.force, p.torque, p.fcontact, 0, pairs.n[0])
         if has_walls:
             wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas)
             for w in range(walls.a.shape[0]):
@@ -418,7 +522,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
                 if measure:
                     walls.fmeas[w, 0] = walls.force[w, 0]
                     walls.fmeas[w, 1] = walls.force[w, 1]
-        work, finite = kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf)
+        work, finite = kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf, tw)
         if measure:
             meas[M_DISS] = acc[DISS]
             meas[M_WORK] = acc[WORK]
@@ -430,6 +534,6 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
             ctrl[C_PENDING_DRIFT] = 1
             return nsteps, OK
         acc[WORK] += work
-        if drift(p, walls, dt, 0.5 * skin):
+        if drift(p, walls, dt, 0.5 * skin, tw):
             ctrl[C_REBUILD] = 1
     return nsteps, OK

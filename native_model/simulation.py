@@ -25,7 +25,7 @@ from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_met
 from .params import CD, KT
 from .stability import AUTO_FRACTION, WARN_FRACTION, contact_bounds, limiting
 from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
-                    grow)
+                    grow, thread_work)
 
 
 @dataclass
@@ -36,6 +36,13 @@ class RunResult:
     message: str = ""
 
 
+def _threading_layer():
+    try:
+        return numba.threading_layer()
+    except ValueError:
+        return None
+
+
 class Simulation:
     """One scene's state and its run.
 
@@ -43,9 +50,10 @@ class Simulation:
     stability studies; the run-time guard still stops a blow-up).
     """
 
-    def __init__(self, scene, allow_unstable_dt=False, progress=False):
+    def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
         self.scene = scene
         self.progress = progress
+        self.threads = max(1, int(threads))
         mass, inertia = scene.masses()
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
@@ -117,6 +125,7 @@ class Simulation:
         self.acc = np.zeros(4)
         self.meas = np.zeros(kernel.NMEAS)
         self.vsync = np.zeros((n, 3))
+        self.work = thread_work(self.threads, n, kernel.NMEAS)
         self.steps_done = 0
         self.compile_seconds = None
         self._rebuild_now()
@@ -125,9 +134,11 @@ class Simulation:
     # ------------------------------------------------------------ kernels
     def _call(self, nsteps, measure, drift_last):
         t0 = time.perf_counter()
+        if self.threads > 1:
+            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
         out = kernel.advance(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
                              self.wscratch, self.broken, self.P, self.PW, self.settings, self.ctrl,
-                             self.acc, self.meas, self.vsync, nsteps, measure, drift_last)
+                             self.acc, self.meas, self.vsync, self.work, nsteps, measure, drift_last)
         if self.compile_seconds is None:
             self.compile_seconds = time.perf_counter() - t0
         return out
@@ -227,7 +238,8 @@ class Simulation:
             "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles,
             "status": status, "message": message, "warnings": self.warnings,
             "laws": self.scene.laws, "mass_model": self.scene.mass_model,
-            "threads": 1, "numba_version": numba.__version__,
+            "threads": self.threads, "numba_version": numba.__version__,
+            "threading_layer": _threading_layer() if self.threads > 1 else None,
             "neighbor_rebuilds": int(self.ctrl[kernel.C_NREBUILDS]),
         }
 

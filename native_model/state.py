@@ -67,6 +67,25 @@ class WallPairs(NamedTuple):
     n: np.ndarray            # (1,) int64
 
 
+class ThreadWork(NamedTuple):
+    """Per-chunk buffers of the threaded pair loop (one chunk per thread)."""
+    F: np.ndarray            # (chunks, N, 2)
+    T: np.ndarray            # (chunks, N)
+    FC: np.ndarray           # (chunks, N)
+    acc: np.ndarray          # (chunks, 4)
+    meas: np.ndarray         # (chunks, NMEAS)
+    red: np.ndarray          # (chunks, 4) per-chunk sums of the kick and drift loops
+
+
+def thread_work(chunks, n, nmeas):
+    c = max(int(chunks), 1)
+    if c == 1:               # the serial loop writes straight into the particle arrays
+        return ThreadWork(np.zeros((1, 1, 2)), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 4)),
+                          np.zeros((1, nmeas)), np.zeros((1, 4)))
+    return ThreadWork(np.zeros((c, n, 2)), np.zeros((c, n)), np.zeros((c, n)), np.zeros((c, 4)),
+                      np.zeros((c, nmeas)), np.zeros((c, 4)))
+
+
 class BrokenSet(NamedTuple):
     """Sorted keys i*N + j of cut pairs that left the pair list (no-relink scenes)."""
     keys: np.ndarray         # (cap,) int64

@@ -40,10 +40,13 @@ def test_run_writes_the_common_layout(tmp_path):
     assert final["x"].iloc[1] == 0.0025                       # the fixed element stayed
 
 
-def test_same_scene_gives_bit_identical_output(tmp_path):
+@pytest.mark.parametrize("threads", [1, 2])
+def test_same_scene_and_thread_count_give_bit_identical_output(tmp_path, threads):
+    scene = ROOT / "scenes" / "small" / "fig09_root12_v04.yaml"
     for k in (1, 2):
-        assert cli("run", TWO_DISKS, "--out", tmp_path / str(k), "--quiet").returncode == 0
-    for name in ("timeseries.csv", "final.csv"):
+        p = cli("run", scene, "--out", tmp_path / str(k), "--quiet", "--threads", threads)
+        assert p.returncode == 0, p.stderr
+    for name in ("timeseries.csv", "final.csv", "links.csv"):
         assert (tmp_path / "1" / name).read_bytes() == (tmp_path / "2" / name).read_bytes()
 
 

@@ -40,9 +40,10 @@ def random_scene(seed, n_side=6, relink=True):
     return scene_from_dict(d, "<random>")
 
 
-@pytest.mark.parametrize("seed,relink", [(1, True), (2, False), (3, True)])
-def test_kernel_matches_reference(seed, relink):
-    sim = Simulation(random_scene(seed, relink=relink))
+@pytest.mark.parametrize("seed,relink,threads", [(1, True, 1), (2, False, 1), (3, True, 1), (1, True, 2),
+                                                 (2, False, 2)])
+def test_kernel_matches_reference(seed, relink, threads):
+    sim = Simulation(random_scene(seed, relink=relink), threads=threads)
     ref = Reference(sim)
     nsteps = 300
     for _ in range(nsteps):

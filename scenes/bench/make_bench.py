@@ -1,0 +1,32 @@
+"""Write the benchmark scenes (every engine runs them): the paper's hex block of 2856 elements
+and a 16x larger one of 45,696, settling under gravity in their container, no tension, sphere
+mass, no stages.
+
+    python scenes/bench/make_bench.py
+"""
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+MATS = {"soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.75},
+        "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.04, "eta_s": 0.02, "mu": 0.75}}
+
+
+def scene(name, size, rows, steps=2000, dt=1.0e-6):
+    return {"name": name, "mass": {"model": "sphere"}, "gravity": [0.0, -9.81],
+            "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 4},
+            "materials": MATS,
+            "block": {"packing": "hex", "size": list(size), "radius": 1.0e-3, "rows": rows,
+                      "material": "soil", "container": {"material": "wall"}}}
+
+
+def main():
+    for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45696", (0.48, 0.32), 192)):
+        (HERE / f"{name}.yaml").write_text("# Written by scenes/bench/make_bench.py\n"
+                                           + yaml.safe_dump(scene(name, size, rows), sort_keys=False,
+                                                            default_flow_style=None))
+
+
+if __name__ == "__main__":
+    main()

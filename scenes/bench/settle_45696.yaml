@@ -1,0 +1,16 @@
+# Written by scenes/bench/make_bench.py
+name: settle_45696
+mass: {model: sphere}
+gravity: [0.0, -9.81]
+time: {dt: 1.0e-06, duration: 0.002}
+output: {every: 0.0005}
+materials:
+  soil: {density: 2650, kn: 1200, ks: 300, eta_n: 0.01, eta_s: 0.005, mu: 0.75}
+  wall: {kn: 12000, ks: 3000, eta_n: 0.04, eta_s: 0.02, mu: 0.75}
+block:
+  packing: hex
+  size: [0.48, 0.32]
+  radius: 0.001
+  rows: 192
+  material: soil
+  container: {material: wall}
