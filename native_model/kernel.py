@@ -192,39 +192,30 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             meas[MAXOVERLAP] = maxov
 
 
+@njit
+def _zero_chunk(F, T, FC, acc, meas, measure):
+    F[:, :] = 0.0
+    T[:] = 0.0
+    acc[:] = 0.0
+    meas[:] = 0.0
+    if measure:
+        FC[:] = 0.0
+
+
 @njit_parallel
 def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas, work):
     """The pair loop split into as many chunks as work.F has rows, one per thread, each
-    into its own force buffers, reduced in chunk order: race-free and, for a given chunk
-    count, bit-reproducible."""
+    into its own force buffers; kick_drift sums them per element in chunk order:
+    race-free and, for a given chunk count, bit-reproducible.  (The work inside the
+    parallel loops is in plain functions: Numba's parfor rewrites of array code in a
+    prange body lost writes in this version.)"""
     nc = work.F.shape[0]
     n = pairs.n[0]
     N = p.pos.shape[0]
     for c in prange(nc):
-        work.F[c, :, :] = 0.0
-        work.T[c, :] = 0.0
-        work.acc[c, :] = 0.0
-        work.meas[c, :] = 0.0
-        if measure:
-            work.FC[c, :] = 0.0
+        _zero_chunk(work.F[c], work.T[c], work.FC[c], work.acc[c], work.meas[c], measure)
         pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, work.acc[c],
                     work.meas[c], work.F[c], work.T[c], work.FC[c], (n * c) // nc, (n * (c + 1)) // nc)
-    for i in prange(N):
-        fx = 0.0
-        fy = 0.0
-        t = 0.0
-        fc = 0.0
-        for c in range(nc):
-            fx += work.F[c, i, 0]
-            fy += work.F[c, i, 1]
-            t += work.T[c, i]
-            if measure:
-                fc += work.FC[c, i]
-        p.force[i, 0] += fx
-        p.force[i, 1] += fy
-        p.torque[i] += t
-        if measure:
-            p.fcontact[i] += fc
     for c in range(nc):
         acc[DISS] += work.acc[c, DISS]
         acc[NBROKEN] += work.acc[c, NBROKEN]
@@ -319,80 +310,130 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
 
 
 @njit
-def kick_range(p, dt, gx, gy, measure, vhalf, lo, hi):
-    """v_{n+1/2} from F_n for elements lo..hi-1.  Returns (work of the kinematic ones,
-    kinetic energy, potential energy, 1 if all finite else 0); energies only when measuring."""
+def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, lim, lo, hi):
+    """For elements lo..hi-1: v_{n+1/2} from F_n (the particle arrays plus the nc chunk
+    buffers, summed in chunk order), then, if do_drift, x_{n+1} = x_n + dt v_{n+1/2}.
+    Returns (work of the kinematic elements, kinetic and potential energy at t_n when
+    measuring, 1 if all finite, 1 if one moved more than the half skin)."""
     work = 0.0
     ke = 0.0
     pe = 0.0
     finite = 1
+    rebuild = 0
     for i in range(lo, hi):
+        fx = p.force[i, 0]
+        fy = p.force[i, 1]
+        tq = p.torque[i]
+        for c in range(nc):
+            fx += WF[c, i, 0]
+            fy += WF[c, i, 1]
+            tq += WT[c, i]
+            if measure:
+                p.fcontact[i] += WFC[c, i]
         if p.fixed[i]:
             # power of the kinematic body on the elements: minus the force they exert on it
-            work -= (p.force[i, 0] * p.vel[i, 0] + p.force[i, 1] * p.vel[i, 1]
-                     + p.torque[i] * p.omega[i]) * dt
+            work -= (fx * p.vel[i, 0] + fy * p.vel[i, 1] + tq * p.omega[i]) * dt
+            vx = p.vel[i, 0]
+            vy = p.vel[i, 1]
+            w = p.omega[i]
             if measure:
-                vhalf[i, 0] = p.vel[i, 0]
-                vhalf[i, 1] = p.vel[i, 1]
-                vhalf[i, 2] = p.omega[i]
-            continue
-        vx = p.vel[i, 0] + dt * (p.force[i, 0] * p.inv_mass[i] + gx)
-        vy = p.vel[i, 1] + dt * (p.force[i, 1] * p.inv_mass[i] + gy)
-        w = p.omega[i] + dt * p.torque[i] * p.inv_inertia[i]
-        if measure:
-            ke += 0.5 * p.mass[i] * (vx * p.vel[i, 0] + vy * p.vel[i, 1])
-            ke += 0.5 * p.inertia[i] * w * p.omega[i]
-            pe -= p.mass[i] * (gx * p.pos[i, 0] + gy * p.pos[i, 1])
-            vhalf[i, 0] = 0.5 * (vx + p.vel[i, 0])
-            vhalf[i, 1] = 0.5 * (vy + p.vel[i, 1])
-            vhalf[i, 2] = 0.5 * (w + p.omega[i])
-        if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(w)):
-            finite = 0
-        p.vel[i, 0] = vx
-        p.vel[i, 1] = vy
-        p.omega[i] = w
-    return work, ke, pe, finite
+                vhalf[i, 0] = vx
+                vhalf[i, 1] = vy
+                vhalf[i, 2] = w
+        else:
+            vx = p.vel[i, 0] + dt * (fx * p.inv_mass[i] + gx)
+            vy = p.vel[i, 1] + dt * (fy * p.inv_mass[i] + gy)
+            w = p.omega[i] + dt * tq * p.inv_inertia[i]
+            if measure:
+                ke += 0.5 * p.mass[i] * (vx * p.vel[i, 0] + vy * p.vel[i, 1])
+                ke += 0.5 * p.inertia[i] * w * p.omega[i]
+                pe -= p.mass[i] * (gx * p.pos[i, 0] + gy * p.pos[i, 1])
+                vhalf[i, 0] = 0.5 * (vx + p.vel[i, 0])
+                vhalf[i, 1] = 0.5 * (vy + p.vel[i, 1])
+                vhalf[i, 2] = 0.5 * (w + p.omega[i])
+            if not (math.isfinite(vx) and math.isfinite(vy) and math.isfinite(w)):
+                finite = 0
+            p.vel[i, 0] = vx
+            p.vel[i, 1] = vy
+            p.omega[i] = w
+        if do_drift:
+            p.pos[i, 0] += dt * vx
+            p.pos[i, 1] += dt * vy
+            p.theta[i] += dt * w
+            ex = p.pos[i, 0] - p.pos_ref[i, 0]
+            ey = p.pos[i, 1] - p.pos_ref[i, 1]
+            if ex * ex + ey * ey > lim:
+                rebuild = 1
+    return work, ke, pe, finite, rebuild
 
 
 @njit_parallel
-def kick_chunked(p, dt, gx, gy, measure, vhalf, red):
-    nc = red.shape[0]
+def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim):
+    nc = tw.red.shape[0]
     n = p.pos.shape[0]
     for c in prange(nc):
-        w, ke, pe, fin = kick_range(p, dt, gx, gy, measure, vhalf, (n * c) // nc, (n * (c + 1)) // nc)
-        red[c, 0] = w
-        red[c, 1] = ke
-        red[c, 2] = pe
-        red[c, 3] = fin
+        w, ke, pe, fin, reb = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, nc,
+                                               do_drift, lim, (n * c) // nc, (n * (c + 1)) // nc)
+        _store(tw.red[c], w, ke, pe, fin + 2 * reb)
 
 
 @njit
-def kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf, tw):
-    """v_{n+1/2} from F_n; measures kinetic and potential energy at t_n.
+def _store(row, a, b, c, d):
+    row[0] = a
+    row[1] = b
+    row[2] = c
+    row[3] = d
 
-    ``vhalf`` receives the synchronous velocity (v_{n-1/2} + v_{n+1/2}) / 2
-    when measuring (it is what final.csv reports).  Returns (work, finite).
-    """
+
+@njit
+def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_skin):
+    """Kick (and drift, unless do_drift is False) every element; measures kinetic and
+    potential energy at t_n.  ``vhalf`` receives the synchronous velocity
+    (v_{n-1/2} + v_{n+1/2}) / 2 when measuring (what final.csv reports).
+    Returns (work of the kinematic bodies, all finite, rebuild needed)."""
+    lim = half_skin * half_skin
     if tw.F.shape[0] > 1:
-        kick_chunked(p, dt, gx, gy, measure, vhalf, tw.red)
+        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim)
         work = 0.0
         ke = 0.0
         pe = 0.0
         finite = True
+        rebuild = False
         for c in range(tw.red.shape[0]):        # chunk order: reproducible
             work += tw.red[c, 0]
             ke += tw.red[c, 1]
             pe += tw.red[c, 2]
-            finite = finite and tw.red[c, 3] > 0.5
+            flag = int(tw.red[c, 3])
+            finite = finite and (flag & 1) == 1
+            rebuild = rebuild or (flag & 2) == 2
     else:
-        work, ke, pe, fin = kick_range(p, dt, gx, gy, measure, vhalf, 0, p.pos.shape[0])
+        work, ke, pe, fin, reb = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, 0,
+                                                  do_drift, lim, 0, p.pos.shape[0])
         finite = fin == 1
+        rebuild = reb == 1
     for w_ in range(walls.a.shape[0]):
         work += (walls.force[w_, 0] * walls.vel[w_, 0] + walls.force[w_, 1] * walls.vel[w_, 1]) * dt * -1.0
+    if do_drift and drift_walls(walls, dt, lim):
+        rebuild = True
     if measure:
         meas[KE] = ke
         meas[PE] = pe
-    return work, finite
+    return work, finite, rebuild
+
+
+@njit
+def drift_walls(walls, dt, lim):
+    rebuild = False
+    for w in range(walls.a.shape[0]):
+        walls.a[w, 0] += dt * walls.vel[w, 0]
+        walls.a[w, 1] += dt * walls.vel[w, 1]
+        walls.b[w, 0] += dt * walls.vel[w, 0]
+        walls.b[w, 1] += dt * walls.vel[w, 1]
+        ex = walls.a[w, 0] - walls.a_ref[w, 0]
+        ey = walls.a[w, 1] - walls.a_ref[w, 1]
+        if ex * ex + ey * ey > lim:
+            rebuild = True
+    return rebuild
 
 
 @njit
@@ -428,15 +469,8 @@ def drift(p, walls, dt, half_skin, tw):
             rebuild = rebuild or tw.red[c, 0] > 0.5
     else:
         rebuild = drift_range(p, dt, lim, 0, p.pos.shape[0]) == 1
-    for w in range(walls.a.shape[0]):
-        walls.a[w, 0] += dt * walls.vel[w, 0]
-        walls.a[w, 1] += dt * walls.vel[w, 1]
-        walls.b[w, 0] += dt * walls.vel[w, 0]
-        walls.b[w, 1] += dt * walls.vel[w, 1]
-        ex = walls.a[w, 0] - walls.a_ref[w, 0]
-        ey = walls.a[w, 1] - walls.a_ref[w, 1]
-        if ex * ex + ey * ey > lim:
-            rebuild = True
+    if drift_walls(walls, dt, lim):
+        rebuild = True
     return rebuild
 
 
@@ -522,18 +556,19 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
                 if measure:
                     walls.fmeas[w, 0] = walls.force[w, 0]
                     walls.fmeas[w, 1] = walls.force[w, 1]
-        work, finite = kick(p, walls, dt, gx, gy, measure, acc, meas, vhalf, tw)
+        do_drift = not (step == nsteps - 1 and not drift_last)
+        work, finite, reb = kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, 0.5 * skin)
         if measure:
             meas[M_DISS] = acc[DISS]
             meas[M_WORK] = acc[WORK]
             meas[M_NBROKEN] = acc[NBROKEN]
         if not finite:
             return step, NONFINITE
-        if step == nsteps - 1 and not drift_last:
+        if not do_drift:
             acc[PENDING_WORK] = work
             ctrl[C_PENDING_DRIFT] = 1
             return nsteps, OK
         acc[WORK] += work
-        if drift(p, walls, dt, 0.5 * skin, tw):
+        if reb:
             ctrl[C_REBUILD] = 1
     return nsteps, OK
