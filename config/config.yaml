@@ -27,3 +27,4 @@ studies:
     cut_reference_factor: 0.25
   stability: true
   extreme_cases: true
+  bench: true

@@ -19,3 +19,4 @@ studies:
   convergence: null
   stability: false
   extreme_cases: false
+  bench: false

@@ -13,3 +13,4 @@ studies:
     cut_scene: null
   stability: true
   extreme_cases: false
+  bench: false

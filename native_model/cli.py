@@ -60,6 +60,14 @@ def cmd_bounds(args):
     return 0
 
 
+def cmd_bench(args):
+    from .bench import report, run_bench
+    rows = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")))
+    print(report(rows))
+    print(f"-> {args.out}", file=sys.stderr)
+    return 0
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="native_model", description=__doc__.splitlines()[0])
     ap.add_argument("--version", action="version", version=f"native_model {__version__}")
@@ -87,6 +95,12 @@ def main(argv=None):
     b = sub.add_parser("bounds", help="print the stable time step of every contact type")
     b.add_argument("scene")
     b.set_defaults(fn=cmd_bounds)
+    c = sub.add_parser("bench", help="the same scenes on native (1, 2 threads), YADE and LIGGGHTS: element-steps/s")
+    c.add_argument("--out", default="results/bench/bench.csv")
+    c.add_argument("--steps", type=int, default=2000)
+    c.add_argument("--full", action="store_true", help="also the full paper schedule of fig09 (about a minute)")
+    c.add_argument("--engines", default="native,yade,liggghts")
+    c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
     try:
         return args.fn(args)

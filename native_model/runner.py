@@ -398,7 +398,9 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
     meta = sim.meta(status, wall, message)
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
-    meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness)
+    meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness,
+                soil_density=float(scene.materials[scene.block["material"]].get("density", 0.0))
+                if scene.block else None)
     if out is not None:
         write_final(out / "final.csv", sim.final_rows())
         write_links(sim, out / "links.csv")

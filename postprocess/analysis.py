@@ -137,9 +137,12 @@ def loosening(run):
             & (before["y"] <= st["surface"])).to_numpy()
     ts = run.timeseries
     c = ts[ts["stage"] == "cutting"]
-    return {"zone_elements": int(zone.sum()),
-            "porosity_before": occupied_porosity(before[zone]),
-            "porosity_after": occupied_porosity(run.final[zone]),
+    phi0, phi1 = occupied_porosity(before[zone]), occupied_porosity(run.final[zone])
+    out = {"zone_elements": int(zone.sum()), "porosity_before": phi0, "porosity_after": phi1}
+    rho = (run.meta.get("soil_density") or 0.0)
+    if rho:            # bulk density of the zone in the 2D sense: solid fraction x particle density
+        out.update(bulk_density_before=(1.0 - phi0) * rho, bulk_density_after=(1.0 - phi1) * rho)
+    return {**out,
             "links_broken_in_cut": int(c["n_links_broken"].iloc[-1] - c["n_links_broken"].iloc[0])}
 
 

@@ -1,5 +1,5 @@
 """Write the benchmark scenes (every engine runs them): the paper's hex block of 2856 elements
-and a 16x larger one of 45,696, settling under gravity in their container, no tension, sphere
+and a 16x larger one of 45,984 (96 rows of 240/239), settling under gravity in their container, no tension, sphere
 mass, no stages.
 
     python scenes/bench/make_bench.py
@@ -22,7 +22,7 @@ def scene(name, size, rows, steps=2000, dt=1.0e-6):
 
 
 def main():
-    for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45696", (0.48, 0.32), 192)):
+    for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45984", (0.48, 0.32), 192)):
         (HERE / f"{name}.yaml").write_text("# Written by scenes/bench/make_bench.py\n"
                                            + yaml.safe_dump(scene(name, size, rows), sort_keys=False,
                                                             default_flow_style=None))

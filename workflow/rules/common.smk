@@ -89,6 +89,8 @@ def study_targets():
         t.append("results/studies/stability/map.png")
     if STUDIES.get("extreme_cases"):
         t.append("results/studies/extreme_cases.html")
+    if STUDIES.get("bench"):
+        t.append("results/bench/bench.csv")
     return t
 
 

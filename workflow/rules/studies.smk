@@ -79,3 +79,19 @@ rule extreme_cases:
         "../envs/python.yaml"
     script:
         "../scripts/extreme_cases.py"
+
+
+rule bench:
+    """Native (1, 2 threads) against YADE and LIGGGHTS on the same scenes, in one run."""
+    output:
+        report("results/bench/bench.csv", caption="../report/bench.rst", category="Studies", subcategory="speed"),
+    log:
+        "results/logs/bench.log",
+    params:
+        py=PY,
+        engines=",".join(ENGINES),
+    conda:
+        "../envs/python.yaml"
+    shell:
+        "{params.py} -m native_model bench --out {output} --engines {params.engines} > {log} 2>&1 "
+        "|| (tail -5 {log} >&2; exit 1)"

@@ -32,3 +32,4 @@ properties:
               cut_reference_factor: {type: number, exclusiveMinimum: 0}
       stability: {type: boolean}
       extreme_cases: {type: boolean}
+      bench: {type: boolean}

@@ -1,5 +1,5 @@
 # Written by scenes/bench/make_bench.py
-name: settle_45696
+name: settle_45984
 mass: {model: sphere}
 gravity: [0.0, -9.81]
 time: {dt: 1.0e-06, duration: 0.002}

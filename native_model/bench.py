@@ -1,0 +1,140 @@
+"""Benchmark: the same scenes on native (1 and 2 threads), YADE and LIGGGHTS, in one run.
+
+    python -m native_model bench [--out results/bench/bench.csv] [--steps 2000] [--full]
+
+Every engine runs as its own process through its real command line; element-steps/s come
+from each engine's own loop time (native: meta.json minus the first call, which holds a cold
+compile; YADE: meta.json; LIGGGHTS: its "Loop time"); peak memory is the process's maximum
+resident set (wait4).  Ratios are taken within this one run: the machines are shared and
+noisy, so the absolute rates are context only.
+"""
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCH = ROOT / "scenes" / "bench"
+
+
+def _popen_rusage(cmd, cwd=None):
+    """Run cmd; return (returncode, stdout, stderr, wall seconds, peak RSS in MB) of that process alone."""
+    t0 = time.perf_counter()
+    with tempfile.TemporaryFile("w+") as fo, tempfile.TemporaryFile("w+") as fe:
+        proc = subprocess.Popen(cmd, cwd=cwd or ROOT, stdout=fo, stderr=fe, text=True)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        fo.seek(0)
+        fe.seek(0)
+        rc = os.waitstatus_to_exitcode(status)
+        return rc, fo.read(), fe.read(), wall, usage.ru_maxrss / 1024.0
+
+
+def native(scene, out, threads):
+    rc, _, err, wall, rss = _popen_rusage([sys.executable, "-m", "native_model", "run", str(scene), "--out",
+                                           str(out), "--quiet", "--threads", str(threads)])
+    if rc != 0:
+        raise RuntimeError(err)
+    m = json.loads((out / "meta.json").read_text())
+    loop = m["wall_seconds"] - (m["compile_seconds"] or 0.0)
+    return {"steps": m["steps"] - 1, "n": m["n_particles"], "loop_seconds": loop, "peak_rss_mb": rss,
+            "compile_seconds": m["compile_seconds"], "process_seconds": wall}
+
+
+def yade(scene_json, out):
+    rc, _, err, wall, rss = _popen_rusage(["yade", "-n", "-x", str(ROOT / "yade_scripts" / "run_scene.py"),
+                                           str(scene_json), "--out", str(out)])
+    if rc != 0:
+        raise RuntimeError(err[-500:])
+    m = json.loads((out / "meta.json").read_text())
+    return {"steps": m["steps"], "n": m["n_particles"], "loop_seconds": m["wall_seconds"], "peak_rss_mb": rss,
+            "compile_seconds": 0.0, "process_seconds": wall}
+
+
+def liggghts(scene_json, out):
+    rc, _, err, wall, rss = _popen_rusage([sys.executable, "-m", "liggghts_scripts", "run", str(scene_json),
+                                           "--out", str(out)])
+    if rc != 0:
+        raise RuntimeError(err[-500:])
+    log = (out / "liggghts" / "log.liggghts").read_text()
+    loops = [(float(a), int(b), int(c)) for a, b, c in
+             re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", log)]
+    loop = sum(a for a, _, _ in loops)
+    steps = sum(b for _, b, _ in loops)
+    return {"steps": steps, "n": loops[0][2], "loop_seconds": loop, "peak_rss_mb": rss, "compile_seconds": 0.0,
+            "process_seconds": wall}
+
+
+def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts")):
+    from .resolve import resolved_scene
+    from .scene import load_scene, scene_from_dict
+    from .simulation import Simulation
+    import yaml
+    rows = []
+    work = Path(tempfile.mkdtemp(prefix="bench-"))
+    cases = [("settle_2856", BENCH / "settle_2856.yaml", ("native1", "native2", "yade", "liggghts")),
+             ("settle_45984", BENCH / "settle_45984.yaml", ("native1", "native2"))]
+    if full:
+        cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2")))
+    for name, path, which in cases:
+        d = yaml.safe_load(path.read_text())
+        if "stages" not in d:
+            d["time"]["duration"] = steps * d["time"]["dt"]
+            d["output"]["every"] = d["time"]["duration"] / 4
+        scene_file = work / f"{name}.yaml"
+        scene_file.write_text(yaml.safe_dump(d))
+        scene_json = work / f"{name}.json"
+        scene_json.write_text(json.dumps(resolved_scene(Simulation(scene_from_dict(d, str(path)),
+                                                                   allow_unstable_dt=True))))
+        for eng in which:
+            base = eng.rstrip("12")
+            if base not in engines or (base != "native" and shutil.which(base) is None):
+                continue
+            print(f"[bench] {name} on {eng} ...", file=sys.stderr, flush=True)
+            if base == "native":
+                r = native(scene_file, work / f"{name}_{eng}", int(eng[-1]))
+            elif base == "yade":
+                r = yade(scene_json, work / f"{name}_{eng}")
+            else:
+                r = liggghts(scene_json, work / f"{name}_{eng}")
+            r.update(scene=name, engine=base, threads=int(eng[-1]) if base == "native" else 1)
+            r["element_steps_per_s"] = r["n"] * r["steps"] / r["loop_seconds"]
+            rows.append(r)
+    out_csv = Path(out_csv)
+    out_csv.parent.mkdir(parents=True, exist_ok=True)
+    cols = ["scene", "engine", "threads", "n", "steps", "loop_seconds", "element_steps_per_s", "peak_rss_mb",
+            "compile_seconds", "process_seconds"]
+    with open(out_csv, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    shutil.rmtree(work, ignore_errors=True)
+    return rows
+
+
+def report(rows):
+    lines = [f"{'scene':18s} {'engine':9s} {'thr':>3s} {'elements':>8s} {'steps':>7s} {'el-steps/s':>11s} "
+             f"{'peak MB':>8s} {'compile s':>9s}"]
+    for r in rows:
+        lines.append(f"{r['scene']:18s} {r['engine']:9s} {r['threads']:3d} {r['n']:8d} {r['steps']:7d} "
+                     f"{r['element_steps_per_s']:11.3g} {r['peak_rss_mb']:8.0f} {r['compile_seconds'] or 0:9.2f}")
+    rate = {(r["scene"], r["engine"], r["threads"]): r["element_steps_per_s"] for r in rows}
+    n1 = rate.get(("settle_2856", "native", 1))
+    for other in ("yade", "liggghts"):
+        o = rate.get(("settle_2856", other, 1))
+        if n1 and o:
+            lines.append(f"settle_2856: native (1 thread) / {other} = {n1 / o:.1f}x")
+    for sc in ("settle_2856", "settle_45984", "paper_fig09_full"):
+        a, b = rate.get((sc, "native", 1)), rate.get((sc, "native", 2))
+        if a and b:
+            lines.append(f"{sc}: 2 threads / 1 thread = {b / a:.2f}x")
+    a, b = rate.get(("settle_2856", "native", 1)), rate.get(("settle_45984", "native", 1))
+    if a and b:
+        lines.append(f"cost per element-step, 45,984 vs 2,856 elements (1 thread): {a / b:.2f}x")
+    return "\n".join(lines)
