@@ -1,60 +1,54 @@
-"""Stable / unstable over dt and damping ratio for the element-wall normal contact, with the
+"""Stable / unstable over dt and damping for the contact types the paper's model uses, with
+the predicted bound drawn over each (native engine; snakemake script)."""
 import sys
-sys.stderr = open(snakemake.log[0], "w")
-predicted bound drawn over it (native engine; snakemake script)."""
-import math
 
-import matplotlib
+sys.stderr = open(snakemake.log[0], "w")
+import math  # noqa: E402
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from native_model import Simulation, UnstableRun, scene_from_dict  # noqa: E402
-from native_model.stability import spring_dashpot_bound  # noqa: E402
+from native_model import probes  # noqa: E402
 
-R, RHO, KN, G = 1e-3, 2650.0, 12000.0, 9.81
-M = 4 / 3 * math.pi * R ** 3 * RHO
-OMEGA = math.sqrt(KN / M)
-
-
-def stable(zeta, h):
-    c = 2 * zeta * math.sqrt(KN * M)
-    d = {"name": "stability", "mass": {"model": "sphere"}, "gravity": [0, -G],
-         "time": {"dt": h, "duration": 3000 * h}, "output": {"every": 50 * h},
-         "materials": {"soil": {"density": RHO, "kn": 1200, "ks": 0, "eta_n": 0, "eta_s": 0, "mu": 0.5},
-                       "wall": {"kn": KN, "ks": 0, "eta_n": c, "eta_s": 0, "mu": 0.5}},
-         "particles": [{"x": 0.0, "y": R - M * G / KN, "r": R, "material": "soil", "vy": -1e-5}],
-         "walls": [{"from": [-0.01, 0.0], "to": [0.01, 0.0], "material": "wall"}],
-         "checks": {"initial_overlap_tolerance": 0.1}}
-    try:
-        Simulation(scene_from_dict(d, "<map>"), allow_unstable_dt=True).run()
-        return True
-    except UnstableRun:
-        return False
-
-
+PARAMS = {"wall normal": [0.0, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0],
+          "wall tangential + rotation": [0.0, 0.3, 1.0, 3.0, 10.0],
+          "pair, contact + link": [0.0, 0.3, 1.0, 3.0],
+          "Maxwell link": [math.inf, 10.0, 1.0, 0.1, 0.01]}
+FRACTIONS = np.round(np.arange(0.6, 1.45, 0.1), 2)
 rows = []
-for zeta in [0.0, 0.1, 0.3, 0.6, 1.0, 2.0, 5.0, 10.0, 30.0]:
-    b = spring_dashpot_bound(KN, 2 * zeta * math.sqrt(KN * M), M)
-    for frac in np.round(np.arange(0.6, 1.45, 0.05), 3):
-        rows.append({"zeta": zeta, "dt_over_bound": frac, "omega_dt": OMEGA * b * frac,
-                     "stable": stable(zeta, b * frac)})
+for kind, params in PARAMS.items():
+    undamped = probes.PROBES[kind](math.inf if kind == "Maxwell link" else 0.0)[1]
+    for q in params:
+        make, bound = probes.PROBES[kind](q)
+        for frac in FRACTIONS:
+            rows.append({"contact": kind, "parameter": q, "dt_over_bound": frac,
+                         "dt_over_undamped_bound": frac * bound / undamped,
+                         "predicted_over_undamped": bound / undamped,
+                         "stable": probes.runs_stably(make, frac * bound)})
 df = pd.DataFrame(rows)
 df.to_csv(snakemake.output.table, index=False)
-fig, ax = plt.subplots(figsize=(6.5, 4.5))
-z = np.maximum(df["zeta"], 1e-2)
-ax.scatter(z[df["stable"]], df["omega_dt"][df["stable"]], marker="o", c="tab:green", label="ran stably")
-ax.scatter(z[~df["stable"]], df["omega_dt"][~df["stable"]], marker="x", c="tab:red", label="blew up (stopped)")
-zz = np.logspace(-2, 1.6, 200)
-ax.plot(zz, 2 * (np.sqrt(1 + zz ** 2) - zz), "k-", label=r"predicted: $\omega\,dt = 2(\sqrt{1+\zeta^2}-\zeta)$")
-ax.set_xscale("log")
-ax.set_yscale("log")
-ax.set_xlabel(r"damping ratio $\zeta$ (0 drawn at 0.01)")
-ax.set_ylabel(r"$\omega\,dt$")
-ax.set_title("element-wall normal contact, native engine")
-ax.legend(fontsize=8)
-ax.grid(alpha=0.3, which="both")
+fig, axes = plt.subplots(1, 4, figsize=(18, 4.2))
+for ax, kind in zip(axes, PARAMS):
+    g = df[df["contact"] == kind]
+    x = g["parameter"].replace(np.inf, 1e3).clip(lower=1e-2)
+    ok = g["stable"]
+    ax.scatter(x[ok], g["dt_over_undamped_bound"][ok], marker="o", c="tab:green", s=18, label="ran stably")
+    ax.scatter(x[~ok], g["dt_over_undamped_bound"][~ok], marker="x", c="tab:red", s=18, label="blew up")
+    pred = g.drop_duplicates("parameter")
+    order = np.argsort(x[pred.index].to_numpy())
+    ax.plot(x[pred.index].to_numpy()[order], pred["predicted_over_undamped"].to_numpy()[order], "k-",
+            label="predicted bound")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("tau / h0 (inf drawn at 1e3)" if kind == "Maxwell link" else "damping ratio (0 drawn at 0.01)")
+    ax.set_ylabel("dt / undamped bound")
+    ax.set_title(kind)
+    ax.grid(alpha=0.3, which="both")
+axes[0].legend(fontsize=8)
+fig.suptitle("Observed stability against the predicted bound, native engine (r = 1 mm, sphere mass)")
 fig.tight_layout()
 fig.savefig(snakemake.output.plot, dpi=120)
