@@ -112,8 +112,11 @@ def run(args):
             "laws": scene["laws"], "mass_model": "sphere", "threads": 1}
     (out / "meta.json").write_text(json.dumps(meta, indent=2))
     t0 = time.time()
+    # LIGGGHTS runs as a singleton MPI process: inside a SLURM job, Open MPI would try to join the
+    # job's PMIx server ("OPAL ERROR: Unreachable"), so it gets an environment without SLURM's
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "PMI", "PMIX_", "OMPI_"))}
     proc = subprocess.run([exe, "-in", "in.scene", "-log", "log.liggghts", "-echo", "none"], cwd=work,
-                          capture_output=True, text=True)
+                          capture_output=True, text=True, env=env)
     wall = time.time() - t0
     if proc.returncode != 0 or not (work / "final.dump").exists():
         err = [l for l in (proc.stdout + proc.stderr).splitlines() if "ERROR" in l]
