@@ -6,13 +6,22 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-if ! command -v yade >/dev/null 2>&1 || ! command -v liggghts >/dev/null 2>&1; then
+# EXTRA_APT: optional Debian packages (CI: slurm-wlm munge for the one-node SLURM test)
+need=""
+command -v yade >/dev/null 2>&1 || need="$need yade"
+command -v liggghts >/dev/null 2>&1 || need="$need liggghts"
+extra=""
+for p in ${EXTRA_APT:-}; do dpkg -s "$p" >/dev/null 2>&1 || extra="$extra $p"; done
+if [ -n "$need$extra" ]; then
     if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
-        echo "[setup] installing yade and liggghts from Debian" >&2
+        echo "[setup] installing from Debian:$need$extra" >&2
         apt-get update -qq
-        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends yade liggghts >/dev/null
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $need $extra >/dev/null \
+            || { [ -n "$extra" ] && echo "[setup] optional packages failed:$extra" >&2 && [ -n "$need" ] \
+                 && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $need >/dev/null; } \
+            || [ -z "$need" ]
     else
-        echo "[setup] warning: yade/liggghts missing and apt-get unavailable (not root?): cross-checks will be skipped" >&2
+        echo "[setup] warning:$need$extra missing and apt-get unavailable (not root?): cross-checks will be skipped" >&2
     fi
 fi
 
