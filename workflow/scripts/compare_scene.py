@@ -50,7 +50,8 @@ if "native" in engines:
             df[f"{col}_vs_native"] = (df[col] - ref[col]) / (abs(ref[col]) if ref[col] else 1.0)
 df.to_csv(snakemake.output.metrics, index=False)
 
-fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+fig, axes = plt.subplots(1, 1 + len(runs), figsize=(5 * (1 + len(runs)), 4), squeeze=False)
+axes = axes[0]
 ax = axes[0]
 if any(r.has_blade for r in runs.values()):
     for e, run in runs.items():
@@ -70,13 +71,16 @@ else:
     ax.set_title("kinetic energy")
 ax.legend()
 ax.grid(alpha=0.3)
-ax = axes[1]
-for k, (e, run) in enumerate(runs.items()):
-    f = run.final
-    ax.scatter(f["x"], f["y"], s=(f["r"] / f["r"].max() * 6) ** 2, alpha=0.5, label=e)
-ax.set_aspect("equal")
-ax.set_title("final positions")
-ax.legend()
+# the final state of each engine, side by side, on the same axes limits
+allx = np.concatenate([r.final["x"].to_numpy() for r in runs.values()])
+ally = np.concatenate([r.final["y"].to_numpy() for r in runs.values()])
+rmax = max(float(r.final["r"].max()) for r in runs.values())
+for ax, (e, run) in zip(axes[1:], runs.items()):
+    plots.draw_elements(ax, run.final)
+    ax.set_xlim(allx.min() - 3 * rmax, allx.max() + 3 * rmax)
+    ax.set_ylim(ally.min() - 3 * rmax, ally.max() + 3 * rmax)
+    ax.set_aspect("equal")
+    ax.set_title(f"{e}: final state")
 fig.suptitle(scene)
 fig.tight_layout()
 fig.savefig(snakemake.output.overview, dpi=120)
