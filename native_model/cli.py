@@ -32,6 +32,10 @@ def cmd_run(args):
     if args.out is None:
         raise SceneError(args.scene, "--out", "no result directory given", "add --out DIR")
     res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
+    if not args.quiet and (sim.compile_seconds or 0.0) > 2.0:
+        from .jit import CACHE_DIR
+        print(f"[native] compiled the kernels in {sim.compile_seconds:.1f} s (a cold start; cached in "
+              f"{CACHE_DIR}, later runs load them in well under a second)", file=sys.stderr)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "
