@@ -5,6 +5,8 @@ lexicographic (i, j) order, so contact history moves to a rebuilt list by a
 linear merge.  ``reach`` is 1 + the largest c_d (a tensile link must stay in
 the list until it is cut).
 """
+import math
+
 import numpy as np
 
 from .jit import njit
@@ -33,13 +35,20 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
 
     A return value larger than the capacity means overflow: nothing past the
     capacity was written and the caller must grow the buffers and call again.
+
+    The cells are sized for the median element, so that a few large ones (roots)
+    do not make every cell large: a pair of two ordinary elements is found by the
+    smaller index in its 3 x 3 stencil, a pair with a large element by the large one
+    in a stencil wide enough for it.  The pairs are then put in (i, j) order by a
+    counting sort on i and a small sort of each i's partners.
     """
     n = pos.shape[0]
     cap = out_i.shape[0]
     if n < 2:
         return 0
     rmax = radius.max()
-    cell = 2.0 * rmax * reach + skin
+    r_typ = np.median(radius)
+    cell = 2.0 * r_typ * reach + skin
     xmin = pos[:, 0].min()
     xmax = pos[:, 0].max()
     ymin = pos[:, 1].min()
@@ -66,40 +75,74 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
         c = cy[p] * nx + cx[p]
         order[fill[c]] = p
         fill[c] += 1
-    buf = np.empty(64, np.int64)
-    count = 0
+    # two elements no larger than the median are within one cell when they interact, so the
+    # 3 x 3 stencil finds their pair; a larger element searches as far as it can interact
+    # pass 1: find the pairs (lo, hi) once each, in scan order
+    m = 0
+    cap_tmp = 8 * n + 64
+    ti = np.empty(cap_tmp, np.int64)
+    tj = np.empty(cap_tmp, np.int64)
     for i in range(n):
-        m = 0
-        for gy in range(max(cy[i] - 1, 0), min(cy[i] + 2, ny)):
-            for gx in range(max(cx[i] - 1, 0), min(cx[i] + 2, nx)):
+        large_i = radius[i] > r_typ
+        k = 1
+        if large_i:
+            k = int(math.ceil((reach * (radius[i] + rmax) + skin) / cell))
+        for gy in range(max(cy[i] - k, 0), min(cy[i] + k + 1, ny)):
+            for gx in range(max(cx[i] - k, 0), min(cx[i] + k + 1, nx)):
                 c = gy * nx + gx
                 for q in range(start[c], start[c + 1]):
                     j = order[q]
-                    if j <= i:
+                    if j == i:
+                        continue
+                    large_j = radius[j] > r_typ
+                    # who finds the pair: the large one, else the smaller index
+                    if large_i and large_j:
+                        if j < i:
+                            continue
+                    elif large_j:
+                        continue
+                    elif not large_i and j < i:
                         continue
                     dx = pos[j, 0] - pos[i, 0]
                     dy = pos[j, 1] - pos[i, 1]
                     lim = reach * (radius[i] + radius[j]) + skin
                     if dx * dx + dy * dy < lim * lim:
-                        if m == buf.shape[0]:
-                            bigger = np.empty(2 * m, np.int64)
-                            bigger[:m] = buf
-                            buf = bigger
-                        buf[m] = j
+                        if m == cap_tmp:
+                            cap_tmp *= 2
+                            bi = np.empty(cap_tmp, np.int64)
+                            bj = np.empty(cap_tmp, np.int64)
+                            bi[:m] = ti[:m]
+                            bj[:m] = tj[:m]
+                            ti = bi
+                            tj = bj
+                        ti[m] = min(i, j)
+                        tj[m] = max(i, j)
                         m += 1
-        for a in range(1, m):             # insertion sort: (i, j) order
-            v = buf[a]
+    if m > cap:
+        return m
+    # pass 2: counting sort by i, then each i's partners in order
+    cnt = np.zeros(n + 1, np.int64)
+    for q in range(m):
+        cnt[ti[q] + 1] += 1
+    for i in range(n):
+        cnt[i + 1] += cnt[i]
+    pos_w = cnt[:-1].copy()
+    for q in range(m):
+        a = ti[q]
+        out_i[pos_w[a]] = a
+        out_j[pos_w[a]] = tj[q]
+        pos_w[a] += 1
+    for i in range(n):
+        lo = cnt[i]
+        hi = cnt[i + 1]
+        for a in range(lo + 1, hi):          # insertion sort of i's few partners
+            v = out_j[a]
             b = a - 1
-            while b >= 0 and buf[b] > v:
-                buf[b + 1] = buf[b]
+            while b >= lo and out_j[b] > v:
+                out_j[b + 1] = out_j[b]
                 b -= 1
-            buf[b + 1] = v
-        for a in range(m):
-            if count < cap:
-                out_i[count] = i
-                out_j[count] = buf[a]
-            count += 1
-    return count
+            out_j[b + 1] = v
+    return m
 
 
 @njit

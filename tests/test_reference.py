@@ -62,13 +62,18 @@ def test_kernel_matches_reference(seed, relink, threads):
     assert set(zip(i.tolist(), j.tolist())) == ref.bonded
 
 
-@pytest.mark.parametrize("seed", [4, 5])
-def test_neighbour_search_finds_the_brute_force_pairs(seed):
+@pytest.mark.parametrize("seed,sizes", [(4, "uniform"), (5, "uniform"), (6, "roots"), (7, "roots")])
+def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     rng = np.random.default_rng(seed)
     n = 400
     pos = rng.uniform(0, 0.05, size=(n, 2))
     pos[:50] = rng.uniform(0, 0.004, size=(50, 2))      # a dense corner
-    radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
+    if sizes == "uniform":
+        radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
+    else:                                                # equal soil elements and a few large ones
+        radius = np.full(n, 1e-3)
+        big = rng.choice(n, 20, replace=False)
+        radius[big] = rng.uniform(2e-3, 4e-3, size=20)
     reach, skin = 1.125, 2e-4
     cap = n * n
     out_i = np.zeros(cap, np.int32)
