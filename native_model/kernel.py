@@ -35,8 +35,9 @@ KE, EL, PE, NCONTACT, NLINK, MAXOVERLAP, M_DISS, M_WORK, M_NBROKEN = 0, 1, 2, 3,
 NMEAS = 9
 # settings
 # S_TENSION: links act; S_FORM: a new contact of tension-capable elements forms a link
-S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING, S_FORM = 0, 1, 2, 3, 4, 5, 6, 7, 8
-NSETTINGS = 9
+# S_DAMP: Cundall's local damping factor (YADE's NewtonIntegrator damping), 0 = off
+S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING, S_FORM, S_DAMP = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
+NSETTINGS = 10
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
 # status codes returned by advance()
@@ -310,12 +311,26 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
 
 
 @njit
-def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, lim, lo, hi):
+def _damped(f, v_est, lam):
+    """Cundall's local damping of one force component: f (1 - lam sign(f v))."""
+    if f * v_est > 0.0:
+        return f * (1.0 - lam)
+    if f * v_est < 0.0:
+        return f * (1.0 + lam)
+    return f
+
+
+@njit
+def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, lim, lo, hi, lam):
     """For elements lo..hi-1: v_{n+1/2} from F_n (the particle arrays plus the nc chunk
     buffers, summed in chunk order), then, if do_drift, x_{n+1} = x_n + dt v_{n+1/2}.
+    With lam > 0 the total force (gravity included) and torque are locally damped as in
+    YADE's NewtonIntegrator (against the velocity half a step ahead); the energy it takes is
+    returned as the last value.
     Returns (work of the kinematic elements, kinetic and potential energy at t_n when
-    measuring, 1 if all finite, 1 if one moved more than the half skin)."""
+    measuring, 1 if all finite, 1 if one moved more than the half skin, damping loss)."""
     work = 0.0
+    lost = 0.0
     ke = 0.0
     pe = 0.0
     finite = 1
@@ -341,9 +356,21 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, l
                 vhalf[i, 1] = vy
                 vhalf[i, 2] = w
         else:
+            if lam > 0.0:
+                fgx = fx + gx * p.mass[i]
+                fgy = fy + gy * p.mass[i]
+                dx_ = _damped(fgx, p.vel[i, 0] + 0.5 * dt * fgx * p.inv_mass[i], lam) - fgx
+                dy_ = _damped(fgy, p.vel[i, 1] + 0.5 * dt * fgy * p.inv_mass[i], lam) - fgy
+                dt_ = _damped(tq, p.omega[i] + 0.5 * dt * tq * p.inv_inertia[i], lam) - tq
+                fx += dx_
+                fy += dy_
+                tq += dt_
             vx = p.vel[i, 0] + dt * (fx * p.inv_mass[i] + gx)
             vy = p.vel[i, 1] + dt * (fy * p.inv_mass[i] + gy)
             w = p.omega[i] + dt * tq * p.inv_inertia[i]
+            if lam > 0.0:     # the damping force times the mean velocity over the step
+                lost -= dt * (dx_ * 0.5 * (vx + p.vel[i, 0]) + dy_ * 0.5 * (vy + p.vel[i, 1])
+                              + dt_ * 0.5 * (w + p.omega[i]))
             if measure:
                 ke += 0.5 * p.mass[i] * (vx * p.vel[i, 0] + vy * p.vel[i, 1])
                 ke += 0.5 * p.inertia[i] * w * p.omega[i]
@@ -364,39 +391,41 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, l
             ey = p.pos[i, 1] - p.pos_ref[i, 1]
             if ex * ex + ey * ey > lim:
                 rebuild = 1
-    return work, ke, pe, finite, rebuild
+    return work, ke, pe, finite, rebuild, lost
 
 
 @njit_parallel
-def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim):
+def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam):
     nc = tw.red.shape[0]
     n = p.pos.shape[0]
     for c in prange(nc):
-        w, ke, pe, fin, reb = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, nc,
-                                               do_drift, lim, (n * c) // nc, (n * (c + 1)) // nc)
-        _store(tw.red[c], w, ke, pe, fin + 2 * reb)
+        w, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, nc,
+                                                     do_drift, lim, (n * c) // nc, (n * (c + 1)) // nc, lam)
+        _store(tw.red[c], w, ke, pe, fin + 2 * reb, lost)
 
 
 @njit
-def _store(row, a, b, c, d):
+def _store(row, a, b, c, d, e):
     row[0] = a
     row[1] = b
     row[2] = c
     row[3] = d
+    row[4] = e
 
 
 @njit
-def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_skin):
+def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_skin, lam, acc):
     """Kick (and drift, unless do_drift is False) every element; measures kinetic and
     potential energy at t_n.  ``vhalf`` receives the synchronous velocity
     (v_{n-1/2} + v_{n+1/2}) / 2 when measuring (what final.csv reports).
     Returns (work of the kinematic bodies, all finite, rebuild needed)."""
     lim = half_skin * half_skin
     if tw.F.shape[0] > 1:
-        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim)
+        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam)
         work = 0.0
         ke = 0.0
         pe = 0.0
+        lost = 0.0
         finite = True
         rebuild = False
         for c in range(tw.red.shape[0]):        # chunk order: reproducible
@@ -406,11 +435,13 @@ def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_sk
             flag = int(tw.red[c, 3])
             finite = finite and (flag & 1) == 1
             rebuild = rebuild or (flag & 2) == 2
+            lost += tw.red[c, 4]
     else:
-        work, ke, pe, fin, reb = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, 0,
-                                                  do_drift, lim, 0, p.pos.shape[0])
+        work, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, 0,
+                                                        do_drift, lim, 0, p.pos.shape[0], lam)
         finite = fin == 1
         rebuild = reb == 1
+    acc[DISS] += lost
     for w_ in range(walls.a.shape[0]):
         work += (walls.force[w_, 0] * walls.vel[w_, 0] + walls.force[w_, 1] * walls.vel[w_, 1]) * dt * -1.0
     if do_drift and drift_walls(walls, dt, lim):
@@ -522,6 +553,7 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
     relink = settings[S_RELINK] != 0.0
     use_rolling = settings[S_ROLLING] != 0.0
     form = use_tension and settings[S_FORM] != 0.0
+    lam = settings[S_DAMP]
     has_walls = walls.a.shape[0] > 0
     if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
         acc[WORK] += acc[PENDING_WORK]
@@ -557,7 +589,8 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
                     walls.fmeas[w, 0] = walls.force[w, 0]
                     walls.fmeas[w, 1] = walls.force[w, 1]
         do_drift = not (step == nsteps - 1 and not drift_last)
-        work, finite, reb = kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, 0.5 * skin)
+        work, finite, reb = kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, 0.5 * skin,
+                                       lam, acc)
         if measure:
             meas[M_DISS] = acc[DISS]
             meas[M_WORK] = acc[WORK]

@@ -310,7 +310,7 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
 
     try:
         if resume is None:
-            sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension else 0.0
+            sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension and scene.form_on_contact else 0.0
             if scene.initial_links:
                 link_material_pairs(sim, scene.initial_links)
         for k in range(first_stage, len(stages)):
@@ -326,7 +326,7 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
                 info["links_formed"] = form_links(sim, st["tolerance"])
                 if scene.block and scene.block.get("fixed_base"):
                     info["fixed_base_elements"] = fix_base(sim)
-                sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension else 0.0
+                sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension and scene.form_on_contact else 0.0
                 if st["remove_container_sides"]:
                     for w, tag in enumerate(scene.wall_tag):
                         if tag == "container_side":

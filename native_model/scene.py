@@ -84,6 +84,8 @@ class Scene:
     wall_material: np.ndarray
     pair_overrides: List[Tuple[Tuple[str, str], dict]] = field(default_factory=list)
     relink: bool = True
+    form_on_contact: bool = True       # False: links form only at t = 0 (roots) and at form_links (as YADE's bonds)
+    local_damping: float = 0.0         # Cundall's local damping, as YADE's NewtonIntegrator damping
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
     wall_tag: List[str] = field(default_factory=list)      # "", container_bottom, container_side, blade
@@ -519,11 +521,21 @@ def _p_pairs(v, ctx, out):
 
 
 def _p_links(v, ctx, out):
-    ctx.mapping(v, "links", ("relink",))
-    if "relink" in v:
-        if not isinstance(v["relink"], bool):
-            ctx.fail("links.relink", f"must be true or false, got {v['relink']!r}", "write relink: true")
-        out["relink"] = v["relink"]
+    ctx.mapping(v, "links", ("relink", "form_on_contact"))
+    for key in ("relink", "form_on_contact"):
+        if key in v:
+            if not isinstance(v[key], bool):
+                ctx.fail(f"links.{key}", f"must be true or false, got {v[key]!r}", f"write {key}: true")
+            out[key] = v[key]
+
+
+def _p_integrator(v, ctx, out):
+    ctx.mapping(v, "integrator", ("local_damping",))
+    if "local_damping" in v:
+        lam = ctx.number(v["local_damping"], "integrator.local_damping", 0.0)
+        if lam >= 1.0:
+            ctx.fail("integrator.local_damping", f"{lam:g} must be below 1", "use e.g. 0.2 (YADE's default)")
+        out["local_damping"] = lam
 
 
 def _p_neighbor(v, ctx, out):
@@ -554,6 +566,7 @@ SECTIONS = {
     "blade": (_p_blade, False),
     "pairs": (_p_pairs, False),
     "links": (_p_links, False),
+    "integrator": (_p_integrator, False),
     "neighbor": (_p_neighbor, False),
     "checks": (_p_checks, False),
     "stages": (_p_stages, False),

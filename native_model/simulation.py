@@ -118,7 +118,8 @@ class Simulation:
         self.settings[kernel.S_TENSION] = 1.0 if self.use_tension else 0.0
         self.settings[kernel.S_RELINK] = 1.0 if scene.relink else 0.0
         self.settings[kernel.S_ROLLING] = 1.0 if self.use_rolling else 0.0
-        self.settings[kernel.S_FORM] = self.settings[kernel.S_TENSION]
+        self.settings[kernel.S_FORM] = self.settings[kernel.S_TENSION] if scene.form_on_contact else 0.0
+        self.settings[kernel.S_DAMP] = scene.local_damping
         self._e0 = None
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1

@@ -74,16 +74,16 @@ class ThreadWork(NamedTuple):
     FC: np.ndarray           # (chunks, N)
     acc: np.ndarray          # (chunks, 4)
     meas: np.ndarray         # (chunks, NMEAS)
-    red: np.ndarray          # (chunks, 4) per-chunk sums of the kick and drift loops
+    red: np.ndarray          # (chunks, 5) per-chunk sums of the kick and drift loops
 
 
 def thread_work(chunks, n, nmeas):
     c = max(int(chunks), 1)
     if c == 1:               # the serial loop writes straight into the particle arrays
         return ThreadWork(np.zeros((1, 1, 2)), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 4)),
-                          np.zeros((1, nmeas)), np.zeros((1, 4)))
+                          np.zeros((1, nmeas)), np.zeros((1, 5)))
     return ThreadWork(np.zeros((c, n, 2)), np.zeros((c, n)), np.zeros((c, n)), np.zeros((c, 4)),
-                      np.zeros((c, nmeas)), np.zeros((c, 4)))
+                      np.zeros((c, nmeas)), np.zeros((c, 5)))
 
 
 class BrokenSet(NamedTuple):

@@ -173,3 +173,27 @@ def test_rolling_resistance_decelerates_a_rolling_element(mass, inertia_ratio):
     sim2, res2 = run(sc2)
     assert "rolling_resistance" not in res2.meta["laws"]
     assert sim2.vsync[0, 0] == pytest.approx(v0, rel=1e-3)
+
+
+@pytest.mark.parametrize("lam", [0.1, 0.3])
+def test_local_damping_decays_an_oscillation_by_its_analytic_factor(lam):
+    """Cundall's local damping (YADE's NewtonIntegrator damping) on a linear oscillator:
+    each half cycle loses the same fraction, the amplitude falls by (1 - lam)/(1 + lam) per cycle."""
+    k = 1200.0
+    mats = {"soil": {"density": RHO, "kn": k, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.5,
+                     "kt": k, "cd": 10.0}}
+    m, _ = mass_of(R, RHO, {"model": "sphere"})
+    w = math.sqrt(k / m)
+    dt = 2 * math.pi / w / 2000
+    sc = scene([{"x": 0.0, "y": 0.0, "r": R, "material": "soil", "fixed": True},
+                {"x": 2 * R - 1e-9, "y": 0.0, "r": R, "material": "soil", "vx": 0.01}], mats,
+               dt=dt, duration=1.0, integrator={"local_damping": lam})
+    sim = Simulation(sc)
+    xs = []
+    for _ in range(3 * 2000):
+        sim._advance(1, measure=False)
+        xs.append(sim.particles.pos[1, 0] - 2 * R)
+    xs = np.array(xs)
+    peaks = [xs[k] for k in range(1, len(xs) - 1) if xs[k] > xs[k - 1] and xs[k] >= xs[k + 1] and xs[k] > 0]
+    assert len(peaks) >= 2
+    assert peaks[1] / peaks[0] == pytest.approx((1 - lam) / (1 + lam), rel=0.02)
