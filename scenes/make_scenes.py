@@ -34,7 +34,7 @@ SIZES = {
 
 
 def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=True, packing="hex",
-         seed=None, rolling=False):
+         seed=None, rolling=False, yade_compatible=False):
     s = SIZES[size]
     mats = copy.deepcopy(TABLE3)
     for m in ("soil", "root"):
@@ -46,6 +46,13 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
     if rolling:
         for m in ("soil", "root", "wall"):
             mats[m].update(kr=1.0e-3, mu_r=0.1)
+    if yade_compatible:
+        # what YADE's CohFrictMat bonds express: k_t = k_n, no dashpots (Cundall's local damping
+        # instead), a strength (0.2 N: Table 3's soil link at its c_d) instead of a distance
+        for m in mats.values():
+            m.update(eta_n=0.0, eta_s=0.0)
+        for m in ("soil", "root"):
+            mats[m].update(kt=mats[m]["kn"], cd=1.0, ft_max=0.2)
     block = {"packing": packing, "size": s["size"], "radius": 1.0e-3, "material": "soil",
              "container": {"material": "wall"}, "fixed_base": True}
     if packing == "hex" and s["rows"]:
@@ -68,6 +75,9 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
         stages[-1]["duration"] = 4 * s["settle"]
         stages[-1]["snapshot_every"] = s["settle"]
     d["stages"] = stages
+    if yade_compatible:
+        d["integrator"] = {"local_damping": 0.2}
+        d["links"] = {"relink": False, "form_on_contact": False}
     return d
 
 
@@ -84,6 +94,8 @@ def family(size):
         "rolling_root12_v04": base(size, "rolling_root12_v04", rolling=True),
         # the cross-check scene: no tension, no roots (YADE can run it too)
         "cut_no_tension": base(size, "cut_no_tension", roots=None, tension=False),
+        # the bonded cross-check scene: YADE-compatible bonds (README: cross-checks)
+        "cut_bonded_yade": base(size, "cut_bonded_yade", roots=None, yade_compatible=True),
     }
     for cd in (0.04, 0.08, 0.12, 0.16):
         key = f"fig08_cd{int(round(cd * 100)):02d}"

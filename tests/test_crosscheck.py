@@ -170,3 +170,30 @@ def test_cohesionless_cut_native_vs_yade_mean_draft(tmp_path, seed):
         drafts[eng] = summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"]
     print(f"seed {seed}: mean draft native {drafts['native']:.4g} N, yade {drafts['yade']:.4g} N")
     assert drafts["yade"] == pytest.approx(drafts["native"], rel=0.10)
+
+
+@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.xfail(
+    strict=True, reason="measured: mean draft native 9.35 N vs YADE 11.43 N (22 %); links broken 629 vs 680 "
+    "(8 %). Suspected: a CohFrict bond also carries shear while stretched (and breaks in shear), a native "
+    "link only pulls (README)"))])
+def test_bonded_cut_native_vs_yade_cohfrict(tmp_path, seed):
+    """YADE-compatible bonds (k_t = k_n, a strength, local damping, no dashpots, bonds only from
+    form_links) as native Maxwell links with eta_t = inf and as YADE CohFrictMat bonds: mean draft
+    within 15 %, broken links within 20 %, over two poured packings of equal elements."""
+    sys.path.insert(0, str(ROOT / "scenes"))
+    import make_scenes
+    from postprocess.analysis import summary
+    from postprocess.io import load_run
+    d = make_scenes.base("small", f"cut_bonded_{seed}", roots=None, yade_compatible=True, packing="poured",
+                         seed=seed)
+    d["block"]["polydispersity"] = 0.0          # CohFrict's k_n follows E r: one radius
+    got = {}
+    for eng in ("native", "yade"):
+        rc, _, err = run_engine(eng, d, tmp_path)
+        assert rc == 0, err
+        s = summary(load_run(tmp_path / f"{d['name']}_{eng}"))
+        got[eng] = (s["mean_draft"], s["n_links_broken"])
+    print(f"seed {seed}: mean draft native {got['native'][0]:.4g} N, yade {got['yade'][0]:.4g} N; "
+          f"links broken native {got['native'][1]}, yade {got['yade'][1]}")
+    assert got["yade"][0] == pytest.approx(got["native"][0], rel=0.15)
+    assert got["yade"][1] == pytest.approx(got["native"][1], rel=0.20)

@@ -26,13 +26,17 @@ import time
 from yade import O, utils
 from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Facet_Aabb,
                           InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom,
+                          Ig2_Sphere_Sphere_ScGeom6D, Ig2_Facet_Sphere_ScGeom6D,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
-                          NewtonIntegrator, PyRunner, ViscElMat)
+                          Ip2_CohFrictMat_CohFrictMat_CohFrictPhys, Law2_ScGeom6D_CohFrictPhys_CohesionMoment,
+                          CohFrictMat, NewtonIntegrator, PyRunner, ViscElMat)
 
 # yade -x runs this file with __file__ set to the yade binary: find the script by its argument
 _HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.argv if a.endswith("run_scene.py")),
                                               "yade_scripts/run_scene.py")))
 CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
+sys.path.insert(0, _HERE)
+from bonds import bond_problem  # noqa: E402  (standard library only; the pipeline uses it too)
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
@@ -70,30 +74,49 @@ def main():
         scene = json.load(open(scene_path))
     except (OSError, ValueError) as exc:
         refuse(scene_path, f"cannot read the resolved scene ({exc})", "write it with python -m native_model resolve")
-    missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS]
+    bonded = "maxwell_tension" in scene["laws"]
+    missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS and law != "maxwell_tension"]
     if missing:
         refuse(scene_path, f"scene uses {', '.join(missing)}, which this YADE adapter cannot express "
                "(ViscEl has no tension and no tensile dashpot, no rolling resistance here)",
                "run it on the native engine, or drop those laws for a cross-check")
+    if bonded:
+        why = bond_problem(scene)
+        if why:
+            refuse(scene_path, f"scene uses maxwell_tension, which this YADE adapter expresses only as "
+                   f"CohFrictMat bonds, and {why}",
+                   "run it on the native engine, or make it YADE-compatible (README: cross-checks)")
     os.makedirs(out, exist_ok=True)
     rng = random.Random(0)            # utils.sphere without color= would reseed the global RNG
 
     # ------------------------------------------------------------ materials and bodies
     mats = {}
     pair = {tuple(p["materials"]): p for p in scene["contact_pairs"]}
+    radius_of = {p["material"]: p["r"] for p in scene["particles"]}
+
+    def material(name, own, density, cohesive):
+        if not bonded:
+            return ViscElMat(kn=2 * num(own["kn"]), ks=2 * num(own["ks"]), cn=2 * num(own["eta_n"]),
+                             cs=2 * num(own["eta_s"]), frictionAngle=math.atan(num(own["mu"])),
+                             density=density, label=name)
+        # CohFrict: k_n = E r for two equal spheres, k_s = poisson k_n, bond strength = cohesion r^2
+        r = radius_of.get(name, 1.0)
+        strength = num(own.get("ft_max", "inf"))
+        coh = strength / r ** 2 if cohesive and math.isfinite(strength) else 0.0
+        return CohFrictMat(young=num(own["kn"]) / r, poisson=num(own["ks"]) / num(own["kn"]),
+                           frictionAngle=math.atan(num(own["mu"])), density=density, isCohesive=cohesive,
+                           normalCohesion=coh, shearCohesion=coh, momentRotationLaw=False, label=name)
+
     for name, m in scene["materials"].items():
         own = pair.get((name, name))
         if own is None:
             continue
-        mats[name] = O.materials.append(ViscElMat(
-            kn=2 * num(own["kn"]), ks=2 * num(own["ks"]), cn=2 * num(own["eta_n"]), cs=2 * num(own["eta_s"]),
-            frictionAngle=math.atan(num(own["mu"])), density=float(m.get("density", 1000.0)), label=name))
+        mats[name] = O.materials.append(material(name, own, float(m.get("density", 1000.0)),
+                                                 num(own["kt"]) > 0))
     for w in scene["walls"]:               # wall materials (their values come from the override)
         if w["material"] not in mats:
-            m = scene["materials"][w["material"]]
-            mats[w["material"]] = O.materials.append(ViscElMat(
-                kn=2 * num(m["kn"]), ks=2 * num(m["ks"]), cn=2 * num(m["eta_n"]), cs=2 * num(m["eta_s"]),
-                frictionAngle=math.atan(num(m["mu"])), density=1000.0, label=w["material"]))
+            mats[w["material"]] = O.materials.append(material(w["material"], scene["materials"][w["material"]],
+                                                              1000.0, False))
     wall_params = {tuple(p["materials"]): p for p in scene["wall_pairs"]}
 
     particles = scene["particles"]
@@ -133,18 +156,29 @@ def main():
     g = scene["gravity"]
     dt = scene["time"]["dt"]
     O.dt = dt
+    damping = float(scene.get("integrator", {}).get("local_damping", 0.0))
+    if bonded:
+        bo1 = Bo1_Sphere_Aabb(label="bo1s")
+        ig2 = Ig2_Sphere_Sphere_ScGeom6D(label="ig2ss")
+        ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, label="cohesiveIp")
+        loop = InteractionLoop([ig2, Ig2_Facet_Sphere_ScGeom6D()], [ip2],
+                               [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(label="cohesiveLaw")],
+                               label="interactions")
+    else:
+        bo1 = Bo1_Sphere_Aabb(label="bo1s")
+        loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+                               [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()],
+                               label="interactions")
     O.engines = [
         ForceResetter(),
-        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
-                        [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()],
-                        label="interactions"),
+        InsertionSortCollider([bo1, Bo1_Facet_Aabb()], label="collider"),
+        loop,
         PyRunner(command="wall_override()", iterPeriod=1, label="wallOverride"),
-        NewtonIntegrator(damping=0.0, gravity=(g[0], g[1], 0.0), label="newton"),
+        NewtonIntegrator(damping=damping, gravity=(g[0], g[1], 0.0), label="newton"),
     ]
     wall_material = {bid: m for bid, _, m, _ in walls}
     particle_material = {bid: p["material"] for bid, p in zip(ids, particles)}
-    acc = {"work": 0.0, "impulse": [0.0, 0.0]}
+    acc = {"work": 0.0, "impulse": [0.0, 0.0], "bonds_made": 0}
 
     def wall_override():
         # element-wall contacts take the wall's values; the blade's force and work accumulate
@@ -156,7 +190,8 @@ def main():
                 vals = wall_params[(particle_material[other], m)]
                 if i.phys.kn != num(vals["kn"]):
                     i.phys.kn, i.phys.ks = num(vals["kn"]), num(vals["ks"])
-                    i.phys.cn, i.phys.cs = num(vals["eta_n"]), num(vals["eta_s"])
+                    if not bonded:
+                        i.phys.cn, i.phys.cs = num(vals["eta_n"]), num(vals["eta_s"])
                     i.phys.tangensOfFrictionAngle = num(vals["mu"])
         for bid in blade_ids:
             f = O.forces.f(bid)
@@ -179,11 +214,16 @@ def main():
             pe -= b.state.mass * (g[0] * b.state.pos[0] + g[1] * b.state.pos[1])
         el = 0.0
         nc = 0
+        nl = 0
         maxov = 0.0
         for i in O.interactions:
             if not i.isReal:
                 continue
             un = i.geom.penetrationDepth
+            if bonded and hasattr(i.phys, "cohesionBroken") and not i.phys.cohesionBroken:
+                nl += 1
+                if un < 0:          # a stretched bond: its spring energy
+                    el += 0.5 * i.phys.kn * un * un
             if un <= 0:
                 continue
             nc += 1
@@ -195,8 +235,8 @@ def main():
             maxov = max(maxov, un / r)
         return {"kinetic_energy": ke, "elastic_energy": el, "potential_energy": pe,
                 "dissipated_energy": float("nan"),      # ViscEl does not track its dissipation
-                "external_work": acc["work"], "n_contacts": nc, "n_links": 0, "n_links_broken": 0,
-                "max_overlap_ratio": maxov}
+                "external_work": acc["work"], "n_contacts": nc, "n_links": nl,
+                "n_links_broken": max(acc["bonds_made"] - nl, 0), "max_overlap_ratio": maxov}
 
     has_blade = bool(blade_ids)
     cols = COLUMNS + (BLADE_COLUMNS if has_blade else ())
@@ -243,6 +283,18 @@ def main():
     for k, st in enumerate(stages):
         info = {"kind": st["kind"], "t_start": O.iter * dt}
         if st["kind"] == "form_links":
+            if bonded:     # bonds between every pair closer than (1 + tol)(r_i + r_j), in one step
+                f = 1.0 + float(st.get("tolerance", 0.02))
+                bo1.aabbEnlargeFactor = f
+                ig2.interactionDetectionFactor = f
+                ip2.setCohesionNow = True
+                O.step()
+                ip2.setCohesionNow = False
+                bo1.aabbEnlargeFactor = 1.0
+                ig2.interactionDetectionFactor = 1.0
+                acc["bonds_made"] = sum(1 for i in O.interactions if i.isReal and hasattr(i.phys, "cohesionBroken")
+                                        and not i.phys.cohesionBroken)
+                info["links_formed"] = acc["bonds_made"]
             if st.get("remove_container_sides", True):
                 for bid, tag, _, _ in walls:
                     if tag == "container_side":

@@ -5,8 +5,12 @@ from pathlib import Path
 
 import yaml
 
-from native_model import load_scene
+from native_model import Simulation, load_scene
+from native_model.resolve import resolved_scene
 from native_model.runner import signature
+
+sys.path.insert(0, "yade_scripts")
+from bonds import bond_problem  # noqa: E402  (the YADE adapter's own rule for tension as bonds)
 
 PY = sys.executable
 ENGINES = list(config["engines"])
@@ -45,6 +49,12 @@ def can_run(engine, sid):
         return True, ""
     sc, cap = base_scene(sid), CAPS[engine]
     missing = [law for law in sc.laws if law not in cap["laws"]]
+    if engine == "yade" and missing == ["maxwell_tension"]:
+        why = bond_problem(resolved_scene(Simulation(sc, allow_unstable_dt=True)))
+        if why is None:
+            missing = []
+        else:
+            return False, f"uses maxwell_tension, and {why}"
     if missing:
         return False, f"uses {', '.join(missing)}"
     if sc.mass_model not in cap["mass_models"]:

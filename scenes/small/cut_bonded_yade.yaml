@@ -1,0 +1,28 @@
+# Written by scenes/make_scenes.py (small); edit that script, not this file.
+# Mass: disk 1 m thick (the paper worked per metre of depth; see make_scenes.py).
+name: small_cut_bonded_yade
+mass: {model: disk, thickness: 1.0}
+gravity: [0.0, -9.81]
+time: {dt: 1.0e-05}
+materials:
+  soil: {density: 2650, kn: 1200, ks: 300, eta_n: 0.0, eta_s: 0.0, mu: 0.75, kt: 1200,
+    cd: 1.0, ft_max: 0.2}
+  root: {density: 2650, kn: 1300, ks: 350, eta_n: 0.0, eta_s: 0.0, mu: 0.75, kt: 1300,
+    cd: 1.0, ft_max: 0.2}
+  wall: {kn: 12000, ks: 3000, eta_n: 0.0, eta_s: 0.0, mu: 0.75}
+block:
+  packing: hex
+  size: [0.04, 0.03]
+  radius: 0.001
+  material: soil
+  container: {material: wall}
+  fixed_base: true
+blade: {material: wall, thickness: 0.005, tip_angle: 11.3, depth: 0.012, speed: 0.4,
+  start_gap: 0.003}
+stages:
+- {kind: consolidation, duration: 0.2, output_every: 0.01}
+- {kind: form_links, tolerance: 0.02}
+- {kind: settle, duration: 0.05, output_every: 0.01, snapshot_every: 0.025}
+- {kind: cutting, output_every: 0.001, snapshot_every: 0.025}
+integrator: {local_damping: 0.2}
+links: {relink: false, form_on_contact: false}
