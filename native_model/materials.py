@@ -87,8 +87,6 @@ def pair_tables(materials, names, overrides):
         a, b = index[ma], index[mb]
         for key, val in values.items():
             c = NAMES.index(key)
-            for tab in (P,):
-                tab[a, b, c] = tab[b, a, c] = val
-            PW[a, b, c] = val
-            PW[b, a, c] = val
+            P[a, b, c] = P[b, a, c] = val
+            PW[a, b, c] = PW[b, a, c] = val
     return P, PW

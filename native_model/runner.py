@@ -223,6 +223,8 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
     has_blade = scene.blade is not None
     columns = TIMESERIES_COLUMNS + ("stage",) + (BLADE_COLUMNS if has_blade else ())
     stages = _stages(scene)
+    if stop_at_cut and not any(st["kind"] == "cutting" for st in stages):
+        raise SceneError(scene.source, "stages", "no cutting stage to stop before", "drop --consolidate-only")
     first_stage = 0
     rows = []
     if resume is not None:
@@ -408,8 +410,6 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
     ts = {c: np.array([r[c] for r in rows]) for c in columns}
     from .simulation import RunResult
     result = RunResult(status, ts, meta, message)
-    if stop_at_cut and save_state is not None and not Path(save_state).exists() and status == "ok":
-        raise SceneError(scene.source, "stages", "no cutting stage to stop before", "drop --consolidate-only")
     if status != "ok":
         raise UnstableRun(f"{scene.source}: {message}")
     return result

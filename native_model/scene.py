@@ -294,7 +294,6 @@ def _p_walls(v, ctx, out):
         key = f"walls[{k}]"
         ctx.mapping(w, key, ("from", "to", "material"), ("from", "to", "material"))
         a[k] = ctx.vector2(w["from"], f"{key}.from")
-        out.setdefault("wall_tag", [])
         b[k] = ctx.vector2(w["to"], f"{key}.to")
         if np.allclose(a[k], b[k], rtol=0.0, atol=0.0):
             ctx.fail(key, "has zero length", "give distinct from and to points")

@@ -80,22 +80,6 @@ def clod_summary(final, links):
             if np.any((sizes > 1) & (sizes < sizes[0])) else 0.0}
 
 
-def solid_fraction(df, box, resolution=2.5e-4):
-    """Area fraction covered by the element disks inside box (x0, x1, y0, y1), by sampling."""
-    x0, x1, y0, y1 = box
-    xs = np.arange(x0 + 0.5 * resolution, x1, resolution)
-    ys = np.arange(y0 + 0.5 * resolution, y1, resolution)
-    gx, gy = np.meshgrid(xs, ys)
-    covered = np.zeros(gx.shape, bool)
-    sel = df[(df["x"] + df["r"] > x0) & (df["x"] - df["r"] < x1) & (df["y"] + df["r"] > y0) & (df["y"] - df["r"] < y1)]
-    for x, y, r in zip(sel["x"], sel["y"], sel["r"]):
-        i0, i1 = np.searchsorted(xs, [x - r, x + r])
-        j0, j1 = np.searchsorted(ys, [y - r, y + r])
-        sub = (gx[j0:j1, i0:i1] - x) ** 2 + (gy[j0:j1, i0:i1] - y) ** 2 <= r * r
-        covered[j0:j1, i0:i1] |= sub
-    return float(covered.mean()) if covered.size else float("nan")
-
-
 def occupied_porosity(df, reach=2.0, resolution=None):
     """Porosity of the ground a set of elements covers: sample a grid (r/4), the
     ground is every point within ``reach`` radii of an element centre, the solid

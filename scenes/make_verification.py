@@ -15,12 +15,12 @@ I = 0.4 * M * R * R
 
 
 def wall_scene(name, vx, vy, kn=1200.0, ks=300.0, eta_n=0.0, eta_s=0.0, mu=0.3, gravity=(0.0, 0.0),
-               duration=None, y0=None, dt=None):
+               duration=None, y0=None, dt=None, resolution=200):
     tc = math.pi * math.sqrt(M / kn)
     duration = duration or 1.6 * tc
     m = {"kn": kn, "ks": ks, "eta_n": eta_n, "eta_s": eta_s, "mu": mu}
     return {"name": name, "mass": {"model": "sphere"}, "gravity": list(gravity),
-            "time": {"dt": dt or tc / 200, "duration": duration}, "output": {"every": duration / 40},
+            "time": {"dt": dt or tc / resolution, "duration": duration}, "output": {"every": duration / 40},
             "materials": {"soil": {"density": RHO, **m}, "wall": dict(m)},
             "particles": [{"x": 0.0, "y": y0 if y0 is not None else R + 1e-7, "r": R, "material": "soil",
                            "vx": vx, "vy": vy, "omega": 0.0}],
@@ -28,19 +28,20 @@ def wall_scene(name, vx, vy, kn=1200.0, ks=300.0, eta_n=0.0, eta_s=0.0, mu=0.3, 
             "checks": {"initial_overlap_tolerance": 0.05}}
 
 
-def scenes():
+def scenes(resolution=200):
+    """name -> (scene dict, analytic final velocities); dt = contact duration / resolution."""
     out = {}
     zeta = 0.3
     theta = math.pi - 2 * math.asin(zeta)
     e = math.exp(-zeta * theta / math.sqrt(1 - zeta ** 2))
-    out["normal_damped"] = (wall_scene("normal_damped", 0.0, -0.05, eta_n=2 * zeta * math.sqrt(1200 * M)),
+    out["normal_damped"] = (wall_scene("normal_damped", 0.0, -0.05, eta_n=2 * zeta * math.sqrt(1200 * M), resolution=resolution),
                             {"vx": 0.0, "vy": 0.05 * e, "omega": 0.0})
     mu, vn, vt = 0.3, 0.05, 0.25
     jn = 2 * M * vn
-    out["oblique_sliding"] = (wall_scene("oblique_sliding", vt, -vn, mu=mu),
+    out["oblique_sliding"] = (wall_scene("oblique_sliding", vt, -vn, mu=mu, resolution=resolution),
                               {"vx": vt - mu * jn / M, "vy": vn, "omega": -R * mu * jn / I})
     vt = 0.025
-    out["oblique_sticking"] = (wall_scene("oblique_sticking", vt, -vn, ks=1200 / 3.5, mu=1e6),
+    out["oblique_sticking"] = (wall_scene("oblique_sticking", vt, -vn, ks=1200 / 3.5, mu=1e6, resolution=resolution),
                                {"vx": vt * (1 - 2 / 3.5), "vy": vn, "omega": -2 * vt / 3.5 * M * R / I})
     kn = 1e4
     d = wall_scene("rolling", 0.2, 0.0, kn=kn, ks=kn / 4, eta_n=2 * 0.5 * math.sqrt(kn * M), mu=0.3,

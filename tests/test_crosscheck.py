@@ -5,7 +5,6 @@ the native tests' tolerance of the analytic answer, and within 1 % of each other
 Cohesionless blade cut (native vs YADE, disk mass, same resolved packing): mean draft within 10 %.
 """
 import json
-import math
 import shutil
 import subprocess
 import sys
@@ -21,9 +20,7 @@ from native_model.resolve import resolved_scene
 ROOT = Path(__file__).resolve().parents[1]
 HAVE_YADE = shutil.which("yade") is not None
 HAVE_LIGGGHTS = shutil.which("liggghts") is not None
-R, RHO = 1e-3, 2650.0
-M = 4 / 3 * math.pi * R ** 3 * RHO
-I = 0.4 * M * R * R
+R = 1e-3
 
 
 def run_engine(engine, d, tmp):
@@ -49,72 +46,18 @@ pytestmark = pytest.mark.skipif(not (HAVE_YADE and HAVE_LIGGGHTS),
                                 reason="yade and liggghts binaries are needed (bash tools/setup.sh)")
 
 
-def materials(kn, ks, eta_n=0.0, eta_s=0.0, mu=0.3):
-    m = {"kn": kn, "ks": ks, "eta_n": eta_n, "eta_s": eta_s, "mu": mu}
-    return {"soil": {"density": RHO, **m}, "wall": dict(m)}
+sys.path.insert(0, str(ROOT / "scenes"))
+from make_verification import scenes as verification_scenes, wall_scene  # noqa: E402
 
-
-def wall_scene(name, vx, vy, omega=0.0, kn=1200.0, ks=300.0, eta_n=0.0, mu=0.3, gravity=(0, 0), t=None, y0=None):
-    tc = math.pi * math.sqrt(M / kn)
-    return {"name": name, "mass": {"model": "sphere"}, "gravity": list(gravity),
-            "time": {"dt": tc / 2000, "duration": t or 1.6 * tc}, "output": {"every": (t or 1.6 * tc) / 20},
-            "materials": materials(kn, ks, eta_n, mu=mu),
-            "particles": [{"x": 0.0, "y": y0 if y0 is not None else R + 1e-7, "r": R, "material": "soil",
-                           "vx": vx, "vy": vy, "omega": omega}],
-            "walls": [{"from": [-0.2, 0.0], "to": [0.2, 0.0], "material": "wall"}],
-            "checks": {"initial_overlap_tolerance": 0.05}}
-
-
-CASES = {}
-
-
-def case(f):
-    CASES[f.__name__] = f
-    return f
-
-
-@case
-def normal_damped():
-    zeta = 0.3
-    eta = 2 * zeta * math.sqrt(1200 * M)
-    theta = math.pi - 2 * math.asin(zeta)
-    e = math.exp(-zeta * theta / math.sqrt(1 - zeta ** 2))
-    return wall_scene("normal_damped", 0.0, -0.05, eta_n=eta), {"vx": 0.0, "vy": 0.05 * e, "omega": 0.0}
-
-
-@case
-def oblique_sliding():
-    mu, vn, vt = 0.3, 0.05, 0.25
-    jn = 2 * M * vn
-    return wall_scene("oblique_sliding", vt, -vn, mu=mu), {"vx": vt - mu * jn / M, "vy": vn,
-                                                           "omega": -R * mu * jn / I}
-
-
-@case
-def oblique_sticking():
-    vn, vt = 0.05, 0.025
-    return (wall_scene("oblique_sticking", vt, -vn, ks=1200 / 3.5, mu=1e6),
-            {"vx": vt * (1 - 2 / 3.5), "vy": vn, "omega": -2 * vt / 3.5 * M * R / I})
-
-
-@case
-def rolling():
-    kn = 1e4
-    eta = 2 * 0.5 * math.sqrt(kn * M)
-    d = wall_scene("rolling", 0.2, 0.0, kn=kn, ks=kn / 4, eta_n=eta, mu=0.3, gravity=(0, -9.81), t=0.03,
-                   y0=R - M * 9.81 / kn)
-    for m in d["materials"].values():
-        m["eta_s"] = 2 * 0.5 * math.sqrt(kn / 4 * M / 3.5)
-    d["time"]["dt"] = 2e-6
-    return d, {"vx": 0.2 * 5 / 7, "vy": 0.0, "omega": -0.2 * 5 / 7 / R}
+# the verification scenes with their analytic answers, contacts resolved by 2000 steps
+CASES = verification_scenes(resolution=2000)
 
 
 @pytest.fixture(scope="module")
 def finals(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("xcheck")
     out = {}
-    for name, make in CASES.items():
-        d, expected = make()
+    for name, (d, expected) in CASES.items():
         for eng in ENGINES:
             rc, final, err = run_engine(eng, d, tmp)
             assert rc == 0, f"{eng} {name}: {err}"

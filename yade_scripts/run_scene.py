@@ -36,7 +36,7 @@ _HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.arg
                                               "yade_scripts/run_scene.py")))
 CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
 sys.path.insert(0, _HERE)
-from bonds import bond_problem  # noqa: E402  (standard library only; the pipeline uses it too)
+from bonds import bond_problem, num  # noqa: E402  (standard library only; the pipeline uses it too)
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
@@ -46,10 +46,6 @@ BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
 def refuse(path, what, fix):
     sys.stderr.write(f"error: {path}: {what}; {fix}\n")
     sys.exit(2)
-
-
-def num(v):
-    return float("inf") if v == "inf" else float(v)
 
 
 def fmt(v):
