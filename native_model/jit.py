@@ -41,8 +41,23 @@ def _source_hash():
 
 
 SOURCE_HASH = _source_hash()
-CACHE_DIR = os.path.join(os.environ.get("NUMBA_CACHE_DIR") or str(_PKG / "__pycache__"),
-                         f"jit-{SOURCE_HASH}")
+_CACHE_PARENT = Path(os.environ.get("NUMBA_CACHE_DIR") or str(_PKG / "__pycache__"))
+CACHE_DIR = str(_CACHE_PARENT / f"jit-{SOURCE_HASH}")
+
+
+def _prune_stale_caches():
+    """Caches of sources that no longer exist are dead weight (each edit made one)."""
+    import shutil
+    try:
+        for d in _CACHE_PARENT.glob("jit-*"):
+            if d.name != f"jit-{SOURCE_HASH}" and d.is_dir():
+                shutil.rmtree(d, ignore_errors=True)
+    except OSError:
+        pass
+
+
+if "NUMBA_CACHE_DIR" not in os.environ:     # a shared cache dir may hold other checkouts' caches
+    _prune_stale_caches()
 
 
 def _compile(fn, **extra):

@@ -1,4 +1,5 @@
 # Scenes, engines and what each engine can express.  Read at DAG-building time.
+import functools
 import json
 import sys
 from pathlib import Path
@@ -43,8 +44,10 @@ def base_scene(sid):
     return _LOADED[base]
 
 
+@functools.lru_cache(maxsize=None)
 def can_run(engine, sid):
-    """(True, "") or (False, why): the capability check the adapters also apply."""
+    """(True, "") or (False, why): the capability check the adapters also apply (once per
+    engine and scene: the DAG asks many times)."""
     if engine == "native":
         return True, ""
     sc, cap = base_scene(sid), CAPS[engine]
