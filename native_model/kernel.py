@@ -19,13 +19,14 @@ import numpy as np
 from numba import prange
 
 from .jit import njit, njit_parallel
+from .laws.bond import bond_shear
 from .laws.normal import normal_spring_dashpot
 from .laws.rolling import rolling_resistance
 from .laws.tangential import tangential_history_slider
 from .laws.tension import maxwell_link
 from .neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
                         segment_closest, transfer_pairs, transfer_wall_pairs)
-from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KR, KS, KT, MU, MU_R
+from .params import CD, ETA_N, ETA_S, ETA_T, FS_MAX, FT_MAX, KN, KR, KS, KT, MU, MU_R
 from .state import BONDED, BROKEN, TOUCHING
 
 # acc: accumulated over the run (PENDING_WORK: the work of a kick whose drift is pending)
@@ -111,8 +112,16 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             kn = P[mi, mj, KN]
             ks = P[mi, mj, KS]
             fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, P[mi, mj, ETA_N])
-            fs, es, ds = tangential_history_slider(pairs.es[k], du_s, dt, ks,
-                                                   P[mi, mj, ETA_S], P[mi, mj, MU], fn)
+            intact = False
+            if bonded and P[mi, mj, FS_MAX] > 0.0:                         # a bond: its strength
+                fs, es, ds, intact = bond_shear(pairs.es[k], du_s, dt, ks, P[mi, mj, ETA_S],
+                                                P[mi, mj, FS_MAX], P[mi, mj, MU], fn)
+                if not intact:                                              # sheared off
+                    pairs.flags[k] = _cut(pairs.flags[k], relink)
+                    acc[NBROKEN] += 1.0
+            if not intact:
+                fs, es, ds = tangential_history_slider(pairs.es[k], du_s, dt, ks,
+                                                       P[mi, mj, ETA_S], P[mi, mj, MU], fn)
             pairs.es[k] = es
             diss += dn + ds
             if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
@@ -148,40 +157,56 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
                 FC[i] += fm
                 FC[j] += fm
         else:                                                               # linked, apart
-            if pairs.flags[k] & TOUCHING:
+            shear = P[mi, mj, FS_MAX] > 0.0        # a bond keeps its tangential spring apart
+            if (pairs.flags[k] & TOUCHING) and not shear:
                 diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
                 pairs.es[k] = 0.0
                 pairs.mr[k] = 0.0
                 pairs.flags[k] &= ~TOUCHING
             sep = dist - sum_r
             kt = P[mi, mj, KT]
-            if sep > P[mi, mj, CD] * sum_r:                                 # eq. (10): cut
-                diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
-                pairs.ft[k] = 0.0
-                pairs.flags[k] = _cut(pairs.flags[k], relink)
-                acc[NBROKEN] += 1.0
-                continue
             # separation grown since the last step (from 0 if it was in contact then):
             # with eta_t = inf the link force stays exactly k_t * sep
             dsep = sep - pairs.sep[k]
-            pairs.sep[k] = sep
             ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
-            if ft > P[mi, mj, FT_MAX]:                                      # ultimate yield
+            fs = 0.0
+            es = 0.0
+            ds = 0.0
+            intact = sep <= P[mi, mj, CD] * sum_r and ft <= P[mi, mj, FT_MAX]  # eq. (10), ultimate yield
+            if intact and shear:
+                du_s = (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j]) * dt
+                fs, es, ds, intact = bond_shear(pairs.es[k], du_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
+                                                P[mi, mj, FS_MAX], P[mi, mj, MU], -ft)
+            if not intact:                                                  # cut
                 diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
                 pairs.ft[k] = 0.0
                 pairs.flags[k] = _cut(pairs.flags[k], relink)
                 acc[NBROKEN] += 1.0
+                if pairs.flags[k] & TOUCHING:      # a bond's tangential spring goes with it
+                    diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
+                    pairs.es[k] = 0.0
+                    pairs.mr[k] = 0.0
+                    pairs.flags[k] &= ~TOUCHING
                 continue
+            pairs.sep[k] = sep
             pairs.ft[k] = ft
-            diss += dt_loss
-            F[i, 0] += ft * nx
-            F[i, 1] += ft * ny
-            F[j, 0] -= ft * nx
-            F[j, 1] -= ft * ny
+            diss += dt_loss + ds
+            fx = ft * nx + fs * ny
+            fy = ft * ny - fs * nx
+            F[i, 0] += fx
+            F[i, 1] += fy
+            F[j, 0] -= fx
+            F[j, 1] -= fy
+            if shear:
+                pairs.es[k] = es
+                T[i] -= rad[i] * fs
+                T[j] -= rad[j] * fs
             if measure:
                 elastic += 0.5 * ft * ft / kt
-                FC[i] += abs(ft)
-                FC[j] += abs(ft)
+                if shear:
+                    elastic += 0.5 * es * es / P[mi, mj, KS]
+                FC[i] += math.sqrt(ft * ft + fs * fs)
+                FC[j] += math.sqrt(ft * ft + fs * fs)
         if measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
@@ -593,7 +618,10 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
                                        lam, acc)
         if measure:
             meas[M_DISS] = acc[DISS]
-            meas[M_WORK] = acc[WORK]
+            # the kinematic bodies' work up to t_n: the steps before, plus half of this one's
+            # (trapezoid; exact for a spring loaded at constant speed, where the left sum
+            # lags the spring energy by F_n v dt / 2)
+            meas[M_WORK] = acc[WORK] + 0.5 * work
             meas[M_NBROKEN] = acc[NBROKEN]
         if not finite:
             return step, NONFINITE

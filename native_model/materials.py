@@ -9,7 +9,7 @@ Element-element contacts of materials A and B (A may equal B):
 * friction mu: the smaller of the two (the weaker surface slides, as YADE's
   min of friction angles);
 * c_d: the arithmetic mean;
-* ft_max: the smaller of the two;
+* ft_max and fs_max: the smaller of the two;
 * rolling resistance: k_r the harmonic mean, mu_r the smaller.
 
 Element-wall contacts take the wall material's k_n, k_s, eta_n, eta_s, mu,
@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .params import CD, ETA_N, ETA_S, ETA_T, FT_MAX, KN, KR, KS, KT, MU, MU_R, NAMES, NPARAM
+from .params import CD, ETA_N, ETA_S, ETA_T, FS_MAX, FT_MAX, KN, KR, KS, KT, MU, MU_R, NAMES, NPARAM
 
 DEFAULTS = {"kt": 0.0, "eta_t": math.inf, "cd": 0.0, "ft_max": math.inf, "kr": 0.0, "mu_r": 0.0}
 
@@ -55,10 +55,12 @@ def mix(a, b):
     out[MU_R] = min(va[MU_R], vb[MU_R])
     out[CD] = 0.5 * (va[CD] + vb[CD])
     out[FT_MAX] = min(va[FT_MAX], vb[FT_MAX])
+    out[FS_MAX] = min(va[FS_MAX], vb[FS_MAX])
     if out[KT] == 0.0:
         out[CD] = 0.0
         out[ETA_T] = math.inf
         out[FT_MAX] = math.inf
+        out[FS_MAX] = 0.0
     return out
 
 
@@ -69,6 +71,7 @@ def wall_values(wall):
     out[CD] = 0.0
     out[ETA_T] = math.inf
     out[FT_MAX] = math.inf
+    out[FS_MAX] = 0.0
     return out
 
 

@@ -14,6 +14,8 @@ CD = 7       # coefficient of distance c_d (-): link acts while D <= (1 + c_d)(r
 FT_MAX = 8   # ultimate tensile force (N); inf = cut by distance only
 KR = 9       # rolling stiffness k_r (N m/rad); 0 = no rolling resistance
 MU_R = 10    # rolling friction coefficient mu_r (-): the rolling moment is capped at mu_r r_eff f_n
-NPARAM = 11
+FS_MAX = 11  # shear strength of a link (N); 0 = the link pulls only (the paper), > 0 = a bond
+             # that also carries shear (YADE CohFrict), laws/bond.py
+NPARAM = 12
 
-NAMES = ("kn", "ks", "eta_n", "eta_s", "mu", "kt", "eta_t", "cd", "ft_max", "kr", "mu_r")
+NAMES = ("kn", "ks", "eta_n", "eta_s", "mu", "kt", "eta_t", "cd", "ft_max", "kr", "mu_r", "fs_max")

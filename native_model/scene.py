@@ -108,6 +108,9 @@ class Scene:
         names = self.particle_materials()
         if any(float(self.materials[m].get("kt", 0.0)) > 0.0 for m in names):
             used.append("maxwell_tension")
+            if any(float(self.materials[m].get("fs_max", 0.0)) > 0.0 for m in names) or any(
+                    v.get("fs_max", 0.0) > 0.0 for _, v in self.pair_overrides):
+                used.append("bond_shear")
         rolling = names + self.wall_materials()
         if any(float(self.materials[m].get("mu_r", 0.0)) > 0.0 and float(self.materials[m].get("kr", 0.0)) > 0.0
                for m in rolling) or any("kr" in v for _, v in self.pair_overrides):
@@ -228,7 +231,7 @@ def _p_materials(v, ctx, out):
         ctx.mapping(m, key, MATERIAL_KEYS, ("kn", "ks", "eta_n", "eta_s", "mu"))
         vals = {}
         for k, val in m.items():
-            if k in ("eta_t", "ft_max"):
+            if k in ("eta_t", "ft_max", "fs_max"):
                 vals[k] = ctx.number(val, f"{key}.{k}", 0.0, strict=True, allow_inf=True)
             elif k in ("kn", "density"):
                 vals[k] = ctx.number(val, f"{key}.{k}", 0.0, strict=True)
@@ -240,7 +243,7 @@ def _p_materials(v, ctx, out):
         if vals.get("kt", 0.0) > 0.0 and "cd" not in vals:
             ctx.fail(f"{key}.cd", "missing: a material with kt needs the coefficient of distance",
                      "add cd (the paper uses 0.125)")
-        for k in ("eta_t", "cd", "ft_max"):
+        for k in ("eta_t", "cd", "ft_max", "fs_max"):
             if k in vals and vals.get("kt", 0.0) == 0.0:
                 ctx.fail(f"{key}.{k}", "given without kt (a material without kt has no tension)",
                          "add kt or remove " + k)
@@ -514,7 +517,7 @@ def _p_pairs(v, ctx, out):
         for name, val in row.items():
             if name != "materials":
                 vals[name] = ctx.number(val, f"{key}.{name}", 0.0,
-                                        allow_inf=name in ("eta_t", "ft_max"))
+                                        allow_inf=name in ("eta_t", "ft_max", "fs_max"))
         overrides.append(((ms[0], ms[1]), vals))
     out["pair_overrides"] = overrides
 

@@ -48,11 +48,12 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
             mats[m].update(kr=1.0e-3, mu_r=0.1)
     if yade_compatible:
         # what YADE's CohFrictMat bonds express: k_t = k_n, no dashpots (Cundall's local damping
-        # instead), a strength (0.2 N: Table 3's soil link at its c_d) instead of a distance
+        # instead), a strength (0.2 N: Table 3's soil link at its c_d) instead of a distance, and
+        # the same strength in shear (a CohFrict bond carries shear; laws/bond.py)
         for m in mats.values():
             m.update(eta_n=0.0, eta_s=0.0)
         for m in ("soil", "root"):
-            mats[m].update(kt=mats[m]["kn"], cd=1.0, ft_max=0.2)
+            mats[m].update(kt=mats[m]["kn"], cd=1.0, ft_max=0.2, fs_max=0.2)
     block = {"packing": packing, "size": s["size"], "radius": 1.0e-3, "material": "soil",
              "container": {"material": "wall"}, "fixed_base": True}
     if packing == "hex" and s["rows"]:

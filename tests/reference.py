@@ -45,6 +45,8 @@ class Reference:
         self.broken = set()
         self.dissipated = 0.0
         self.n_broken = 0
+        self.n_sheared = 0  # bonds that broke in shear (a subset of n_broken)
+        self.n_apart_shear = 0  # steps at which a bond carried shear while apart
 
     # the laws, written out again
     @staticmethod
@@ -61,6 +63,15 @@ class Reference:
             e_new = math.copysign(cap, e)
             return e_new, e_new, 0.5 * (e_old + e_new) * (du - (e_new - e_old) / ks)
         f = min(cap, max(-cap, e + eta * du / dt))
+        return f, e, (f - e) * du
+
+    @staticmethod
+    def bond(e_old, du, dt, ks, eta, fs_max, mu, fn):
+        """(f, e, dissipated) of an intact bond, None when it shears off."""
+        e = e_old + ks * du
+        if abs(e) > max(0.0, fs_max + mu * fn):
+            return None
+        f = e + eta * du / dt
         return f, e, (f - e) * du
 
     @staticmethod
@@ -88,7 +99,7 @@ class Reference:
         dt = self.dt
         F = [[0.0, 0.0] for _ in range(n)]
         T = [0.0] * n
-        KN, KS, ETA_N, ETA_S, MU, KT, ETA_T, CD, FT_MAX, KR, MU_R = range(11)
+        KN, KS, ETA_N, ETA_S, MU, KT, ETA_T, CD, FT_MAX, KR, MU_R, FS_MAX = range(12)
         for i in range(n):
             for j in range(i + 1, n):
                 P = self.P[self.mat[i]][self.mat[j]]
@@ -108,7 +119,14 @@ class Reference:
                     du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
                     du_s = self._touch(key, du_s, du_n, sr - D)
                     fn, d1 = self.normal(sr - D, du_n, dt, P[KN], P[ETA_N])
-                    fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
+                    bond = None
+                    if key in self.bonded and P[FS_MAX] > 0:
+                        bond = self.bond(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[FS_MAX], P[MU], fn)
+                        if bond is None:
+                            self.n_sheared += 1
+                            self._cut(key, 0.0, P[KT])
+                    fs, e, d2 = bond or self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S],
+                                                        P[MU], fn)
                     self.es[key] = e
                     self.dissipated += d1 + d2
                     if self.tension and P[KT] > 0 and key not in self.broken:
@@ -128,22 +146,40 @@ class Reference:
                         T[i] -= mr
                         T[j] += mr
                 else:
-                    self._open(key, P[KS], P[KR])
+                    shear = P[FS_MAX] > 0          # a bond keeps its tangential spring while apart
+                    if not shear:
+                        self._open(key, P[KS], P[KR])
                     sep = D - sr
                     f_old = self.ft.get(key, 0.0)
                     if sep > P[CD] * sr:
                         self._cut(key, f_old, P[KT])
+                        self._open(key, P[KS], P[KR])
                         continue
                     dsep = sep - self.sep.get(key, 0.0)
-                    self.sep[key] = sep
                     f, d3 = self.maxwell(f_old, dsep, dt, P[KT], P[ETA_T])
                     if f > P[FT_MAX]:
                         self._cut(key, f_old, P[KT])
+                        self._open(key, P[KS], P[KR])
                         continue
+                    fs = 0.0
+                    if shear:
+                        du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
+                        bond = self.bond(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[FS_MAX], P[MU], -f)
+                        if bond is None:
+                            self.n_sheared += 1
+                            self._cut(key, f_old, P[KT])
+                            self._open(key, P[KS], P[KR])
+                            continue
+                        fs, self.es[key], d4 = bond
+                        self.n_apart_shear += fs != 0.0
+                        self.dissipated += d4
+                        T[i] -= self.rad[i] * fs
+                        T[j] -= self.rad[j] * fs
+                    self.sep[key] = sep
                     self.ft[key] = f
                     self.dissipated += d3
-                    F[i][0] += f * nx; F[i][1] += f * ny
-                    F[j][0] -= f * nx; F[j][1] -= f * ny
+                    F[i][0] += f * nx + fs * ny; F[i][1] += f * ny - fs * nx
+                    F[j][0] -= f * nx + fs * ny; F[j][1] -= f * ny - fs * nx
         for i in range(n):
             for w in range(len(self.wa)):
                 key = (i, "w", w)

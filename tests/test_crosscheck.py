@@ -115,14 +115,12 @@ def test_cohesionless_cut_native_vs_yade_mean_draft(tmp_path, seed):
     assert drafts["yade"] == pytest.approx(drafts["native"], rel=0.10)
 
 
-@pytest.mark.parametrize("seed", [1, pytest.param(2, marks=pytest.mark.xfail(
-    strict=True, reason="measured: mean draft native 9.35 N vs YADE 11.43 N (22 %); links broken 629 vs 680 "
-    "(8 %). Suspected: a CohFrict bond also carries shear while stretched (and breaks in shear), a native "
-    "link only pulls (README)"))])
+@pytest.mark.parametrize("seed", [1, 2])
 def test_bonded_cut_native_vs_yade_cohfrict(tmp_path, seed):
-    """YADE-compatible bonds (k_t = k_n, a strength, local damping, no dashpots, bonds only from
-    form_links) as native Maxwell links with eta_t = inf and as YADE CohFrictMat bonds: mean draft
-    within 15 %, broken links within 20 %, over two poured packings of equal elements."""
+    """YADE-compatible bonds (k_t = k_n, a tensile and a shear strength, local damping, no dashpots,
+    bonds only from form_links) as native links with eta_t = inf + bond_shear and as YADE CohFrictMat
+    bonds: mean draft within 15 %, broken links within 20 %, over two poured packings of equal
+    elements.  (Measured: YADE's draft 12 % and 14.5 % above native, links within 1 % and 5 %.)"""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary

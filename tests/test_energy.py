@@ -7,7 +7,7 @@ from native_model import Simulation, scene_from_dict
 R = 1e-3
 
 
-def box_scene(seed, eta, mu, gravity, n_side=6, moving=False, steps=20000, dt=2e-6, mass=None):
+def box_scene(seed, eta, mu, gravity, n_side=6, moving=False, steps=20000, dt=2e-6, mass=None, fs_max=None):
     rng = np.random.default_rng(seed)
     parts = []
     for a in range(n_side):
@@ -26,6 +26,9 @@ def box_scene(seed, eta, mu, gravity, n_side=6, moving=False, steps=20000, dt=2e
             "root": {"density": 1100, "kn": 1300, "ks": 350, "eta_n": eta, "eta_s": eta / 2, "mu": mu,
                      "kt": 12500, "cd": 0.125, **({"eta_t": 0.02} if eta > 0 else {})},
             "wall": {"kn": 12000, "ks": 3000, "eta_n": 4 * eta, "eta_s": 2 * eta, "mu": mu}}
+    if fs_max is not None:    # bonds that carry shear (laws/bond.py)
+        mats["soil"]["fs_max"] = fs_max
+        mats["root"]["fs_max"] = 4 * fs_max
     d = {"name": "box", "mass": mass or {"model": "sphere"}, "gravity": list(gravity),
          "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 50},
          "materials": mats, "particles": parts, "walls": walls}
@@ -90,4 +93,17 @@ def test_energy_budget_closes_with_dissipation(mass, moving):
     assert ts["dissipated_energy"][-1] > 0.5 * (e[0] - ts["potential_energy"].min())
     if moving:
         assert ts["external_work"][-1] > 0                  # the plough pushed along its motion
+    assert np.max(np.abs(e - e[0])) < 1e-2 * flowed
+
+
+def test_energy_budget_closes_with_bonds_that_carry_shear():
+    """The same budget when links are bonds with a shear strength (fs_max): the bonds' tangential
+    springs stay loaded while apart and their energy is booked when they shear off."""
+    sc = box_scene(3, eta=0.05, mu=0.4, gravity=(0, -9.81), moving=True, fs_max=2e-3)
+    assert "bond_shear" in sc.laws
+    sim = Simulation(sc)
+    ts = sim.run().timeseries
+    e = budget(ts)
+    flowed = ts["dissipated_energy"][-1] + np.max(np.abs(ts["external_work"]))
+    assert ts["n_links_broken"][-1] > 5
     assert np.max(np.abs(e - e[0])) < 1e-2 * flowed

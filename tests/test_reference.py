@@ -7,7 +7,7 @@ from native_model.neighbors import build_pairs
 from reference import Reference, brute_force_pairs
 
 
-def random_scene(seed, n_side=6, relink=True):
+def random_scene(seed, n_side=6, relink=True, bond_shear=False):
     rng = np.random.default_rng(seed)
     r0 = 1e-3
     parts = []
@@ -30,6 +30,9 @@ def random_scene(seed, n_side=6, relink=True):
                  "kt": 12500, "eta_t": 0.5, "cd": 0.1, "ft_max": 0.2, "kr": 2e-4, "mu_r": 0.05},
         "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5, "kr": 1e-3, "mu_r": 0.1},
     }
+    if bond_shear:      # bonds that also carry shear (YADE CohFrict's), one strength per material
+        mats["soil"]["fs_max"] = 0.01
+        mats["root"]["fs_max"] = 0.05
     walls = [{"from": [-0.002, 0.0], "to": [0.014, 0.0], "material": "wall"},
              {"from": [-0.0015, -0.001], "to": [-0.0015, 0.02], "material": "wall"}]
     d = {"name": f"random{seed}", "mass": {"model": "sphere"}, "gravity": [0.0, -9.81],
@@ -40,10 +43,13 @@ def random_scene(seed, n_side=6, relink=True):
     return scene_from_dict(d, "<random>")
 
 
-@pytest.mark.parametrize("seed,relink,threads", [(1, True, 1), (2, False, 1), (3, True, 1), (1, True, 2),
-                                                 (2, False, 2)])
-def test_kernel_matches_reference(seed, relink, threads):
-    sim = Simulation(random_scene(seed, relink=relink), threads=threads)
+@pytest.mark.parametrize("seed,relink,threads,shear", [(1, True, 1, False), (2, False, 1, False),
+                                                       (3, True, 1, False), (1, True, 2, False),
+                                                       (2, False, 2, False), (4, False, 1, True),
+                                                       (5, True, 1, True), (4, False, 2, True)])
+def test_kernel_matches_reference(seed, relink, threads, shear):
+    sim = Simulation(random_scene(seed, relink=relink, bond_shear=shear), threads=threads)
+    assert ("bond_shear" in sim.scene.laws) == shear
     ref = Reference(sim)
     nsteps = 300
     for _ in range(nsteps):
@@ -58,6 +64,8 @@ def test_kernel_matches_reference(seed, relink, threads):
     assert int(sim.acc[2]) == ref.n_broken
     # the test must have exercised the interesting branches
     assert ref.n_broken > 0 and ref.dissipated > 0
+    if shear:   # bonds sheared off, and carried shear across D > r_i + r_j
+        assert ref.n_sheared > 0 and ref.n_apart_shear > 0
     i, j, _ = sim.links()
     assert set(zip(i.tolist(), j.tolist())) == ref.bonded
 

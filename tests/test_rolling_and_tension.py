@@ -197,3 +197,40 @@ def test_local_damping_decays_an_oscillation_by_its_analytic_factor(lam):
     peaks = [xs[k] for k in range(1, len(xs) - 1) if xs[k] > xs[k - 1] and xs[k] >= xs[k + 1] and xs[k] > 0]
     assert len(peaks) >= 2
     assert peaks[1] / peaks[0] == pytest.approx((1 - lam) / (1 + lam), rel=0.02)
+
+
+@pytest.mark.parametrize("pull", [0.0, 0.25, 1.0])
+def test_bond_shears_off_at_its_strength_less_friction_times_the_pull(pull):
+    """A bond (fs_max > 0) sheared at vy while pulled apart at vx = pull * vy: its tangential
+    spring k_s vy t carries on across D = r_i + r_j, the link pulls k_t vx t, and it breaks when
+    k_s vy t > fs_max - mu k_t vx t, i.e. at t* = fs_max / (k_s vy + mu k_t vx).  (The sliding
+    also opens the pair by u^2 / 4R, u = vy t: mu k_t u^2 / 4R is 0.3 % of fs_max here.)"""
+    ks, kt, mu, fs_max, vy = 300.0, 800.0, 0.75, 0.002, 0.01
+    vx = pull * vy
+    soil = {"density": RHO, "kn": 1200.0, "ks": ks, "eta_n": 0.0, "eta_s": 0.0, "mu": mu,
+            "kt": kt, "cd": 10.0, "fs_max": fs_max}
+    parts = [{"x": 0.0, "y": 0.0, "r": R, "material": "soil", "fixed": True},
+             {"x": 2 * R - 1e-12, "y": 0.0, "r": R, "material": "soil", "vx": vx, "vy": vy, "fixed": True}]
+    t_star = fs_max / (ks * vy + mu * kt * vx)
+    sc = scene(parts, {"soil": soil}, dt=1e-6, duration=1.5 * t_star, every=1e-6,
+               links={"relink": False})
+    assert "bond_shear" in sc.laws
+    sim, res = run(sc)
+    ts = res.timeseries
+    k = int(np.argmax(ts["n_links_broken"] > 0))
+    assert ts["n_links_broken"][-1] == 1
+    assert ts["t"][k] == pytest.approx(t_star, rel=1e-2)
+    assert sim.links()[0].size == 0
+
+
+def test_a_link_without_fs_max_carries_no_shear():
+    """The paper's link (no fs_max) pulls only: sheared apart it never breaks in shear."""
+    soil = {"density": RHO, "kn": 1200.0, "ks": 300.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.75,
+            "kt": 800.0, "cd": 10.0}
+    parts = [{"x": 0.0, "y": 0.0, "r": R, "material": "soil", "fixed": True},
+             {"x": 2 * R - 1e-12, "y": 0.0, "r": R, "material": "soil", "vy": 0.01, "fixed": True}]
+    sc = scene(parts, {"soil": soil}, dt=1e-6, duration=1e-2, every=1e-4, links={"relink": False})
+    assert "bond_shear" not in sc.laws
+    sim, res = run(sc)
+    assert res.timeseries["n_links_broken"][-1] == 0
+    assert sim.links()[0].size == 1

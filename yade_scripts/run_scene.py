@@ -38,6 +38,7 @@ CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
 sys.path.insert(0, _HERE)
 from bonds import bond_problem, num  # noqa: E402  (standard library only; the pipeline uses it too)
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
+BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds when bond_problem allows
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
@@ -71,7 +72,7 @@ def main():
     except (OSError, ValueError) as exc:
         refuse(scene_path, f"cannot read the resolved scene ({exc})", "write it with python -m native_model resolve")
     bonded = "maxwell_tension" in scene["laws"]
-    missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS and law != "maxwell_tension"]
+    missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS | BOND_LAWS]
     if missing:
         refuse(scene_path, f"scene uses {', '.join(missing)}, which this YADE adapter cannot express "
                "(ViscEl has no tension and no tensile dashpot, no rolling resistance here)",
@@ -95,13 +96,19 @@ def main():
             return ViscElMat(kn=2 * num(own["kn"]), ks=2 * num(own["ks"]), cn=2 * num(own["eta_n"]),
                              cs=2 * num(own["eta_s"]), frictionAngle=math.atan(num(own["mu"])),
                              density=density, label=name)
-        # CohFrict: k_n = E r for two equal spheres, k_s = poisson k_n, bond strength = cohesion r^2
+        # CohFrict: k_n = E r for two equal spheres, k_s = poisson k_n, bond strengths = cohesion r^2
+        # (normal: ft_max, shear: fs_max; bond_problem has checked both are given)
         r = radius_of.get(name, 1.0)
-        strength = num(own.get("ft_max", "inf"))
-        coh = strength / r ** 2 if cohesive and math.isfinite(strength) else 0.0
+
+        def cohesion(key):
+            strength = num(own.get(key, "inf"))
+            if not cohesive:
+                return 0.0
+            return strength / r ** 2 if math.isfinite(strength) else 1e300
         return CohFrictMat(young=num(own["kn"]) / r, poisson=num(own["ks"]) / num(own["kn"]),
                            frictionAngle=math.atan(num(own["mu"])), density=density, isCohesive=cohesive,
-                           normalCohesion=coh, shearCohesion=coh, momentRotationLaw=False, label=name)
+                           normalCohesion=cohesion("ft_max"), shearCohesion=cohesion("fs_max"),
+                           momentRotationLaw=False, label=name)
 
     for name, m in scene["materials"].items():
         own = pair.get((name, name))

@@ -7,6 +7,7 @@ its branch in ``kernel.py``).
 """
 from typing import Callable, NamedTuple, Tuple
 
+from .bond import bond_shear
 from .normal import normal_spring_dashpot
 from .rolling import rolling_resistance
 from .tangential import tangential_history_slider
@@ -30,6 +31,9 @@ LAWS = {
     "maxwell_tension": Law(
         maxwell_link, ("kt", "eta_t", "cd", "ft_max"), ("kt", "cd"),
         "tensile Maxwell link k_t + eta_t for r_i+r_j < D <= (1+c_d)(r_i+r_j) (sec. 2.3)"),
+    "bond_shear": Law(
+        bond_shear, ("fs_max",), ("kt", "fs_max"),
+        "a link also carries shear up to fs_max + mu f_n, then breaks (YADE CohFrict's fragile bond)"),
     "rolling_resistance": Law(
         rolling_resistance, ("kr", "mu_r"), ("kr", "mu_r"),
         "elastic-plastic rolling resistance k_r, capped at mu_r r_eff f_n (sec. 4.2's proposal)"),

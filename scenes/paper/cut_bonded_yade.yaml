@@ -6,9 +6,9 @@ gravity: [0.0, -9.81]
 time: {dt: 1.0e-05}
 materials:
   soil: {density: 2650, kn: 1200, ks: 300, eta_n: 0.0, eta_s: 0.0, mu: 0.75, kt: 1200,
-    cd: 1.0, ft_max: 0.2}
+    cd: 1.0, ft_max: 0.2, fs_max: 0.2}
   root: {density: 2650, kn: 1300, ks: 350, eta_n: 0.0, eta_s: 0.0, mu: 0.75, kt: 1300,
-    cd: 1.0, ft_max: 0.2}
+    cd: 1.0, ft_max: 0.2, fs_max: 0.2}
   wall: {kn: 12000, ks: 3000, eta_n: 0.0, eta_s: 0.0, mu: 0.75}
 block:
   packing: hex

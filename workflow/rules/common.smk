@@ -52,12 +52,13 @@ def can_run(engine, sid):
         return True, ""
     sc, cap = base_scene(sid), CAPS[engine]
     missing = [law for law in sc.laws if law not in cap["laws"]]
-    if engine == "yade" and missing == ["maxwell_tension"]:
+    bond = [law for law in missing if law in cap.get("bond_laws", ())]
+    if bond and bond == missing:
         why = bond_problem(resolved_scene(Simulation(sc, allow_unstable_dt=True)))
         if why is None:
             missing = []
         else:
-            return False, f"uses maxwell_tension, and {why}"
+            return False, f"uses {', '.join(bond)}, and {why}"
     if missing:
         return False, f"uses {', '.join(missing)}"
     if sc.mass_model not in cap["mass_models"]:

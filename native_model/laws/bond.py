@@ -1,0 +1,26 @@
+"""Shear capacity of a bond (YADE CohFrictMat's fragile cohesive contact)."""
+from ..jit import njit
+
+
+@njit
+def bond_shear(e_old, du_s, dt, ks, eta_s, fs_max, mu, f_n):
+    """Tangential force of a linked pair, in contact or apart.
+
+    While the link holds, the tangential spring keeps its history across
+    D = r_i + r_j and is limited by the bond's strength, not by the slider:
+        e = e_old + k_s du_s,   |e| <= max(0, fs_max + mu f_n),
+    f_n the normal force (> 0 pushes, < 0 the link pulls: tension lowers the
+    strength, as in YADE's Law2_ScGeom6D_CohFrictPhys_CohesionMoment).
+    Returns (f_s, e_new, dissipated, intact).  When the trial spring exceeds
+    the strength the bond breaks: intact = False and nothing else is
+    decided here (the caller cuts the link and goes on with the contact's
+    own slider, or with no tangential force when the pair is apart).
+    """
+    e = e_old + ks * du_s
+    cap = fs_max + mu * f_n
+    if cap < 0.0:
+        cap = 0.0
+    if e > cap or e < -cap:
+        return 0.0, e_old, 0.0, False
+    f = e + eta_s * du_s / dt
+    return f, e, (f - e) * du_s, True
