@@ -7,6 +7,7 @@ scenes:
   - scenes/verification/rolling.yaml
   - scenes/verification/two_disks.yaml
   - scenes/small/cut_no_tension.yaml
+  - scenes/small/cut_no_tension_sphere.yaml
   - scenes/small/cut_bonded_yade.yaml
   - scenes/small/fig07_no_tension.yaml
   - scenes/small/fig07_tension.yaml

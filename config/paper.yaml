@@ -14,6 +14,7 @@ scenes:
   - scenes/paper/fig14_root20.yaml
   - scenes/paper/rolling_root12_v04.yaml
   - scenes/paper/cut_no_tension.yaml
+  - scenes/paper/cut_no_tension_sphere.yaml
   - scenes/paper/cut_bonded_yade.yaml
 expected: scenes/verification/expected.yaml
 studies:

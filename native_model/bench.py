@@ -71,6 +71,18 @@ def liggghts(scene_json, out):
             "process_seconds": wall}
 
 
+def shorten_stages(d, steps):
+    """A staged scene cut down for timing: steps / 2 of consolidation, steps / 10 of settling and
+    the blade's first 0.4 * steps steps into the block, outputs every steps / 10."""
+    dt = d["time"]["dt"]
+    share = {"consolidation": 0.5, "settle": 0.1, "cutting": 0.4}
+    for st in d["stages"]:
+        if st["kind"] in share:
+            st["duration"] = share[st["kind"]] * steps * dt
+            st["output_every"] = steps * dt / 10
+            st.pop("snapshot_every", None)
+
+
 def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts")):
     from .resolve import resolved_scene
     from .scene import load_scene, scene_from_dict
@@ -78,7 +90,13 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
     import yaml
     rows = []
     work = Path(tempfile.mkdtemp(prefix="bench-"))
+    paper = ROOT / "scenes" / "paper"
     cases = [("settle_2856", BENCH / "settle_2856.yaml", ("native1", "native2", "yade", "liggghts")),
+             # the paper-size cuts, stages shortened (the bench times a loop, not a result):
+             # YADE-compatible bonds on YADE, the cohesionless sphere-mass cut on LIGGGHTS
+             ("cut_bonded_2856", paper / "cut_bonded_yade.yaml", ("native1", "native2", "yade")),
+             ("cut_cohesionless_2856", paper / "cut_no_tension_sphere.yaml",
+              ("native1", "native2", "yade", "liggghts")),
              ("settle_45984", BENCH / "settle_45984.yaml", ("native1", "native2"))]
     if full:
         cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2")))
@@ -87,6 +105,8 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
         if "stages" not in d:
             d["time"]["duration"] = steps * d["time"]["dt"]
             d["output"]["every"] = d["time"]["duration"] / 4
+        elif name != "paper_fig09_full":
+            shorten_stages(d, 5 * steps)
         scene_file = work / f"{name}.yaml"
         scene_file.write_text(yaml.safe_dump(d))
         scene_json = work / f"{name}.json"
@@ -125,12 +145,13 @@ def report(rows):
         lines.append(f"{r['scene']:18s} {r['engine']:9s} {r['threads']:3d} {r['n']:8d} {r['steps']:7d} "
                      f"{r['element_steps_per_s']:11.3g} {r['peak_rss_mb']:8.0f} {r['compile_seconds'] or 0:9.2f}")
     rate = {(r["scene"], r["engine"], r["threads"]): r["element_steps_per_s"] for r in rows}
-    n1 = rate.get(("settle_2856", "native", 1))
-    for other in ("yade", "liggghts"):
-        o = rate.get(("settle_2856", other, 1))
-        if n1 and o:
-            lines.append(f"settle_2856: native (1 thread) / {other} = {n1 / o:.1f}x")
-    for sc in ("settle_2856", "settle_45984", "paper_fig09_full"):
+    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856"):
+        n1 = rate.get((sc, "native", 1))
+        for other in ("yade", "liggghts"):
+            o = rate.get((sc, other, 1))
+            if n1 and o:
+                lines.append(f"{sc}: native (1 thread) / {other} = {n1 / o:.1f}x")
+    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle_45984", "paper_fig09_full"):
         a, b = rate.get((sc, "native", 1)), rate.get((sc, "native", 2))
         if a and b:
             lines.append(f"{sc}: 2 threads / 1 thread = {b / a:.2f}x")

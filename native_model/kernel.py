@@ -37,8 +37,12 @@ NMEAS = 9
 # settings
 # S_TENSION: links act; S_FORM: a new contact of tension-capable elements forms a link
 # S_DAMP: Cundall's local damping factor (YADE's NewtonIntegrator damping), 0 = off
-S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING, S_FORM, S_DAMP = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
-NSETTINGS = 10
+# S_CAP_DASHPOT: 1 = the slider limits spring + dashpot (the paper's series slider), 0 = the
+#   spring only, the dashpot adds on top (YADE ViscEl, LIGGGHTS tangential history)
+# S_CONTACT_ARM: 1 = moment arms to the contact point, r - overlap/2; 0 = the radii (the paper)
+(S_DT, S_GX, S_GY, S_SKIN, S_REACH, S_TENSION, S_RELINK, S_ROLLING, S_FORM, S_DAMP,
+ S_CAP_DASHPOT, S_CONTACT_ARM) = range(12)
+NSETTINGS = 12
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
 # status codes returned by advance()
@@ -66,7 +70,8 @@ def _opened(es, mr, ks, kr):
 
 
 @njit
-def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                acc, meas,
                 F, T, FC, lo, hi):
     """Contact forces of pairs lo..hi-1, accumulated into F, T (and FC when measuring)."""
     pos = p.pos
@@ -102,8 +107,13 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
         dvx = vel[i, 0] - vel[j, 0]
         dvy = vel[i, 1] - vel[j, 1]
         du_n = (dvx * nx + dvy * ny) * dt                                  # eq. (1)
+        # moment arms: the radii (eqs. 2, 8) or the distances to the contact point, r - overlap / 2
+        # (LIGGGHTS; YADE without avoidGranularRatcheting); apart, the overlap is negative
+        h = 0.5 * (sum_r - dist) if contact_arm else 0.0
+        ai = rad[i] - h
+        aj = rad[j] - h
         if dist < sum_r:                                                    # in contact
-            du_s = (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j]) * dt  # eq. (2)
+            du_s = (-dvx * ny + dvy * nx + ai * om[i] + aj * om[j]) * dt    # eq. (2)
             overlap = sum_r - dist
             if (pairs.flags[k] & TOUCHING) == 0:       # new contact: only the share of the
                 pairs.flags[k] |= TOUCHING               # step spent in contact loads the spring
@@ -121,7 +131,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
                     acc[NBROKEN] += 1.0
             if not intact:
                 fs, es, ds = tangential_history_slider(pairs.es[k], du_s, dt, ks,
-                                                       P[mi, mj, ETA_S], P[mi, mj, MU], fn)
+                                                       P[mi, mj, ETA_S], P[mi, mj, MU], fn, cap_dashpot)
             pairs.es[k] = es
             diss += dn + ds
             if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
@@ -134,8 +144,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             F[i, 1] += fy
             F[j, 0] -= fx
             F[j, 1] -= fy
-            T[i] -= rad[i] * fs                                             # eq. (8)
-            T[j] -= rad[j] * fs
+            T[i] -= ai * fs                                                 # eq. (8)
+            T[j] -= aj * fs
             if use_rolling and P[mi, mj, KR] > 0.0:
                 kr = P[mi, mj, KR]
                 mr, dr = rolling_resistance(pairs.mr[k], (om[i] - om[j]) * dt, kr, P[mi, mj, MU_R],
@@ -174,7 +184,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             ds = 0.0
             intact = sep <= P[mi, mj, CD] * sum_r and ft <= P[mi, mj, FT_MAX]  # eq. (10), ultimate yield
             if intact and shear:
-                du_s = (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j]) * dt
+                du_s = (-dvx * ny + dvy * nx + ai * om[i] + aj * om[j]) * dt
                 fs, es, ds, intact = bond_shear(pairs.es[k], du_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
                                                 P[mi, mj, FS_MAX], P[mi, mj, MU], -ft)
             if not intact:                                                  # cut
@@ -199,8 +209,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure
             F[j, 1] -= fy
             if shear:
                 pairs.es[k] = es
-                T[i] -= rad[i] * fs
-                T[j] -= rad[j] * fs
+                T[i] -= ai * fs
+                T[j] -= aj * fs
             if measure:
                 elastic += 0.5 * ft * ft / kt
                 if shear:
@@ -229,7 +239,8 @@ def _zero_chunk(F, T, FC, acc, meas, measure):
 
 
 @njit_parallel
-def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas, work):
+def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                        measure, acc, meas, work):
     """The pair loop split into as many chunks as work.F has rows, one per thread, each
     into its own force buffers; kick_drift sums them per element in chunk order:
     race-free and, for a given chunk count, bit-reproducible.  (The work inside the
@@ -240,7 +251,8 @@ def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form,
     N = p.pos.shape[0]
     for c in prange(nc):
         _zero_chunk(work.F[c], work.T[c], work.FC[c], work.acc[c], work.meas[c], measure)
-        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, work.acc[c],
+        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                    work.acc[c],
                     work.meas[c], work.F[c], work.T[c], work.FC[c], (n * c) // nc, (n * (c + 1)) // nc)
     for c in range(nc):
         acc[DISS] += work.acc[c, DISS]
@@ -254,7 +266,7 @@ def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form,
 
 
 @njit
-def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
+def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas):
     pos = p.pos
     vel = p.vel
     om = p.omega
@@ -291,8 +303,9 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
         dvx = vel[i, 0] - walls.vel[w, 0]
         dvy = vel[i, 1] - walls.vel[w, 1]
         du_n = (dvx * nx + dvy * ny) * dt
-        du_s = (-dvx * ny + dvy * nx + r * om[i]) * dt
         overlap = r - dist
+        arm = r - 0.5 * overlap if contact_arm else r
+        du_s = (-dvx * ny + dvy * nx + arm * om[i]) * dt
         if (wp.flags[k] & TOUCHING) == 0:
             wp.flags[k] |= TOUCHING
             if du_n > overlap:
@@ -301,14 +314,14 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas):
         ks = PW[mi, mw, KS]
         fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, PW[mi, mw, ETA_N])
         fs, es, ds = tangential_history_slider(wp.es[k], du_s, dt, ks, PW[mi, mw, ETA_S],
-                                               PW[mi, mw, MU], fn)
+                                               PW[mi, mw, MU], fn, cap_dashpot)
         wp.es[k] = es
         diss += dn + ds
         fx = -fn * nx + fs * ny
         fy = -fn * ny - fs * nx
         F[i, 0] += fx
         F[i, 1] += fy
-        T[i] -= r * fs
+        T[i] -= arm * fs
         walls.force[w, 0] -= fx
         walls.force[w, 1] -= fy
         if use_rolling and PW[mi, mw, KR] > 0.0:
@@ -579,6 +592,8 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
     use_rolling = settings[S_ROLLING] != 0.0
     form = use_tension and settings[S_FORM] != 0.0
     lam = settings[S_DAMP]
+    cap_dashpot = settings[S_CAP_DASHPOT] != 0.0
+    contact_arm = settings[S_CONTACT_ARM] != 0.0
     has_walls = walls.a.shape[0] > 0
     if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
         acc[WORK] += acc[PENDING_WORK]
@@ -600,13 +615,15 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         if has_walls:
             walls.force[:, :] = 0.0
         if tw.F.shape[0] > 1:
-            pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+            pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                                measure, acc, meas,
                                 tw)
         else:
-            pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, measure, acc, meas,
+            pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                        acc, meas,
                         p.force, p.torque, p.fcontact, 0, pairs.n[0])
         if has_walls:
-            wall_forces(p, walls, wp, PW, dt, use_rolling, measure, acc, meas)
+            wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
             for w in range(walls.a.shape[0]):
                 walls.impulse[w, 0] += walls.force[w, 0] * dt
                 walls.impulse[w, 1] += walls.force[w, 1] * dt

@@ -38,6 +38,7 @@ def resolved_scene(sim):
         "output": {"every": s.output_every},
         "laws": s.laws, "links": {"relink": s.relink, "form_on_contact": s.form_on_contact},
         "integrator": {"local_damping": s.local_damping},
+        "tangential": {"slider_limits": s.slider_limits, "arm": s.arm},
         "materials": {m: {k: _num(v) for k, v in vals.items()} for m, vals in s.materials.items()},
         "contact_pairs": pairs, "wall_pairs": wall_pairs,
         "particles": [{"id": k, "x": float(s.x[k]), "y": float(s.y[k]), "r": float(s.r[k]),

@@ -86,6 +86,8 @@ class Scene:
     relink: bool = True
     form_on_contact: bool = True       # False: links form only at t = 0 (roots) and at form_links (as YADE's bonds)
     local_damping: float = 0.0         # Cundall's local damping, as YADE's NewtonIntegrator damping
+    slider_limits: str = "spring_and_dashpot"   # what the Coulomb slider caps (laws/tangential.py)
+    arm: str = "radius"                # moment arm of the tangential force: radius | contact_point
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
     wall_tag: List[str] = field(default_factory=list)      # "", container_bottom, container_side, blade
@@ -540,6 +542,24 @@ def _p_integrator(v, ctx, out):
         out["local_damping"] = lam
 
 
+TANGENTIAL_OPTIONS = {
+    # key: (allowed values (the first is the default, the paper's), the fix of a bad value)
+    "slider_limits": (("spring_and_dashpot", "spring"),
+                      "use spring_and_dashpot (the paper, default) or spring (YADE ViscEl, LIGGGHTS)"),
+    "arm": (("radius", "contact_point"),
+            "use radius (the paper's eqs. 2 and 8, default) or contact_point (r - overlap/2: LIGGGHTS, YADE)"),
+}
+
+
+def _p_tangential(v, ctx, out):
+    ctx.mapping(v, "tangential", tuple(TANGENTIAL_OPTIONS))
+    for key, (allowed, fix) in TANGENTIAL_OPTIONS.items():
+        if key in v:
+            if v[key] not in allowed:
+                ctx.fail(f"tangential.{key}", f"{v[key]!r} is not known", fix)
+            out[key] = v[key]
+
+
 def _p_neighbor(v, ctx, out):
     ctx.mapping(v, "neighbor", ("skin",))
     if "skin" in v:
@@ -569,6 +589,7 @@ SECTIONS = {
     "pairs": (_p_pairs, False),
     "links": (_p_links, False),
     "integrator": (_p_integrator, False),
+    "tangential": (_p_tangential, False),
     "neighbor": (_p_neighbor, False),
     "checks": (_p_checks, False),
     "stages": (_p_stages, False),

@@ -120,6 +120,8 @@ class Simulation:
         self.settings[kernel.S_ROLLING] = 1.0 if self.use_rolling else 0.0
         self.settings[kernel.S_FORM] = self.settings[kernel.S_TENSION] if scene.form_on_contact else 0.0
         self.settings[kernel.S_DAMP] = scene.local_damping
+        self.settings[kernel.S_CAP_DASHPOT] = 1.0 if scene.slider_limits == "spring_and_dashpot" else 0.0
+        self.settings[kernel.S_CONTACT_ARM] = 1.0 if scene.arm == "contact_point" else 0.0
         self._e0 = None
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
@@ -239,6 +241,7 @@ class Simulation:
             "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles,
             "status": status, "message": message, "warnings": self.warnings,
             "laws": self.scene.laws, "mass_model": self.scene.mass_model,
+            "slider_limits": self.scene.slider_limits, "arm": self.scene.arm, "local_damping": self.scene.local_damping,
             "threads": self.threads, "numba_version": numba.__version__,
             "threading_layer": _threading_layer() if self.threads > 1 else None,
             "neighbor_rebuilds": int(self.ctrl[kernel.C_NREBUILDS]),

@@ -34,7 +34,7 @@ SIZES = {
 
 
 def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=True, packing="hex",
-         seed=None, rolling=False, yade_compatible=False):
+         seed=None, rolling=False, yade_compatible=False, sphere_mass=False, slider=None, arm=None):
     s = SIZES[size]
     mats = copy.deepcopy(TABLE3)
     for m in ("soil", "root"):
@@ -60,7 +60,15 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
         block["rows"] = s["rows"]
     if packing == "poured":
         block.update(seed=seed, polydispersity=0.15)
-    d = {"name": name, "mass": {"model": "disk", "thickness": 1.0}, "gravity": [0.0, -9.81],
+    mass = {"model": "disk", "thickness": 1.0}
+    if sphere_mass:
+        # LIGGGHTS knows only spheres: sphere mass and inertia, with densities scaled so that each
+        # element weighs what the 1 m disk does (rho 3 (1 m) / (4 r)); the forces, the dashpots'
+        # fraction of critical and the stable dt stay those of the disk scene, I is 0.4 m r^2
+        mass = {"model": "sphere"}
+        for m, r in (("soil", 1.0e-3), ("root", 2.0e-3)):
+            mats[m]["density"] = mats[m]["density"] * 3.0 * 1.0 / (4.0 * r)
+    d = {"name": name, "mass": mass, "gravity": [0.0, -9.81],
          "time": {"dt": 1.0e-5}, "materials": mats, "block": block}
     if roots:
         d["roots"] = {"material": "root", "diameter": 4.0e-3, "spacing": roots, "orientation": "vertical"}
@@ -76,6 +84,12 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
         stages[-1]["duration"] = 4 * s["settle"]
         stages[-1]["snapshot_every"] = s["settle"]
     d["stages"] = stages
+    if slider:
+        d["tangential"] = {"slider_limits": slider}
+    if yade_compatible and arm is None:
+        arm = "contact_point"       # YADE's tangential force acts at the contact point
+    if arm:
+        d.setdefault("tangential", {})["arm"] = arm
     if yade_compatible:
         d["integrator"] = {"local_damping": 0.2}
         d["links"] = {"relink": False, "form_on_contact": False}
@@ -93,8 +107,14 @@ def family(size):
         "fig14_root08": base(size, "fig14_root08", roots=8.0e-3),
         "fig14_root20": base(size, "fig14_root20", roots=20.0e-3),
         "rolling_root12_v04": base(size, "rolling_root12_v04", rolling=True),
-        # the cross-check scene: no tension, no roots (YADE can run it too)
-        "cut_no_tension": base(size, "cut_no_tension", roots=None, tension=False),
+        # the cross-check scene: no tension, no roots, the conventions of YADE's ViscEl and
+        # LIGGGHTS (the slider caps the tangential spring, the dashpot adds on top; the tangential
+        # force acts at the contact point): YADE can run it too
+        "cut_no_tension": base(size, "cut_no_tension", roots=None, tension=False, slider="spring",
+                               arm="contact_point"),
+        # the same with sphere mass (elements as heavy as the disks): LIGGGHTS can run it too
+        "cut_no_tension_sphere": base(size, "cut_no_tension_sphere", roots=None, tension=False,
+                                      sphere_mass=True, slider="spring", arm="contact_point"),
         # the bonded cross-check scene: YADE-compatible bonds (README: cross-checks)
         "cut_bonded_yade": base(size, "cut_bonded_yade", roots=None, yade_compatible=True),
     }
@@ -105,8 +125,10 @@ def family(size):
 
 
 HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
-# Mass: disk 1 m thick (the paper worked per metre of depth; see make_scenes.py).
+# Mass: {mass}.
 """
+MASS_NOTE = {"disk": "disk 1 m thick (the paper worked per metre of depth; see make_scenes.py)",
+             "sphere": "sphere, densities scaled to the 1 m disk's element mass (see make_scenes.py)"}
 
 
 def main():
@@ -115,7 +137,7 @@ def main():
         folder.mkdir(exist_ok=True)
         for name, d in family(size).items():
             d["name"] = f"{size}_{name}"
-            text = HEADER.format(size=size) + yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
+            text = HEADER.format(size=size, mass=MASS_NOTE[d["mass"]["model"]]) + yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
             (folder / f"{name}.yaml").write_text(text)
 
 

@@ -25,7 +25,11 @@ def wall_scene(name, vx, vy, kn=1200.0, ks=300.0, eta_n=0.0, eta_s=0.0, mu=0.3, 
             "particles": [{"x": 0.0, "y": y0 if y0 is not None else R + 1e-7, "r": R, "material": "soil",
                            "vx": vx, "vy": vy, "omega": 0.0}],
             "walls": [{"from": [-0.2, 0.0], "to": [0.2, 0.0], "material": "wall"}],
-            "checks": {"initial_overlap_tolerance": 0.05}}
+            "checks": {"initial_overlap_tolerance": 0.05},
+            # the conventions all three engines share: the tangential force acts at the contact
+            # point (moment arm r - overlap/2), the slider caps the spring (the answers below are
+            # those of rigid bodies: the arm moves the spin by about overlap / 2r, 0.2 % here)
+            "tangential": {"arm": "contact_point", "slider_limits": "spring"}}
 
 
 def scenes(resolution=200):

@@ -40,6 +40,8 @@ class Reference:
         self.sep = {}       # separation of a link at the last step
         self.mr = {}        # rolling moment
         self.rolling = sim.use_rolling
+        self.cap_dashpot = sim.scene.slider_limits == "spring_and_dashpot"
+        self.contact_arm = sim.scene.arm == "contact_point"
         self.bonded = set()
         self.touching = set()
         self.broken = set()
@@ -55,14 +57,15 @@ class Reference:
         f = max(0.0, spring + eta * du / dt)
         return f, (f - spring) * du
 
-    @staticmethod
-    def tangential(e_old, du, dt, ks, eta, mu, fn):
+    def tangential(self, e_old, du, dt, ks, eta, mu, fn):
         e = e_old + ks * du
         cap = mu * fn
         if abs(e) > cap:
             e_new = math.copysign(cap, e)
             return e_new, e_new, 0.5 * (e_old + e_new) * (du - (e_new - e_old) / ks)
-        f = min(cap, max(-cap, e + eta * du / dt))
+        f = e + eta * du / dt
+        if self.cap_dashpot:
+            f = min(cap, max(-cap, f))
         return f, e, (f - e) * du
 
     @staticmethod
@@ -112,11 +115,13 @@ class Reference:
                     self._open(key, P[KS], P[KR])
                     continue
                 nx, ny = dx / D, dy / D
+                h = 0.5 * (sr - D) if self.contact_arm else 0.0     # arm: r or r - overlap / 2
+                ai, aj = self.rad[i] - h, self.rad[j] - h
                 dvx = self.vel[i][0] - self.vel[j][0]
                 dvy = self.vel[i][1] - self.vel[j][1]
                 du_n = (dvx * nx + dvy * ny) * dt
                 if D < sr:
-                    du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
+                    du_s = (-dvx * ny + dvy * nx + ai * self.om[i] + aj * self.om[j]) * dt
                     du_s = self._touch(key, du_s, du_n, sr - D)
                     fn, d1 = self.normal(sr - D, du_n, dt, P[KN], P[ETA_N])
                     bond = None
@@ -136,8 +141,8 @@ class Reference:
                     fx, fy = -fn * nx + fs * ny, -fn * ny - fs * nx
                     F[i][0] += fx; F[i][1] += fy
                     F[j][0] -= fx; F[j][1] -= fy
-                    T[i] -= self.rad[i] * fs
-                    T[j] -= self.rad[j] * fs
+                    T[i] -= ai * fs
+                    T[j] -= aj * fs
                     if self.rolling and P[KR] > 0:
                         mr, d4 = self.rolling_law(self.mr.get(key, 0.0), (self.om[i] - self.om[j]) * dt,
                                                   P[KR], P[MU_R], self.rad[i] * self.rad[j] / sr, fn)
@@ -163,7 +168,7 @@ class Reference:
                         continue
                     fs = 0.0
                     if shear:
-                        du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i] + self.rad[j] * self.om[j]) * dt
+                        du_s = (-dvx * ny + dvy * nx + ai * self.om[i] + aj * self.om[j]) * dt
                         bond = self.bond(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[FS_MAX], P[MU], -f)
                         if bond is None:
                             self.n_sheared += 1
@@ -173,8 +178,8 @@ class Reference:
                         fs, self.es[key], d4 = bond
                         self.n_apart_shear += fs != 0.0
                         self.dissipated += d4
-                        T[i] -= self.rad[i] * fs
-                        T[j] -= self.rad[j] * fs
+                        T[i] -= ai * fs
+                        T[j] -= aj * fs
                     self.sep[key] = sep
                     self.ft[key] = f
                     self.dissipated += d3
@@ -193,7 +198,8 @@ class Reference:
                 nx, ny = dx / D, dy / D
                 dvx, dvy = self.vel[i]
                 du_n = (dvx * nx + dvy * ny) * dt
-                du_s = (-dvx * ny + dvy * nx + self.rad[i] * self.om[i]) * dt
+                arm = self.rad[i] - 0.5 * (self.rad[i] - D) if self.contact_arm else self.rad[i]
+                du_s = (-dvx * ny + dvy * nx + arm * self.om[i]) * dt
                 du_s = self._touch(key, du_s, du_n, self.rad[i] - D)
                 fn, d1 = self.normal(self.rad[i] - D, du_n, dt, P[KN], P[ETA_N])
                 fs, e, d2 = self.tangential(self.es.get(key, 0.0), du_s, dt, P[KS], P[ETA_S], P[MU], fn)
@@ -201,7 +207,7 @@ class Reference:
                 self.dissipated += d1 + d2
                 F[i][0] += -fn * nx + fs * ny
                 F[i][1] += -fn * ny - fs * nx
-                T[i] -= self.rad[i] * fs
+                T[i] -= arm * fs
                 if self.rolling and P[9] > 0:
                     mr, d4 = self.rolling_law(self.mr.get(key, 0.0), self.om[i] * dt, P[9], P[10],
                                               self.rad[i], fn)

@@ -92,6 +92,8 @@ BAD = {
     "unstable_dt": (_scene(time__dt=1.0e-5), "time.dt: 1e-05 s exceeds the stable limit"),
     "missing_section": (_scene(time=DELETE), "time: missing"),
     "bad_mass_model": (_scene(mass={"model": "cube"}), "mass.model: unknown mass model 'cube'"),
+    "bad_moment_arm": (_scene(tangential={"arm": "centre"}), "tangential.arm: 'centre' is not known"),
+    "negative_shear_strength": (_scene(materials__soil__fs_max=-0.1), "materials.soil.fs_max: must be > 0"),
 }
 
 

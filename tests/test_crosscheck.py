@@ -97,22 +97,51 @@ def test_adapters_refuse_what_they_cannot_express(tmp_path):
     d["mass"] = {"model": "disk", "thickness": 0.01}
     rc, _, err = run_engine("liggghts", d, tmp_path)
     assert rc == 2 and "inertia is always that of a sphere" in err
+    # the paper's conventions: the slider caps spring + dashpot, the arm is the radius
+    d = wall_scene("paper_slider", 0.1, -0.05, eta_s=0.01)
+    d["tangential"] = {"slider_limits": "spring_and_dashpot", "arm": "contact_point"}
+    for eng in ("yade", "liggghts"):
+        rc, _, err = run_engine(eng, d, tmp_path)
+        assert rc == 2 and "tangential.slider_limits is spring_and_dashpot" in err, err
+    d = wall_scene("paper_arm", 0.1, -0.05)
+    d["tangential"] = {"arm": "radius"}
+    for eng in ("yade", "liggghts"):
+        rc, _, err = run_engine(eng, d, tmp_path)
+        assert rc == 2 and "tangential.arm is radius" in err, err
+    d = wall_scene("local_damping", 0.1, -0.05)
+    d["integrator"] = {"local_damping": 0.2}
+    rc, _, err = run_engine("liggghts", d, tmp_path)
+    assert rc == 2 and "no local (Cundall) damping" in err, err
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_cohesionless_cut_native_vs_yade_mean_draft(tmp_path, seed):
+SEEDS = [1, 2, 3, 4, 5, 6]
+
+
+def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
+    """The small cohesionless cut (poured, sphere mass as heavy as the 1 m disks, the conventions all
+    three engines share: slider on the spring, tangential force at the contact point) on native,
+    YADE and LIGGGHTS: the mean draft over six packings agrees within 10 % between every two
+    engines.  One packing alone is chaotic: changing native's dt by 0.1 % moves its draft by up to
+    16 % (README), so the test compares the means, and prints every packing."""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
     from postprocess.io import load_run
-    d = make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed)
-    drafts = {}
-    for eng in ("native", "yade"):
-        rc, _, err = run_engine(eng, d, tmp_path)
-        assert rc == 0, err
-        drafts[eng] = summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"]
-    print(f"seed {seed}: mean draft native {drafts['native']:.4g} N, yade {drafts['yade']:.4g} N")
-    assert drafts["yade"] == pytest.approx(drafts["native"], rel=0.10)
+    drafts = {eng: [] for eng in ENGINES}
+    for seed in SEEDS:
+        d = make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed,
+                             sphere_mass=True, slider="spring", arm="contact_point")
+        for eng in ENGINES:
+            rc, _, err = run_engine(eng, d, tmp_path)
+            assert rc == 0, err
+            drafts[eng].append(summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"])
+    means = {eng: float(np.mean(v)) for eng, v in drafts.items()}
+    for eng, v in drafts.items():
+        print(f"{eng}: mean draft per packing {np.round(v, 3).tolist()} N, mean {means[eng]:.4g} N")
+    for a in ENGINES:
+        for b in ENGINES:
+            if a < b:
+                assert means[a] == pytest.approx(means[b], rel=0.10), (a, b, means)
 
 
 @pytest.mark.parametrize("seed", [1, 2])
@@ -120,7 +149,7 @@ def test_bonded_cut_native_vs_yade_cohfrict(tmp_path, seed):
     """YADE-compatible bonds (k_t = k_n, a tensile and a shear strength, local damping, no dashpots,
     bonds only from form_links) as native links with eta_t = inf + bond_shear and as YADE CohFrictMat
     bonds: mean draft within 15 %, broken links within 20 %, over two poured packings of equal
-    elements.  (Measured: YADE's draft 12 % and 14.5 % above native, links within 1 % and 5 %.)"""
+    elements.  (Measured: native's draft 8.7 % and 5.8 % above YADE's, links within 3.4 % and 2.8 %.)"""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary

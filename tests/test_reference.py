@@ -7,7 +7,7 @@ from native_model.neighbors import build_pairs
 from reference import Reference, brute_force_pairs
 
 
-def random_scene(seed, n_side=6, relink=True, bond_shear=False):
+def random_scene(seed, n_side=6, relink=True, bond_shear=False, slider="spring_and_dashpot", arm="radius"):
     rng = np.random.default_rng(seed)
     r0 = 1e-3
     parts = []
@@ -38,17 +38,20 @@ def random_scene(seed, n_side=6, relink=True, bond_shear=False):
     d = {"name": f"random{seed}", "mass": {"model": "sphere"}, "gravity": [0.0, -9.81],
          "time": {"dt": 2e-6, "duration": 1e-3}, "output": {"every": 1e-3},
          "materials": mats, "particles": parts, "walls": walls,
-         "links": {"relink": relink}, "checks": {"initial_overlap_tolerance": 0.6},
+         "links": {"relink": relink}, "tangential": {"slider_limits": slider, "arm": arm}, "checks": {"initial_overlap_tolerance": 0.6},
          "pairs": [{"materials": ["soil", "root"], "mu": 0.4}]}
     return scene_from_dict(d, "<random>")
 
 
-@pytest.mark.parametrize("seed,relink,threads,shear", [(1, True, 1, False), (2, False, 1, False),
-                                                       (3, True, 1, False), (1, True, 2, False),
-                                                       (2, False, 2, False), (4, False, 1, True),
-                                                       (5, True, 1, True), (4, False, 2, True)])
-def test_kernel_matches_reference(seed, relink, threads, shear):
-    sim = Simulation(random_scene(seed, relink=relink, bond_shear=shear), threads=threads)
+@pytest.mark.parametrize("seed,relink,threads,shear,slider,arm", [
+    (1, True, 1, False, "spring_and_dashpot", "radius"), (2, False, 1, False, "spring_and_dashpot", "radius"),
+    (3, True, 1, False, "spring_and_dashpot", "radius"), (1, True, 2, False, "spring_and_dashpot", "radius"),
+    (2, False, 2, False, "spring_and_dashpot", "radius"), (4, False, 1, True, "spring_and_dashpot", "radius"),
+    (5, True, 1, True, "spring_and_dashpot", "radius"), (4, False, 2, True, "spring_and_dashpot", "radius"),
+    (1, True, 1, False, "spring", "contact_point"), (4, False, 2, True, "spring", "contact_point")])
+def test_kernel_matches_reference(seed, relink, threads, shear, slider, arm):
+    sim = Simulation(random_scene(seed, relink=relink, bond_shear=shear, slider=slider, arm=arm),
+                     threads=threads)
     assert ("bond_shear" in sim.scene.laws) == shear
     ref = Reference(sim)
     nsteps = 300
@@ -94,3 +97,14 @@ def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     small_i = np.zeros(5, np.int32)
     small_j = np.zeros(5, np.int32)
     assert build_pairs(pos, radius, reach, skin, small_i, small_j) == count
+
+
+def test_slider_limits_the_dashpot_only_in_the_papers_mode():
+    """Spring below the slider, spring + dashpot above it: the paper's series slider caps the sum
+    (f = mu f_n), YADE's ViscEl / LIGGGHTS' tangential history add the dashpot on top."""
+    from native_model.laws.tangential import tangential_history_slider
+    ks, eta, mu, fn, dt, du = 300.0, 0.65, 0.5, 1.0, 1e-5, 1e-4   # spring 0.03 N, dashpot 6.5 N, cap 0.5 N
+    f_cap, e_cap, _ = tangential_history_slider(0.0, du, dt, ks, eta, mu, fn, True)
+    f_add, e_add, _ = tangential_history_slider(0.0, du, dt, ks, eta, mu, fn, False)
+    assert f_cap == pytest.approx(mu * fn) and e_cap == pytest.approx(ks * du)
+    assert f_add == pytest.approx(ks * du + eta * du / dt) and e_add == pytest.approx(ks * du)

@@ -234,3 +234,29 @@ def test_a_link_without_fs_max_carries_no_shear():
     sim, res = run(sc)
     assert res.timeseries["n_links_broken"][-1] == 0
     assert sim.links()[0].size == 1
+
+
+@pytest.mark.parametrize("arm", ["radius", "contact_point"])
+def test_moment_arm_sets_the_rolling_speed(arm):
+    """A sphere pressed into the floor by a tenth of its radius, sliding: it ends rolling at
+    v0 q / (1 + q), q = m a^2 / I, with a the moment arm: r (the paper's eqs. 2, 8: 5/7) or the
+    distance to the contact point r - overlap/2 (tangential.arm: contact_point: 0.693)."""
+    m, inertia = mass_of(R, RHO, MASS_MODELS[0])
+    g, v0, mu, zeta = 9.81, 0.2, 0.3, 0.5
+    overlap = 0.1 * R
+    kn = m * g / overlap
+    wall = {"kn": kn, "ks": kn / 4, "eta_n": 2 * zeta * math.sqrt(kn * m),
+            "eta_s": 2 * zeta * math.sqrt(kn / 4 * m / 3.5), "mu": mu}
+    mats = {"soil": dict(wall, density=RHO), "wall": wall}
+    a = R - 0.5 * overlap if arm == "contact_point" else R
+    q = m * a * a / inertia
+    expected = q / (1 + q)
+    t_slide = v0 / (mu * g) * (1 - expected)
+    sc = scene([{"x": 0.0, "y": R - overlap, "r": R, "material": "soil", "vx": v0}], mats,
+               [{"from": [-0.1, 0.0], "to": [0.5, 0.0], "material": "wall"}], dt=2e-6,
+               duration=3 * t_slide, every=t_slide / 10, gravity=(0.0, -g),
+               checks={"initial_overlap_tolerance": 0.2}, tangential={"arm": arm})
+    sim, res = run(sc)
+    vx, _, om = sim.vsync[0]
+    assert vx == pytest.approx(expected * v0, rel=3e-3)
+    assert -om * a == pytest.approx(vx, rel=3e-3)        # rolling without slip at the contact point

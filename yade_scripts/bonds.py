@@ -43,3 +43,4 @@ def bond_problem(scene):
     return None
 
 
+

@@ -37,6 +37,8 @@ _HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.arg
 CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
 sys.path.insert(0, _HERE)
 from bonds import bond_problem, num  # noqa: E402  (standard library only; the pipeline uses it too)
+from options import option_problem  # noqa: E402
+from placement import base_elements, blade_start, cutting_duration  # noqa: E402  (shared with LIGGGHTS)
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds when bond_problem allows
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
@@ -77,6 +79,9 @@ def main():
         refuse(scene_path, f"scene uses {', '.join(missing)}, which this YADE adapter cannot express "
                "(ViscEl has no tension and no tensile dashpot, no rolling resistance here)",
                "run it on the native engine, or drop those laws for a cross-check")
+    why = option_problem(scene, CAPABILITIES)
+    if why:
+        refuse(scene_path, f"YADE cannot run this scene: {why}", "run it on the native engine")
     if bonded:
         why = bond_problem(scene)
         if why:
@@ -162,14 +167,16 @@ def main():
     damping = float(scene.get("integrator", {}).get("local_damping", 0.0))
     if bonded:
         bo1 = Bo1_Sphere_Aabb(label="bo1s")
-        ig2 = Ig2_Sphere_Sphere_ScGeom6D(label="ig2ss")
+        # the relative velocity at the contact point, as the torque (tangential.arm: contact_point)
+        ig2 = Ig2_Sphere_Sphere_ScGeom6D(avoidGranularRatcheting=False, label="ig2ss")
         ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, label="cohesiveIp")
         loop = InteractionLoop([ig2, Ig2_Facet_Sphere_ScGeom6D()], [ip2],
                                [Law2_ScGeom6D_CohFrictPhys_CohesionMoment(label="cohesiveLaw")],
                                label="interactions")
     else:
         bo1 = Bo1_Sphere_Aabb(label="bo1s")
-        loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), Ig2_Facet_Sphere_ScGeom()],
+        loop = InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=False, label="ig2ss"),
+                                Ig2_Facet_Sphere_ScGeom()],
                                [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()],
                                label="interactions")
     O.engines = [
@@ -278,6 +285,13 @@ def main():
         os.replace(tmp, os.path.join(out, "meta.json"))
     write_meta()
 
+    def elements():
+        out = []
+        for bid in ids:
+            b = O.bodies[bid]
+            out.append((b.state.pos[0], b.state.pos[1], b.shape.radius, b.state.blockedDOFs == "xyzXYZ"))
+        return out
+
     stages = scene.get("stages") or [{"kind": "run", "duration": scene["time"]["duration"],
                                       "output_every": scene["output"]["every"]}]
     block = scene.get("block")
@@ -304,37 +318,19 @@ def main():
                         O.bodies.erase(bid)
                         del wall_material[bid]
             if block and block.get("fixed_base"):
-                y0, r0 = block["origin"][1], block["radius"]
-                for bid in ids:
-                    b = O.bodies[bid]
-                    if b.state.pos[1] - b.shape.radius < y0 + 0.5 * r0:
-                        b.state.blockedDOFs = "xyzXYZ"
-                        b.state.vel = (0, 0, 0)
-                        b.state.angVel = (0, 0, 0)
+                base = base_elements(elements(), block)
+                for k in base:
+                    b = O.bodies[ids[k]]
+                    b.state.blockedDOFs = "xyzXYZ"
+                    b.state.vel = (0, 0, 0)
+                    b.state.angVel = (0, 0, 0)
+                info["fixed_base_elements"] = len(base)
             meta["stages"].append(info)
             continue
         duration = st["duration"]
         if st["kind"] == "cutting":
             bl = scene["blade"]
-            # surface: median of the column tops over the middle 80 % of the block (as native)
-            x0, L, r0 = block["origin"][0], block["size"][0], block["radius"]
-            tops = {}
-            for bid in ids:
-                b = O.bodies[bid]
-                x = b.state.pos[0]
-                if x0 + 0.1 * L <= x < x0 + 0.9 * L:
-                    c = int((x - x0 - 0.1 * L) // (4 * r0))
-                    tops[c] = max(tops.get(c, -1e9), b.state.pos[1] + b.shape.radius)
-            vals = sorted(tops.values())
-            n = len(vals)
-            surface = vals[n // 2] if n % 2 else 0.5 * (vals[n // 2 - 1] + vals[n // 2])
-            tip_y = surface - bl["depth"]
-            left = min(O.bodies[bid].state.pos[0] - O.bodies[bid].shape.radius for bid in ids
-                       if O.bodies[bid].state.pos[1] + O.bodies[bid].shape.radius > tip_y)
-            front = left - bl["start_gap"]
-            bevel = bl["thickness"] / math.tan(math.radians(bl["tip_angle"]))
-            pts = [(front, tip_y), (front, tip_y + bl["height"]), (front - bl["thickness"], tip_y + bl["height"]),
-                   (front - bl["thickness"], tip_y + min(bevel, bl["height"]))]
+            surface, tip_y, front, pts = blade_start(elements(), block, bl)
             for j, bid in enumerate(blade_ids):
                 O.bodies.erase(bid)
                 f = facet_for(pts[j], pts[(j + 1) % 4], bl["material"])
@@ -347,7 +343,7 @@ def main():
                                impulse=list(acc["impulse"]))
             info.update(blade_x0=front, tip_y=tip_y, surface=surface)
             if duration == "auto":
-                duration = (bl["start_gap"] + 1.1 * L + bl["thickness"]) / bl["speed"] + 0.5 * bl["ramp"]
+                duration = cutting_duration(block, bl)
         n_steps = max(1, int(round(duration / dt)))
         every = max(1, int(round(st["output_every"] / dt)))
         done = 0

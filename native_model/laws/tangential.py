@@ -3,7 +3,7 @@ from ..jit import njit
 
 
 @njit
-def tangential_history_slider(e_old, du_s, dt, ks, eta_s, mu, f_n):
+def tangential_history_slider(e_old, du_s, dt, ks, eta_s, mu, f_n, cap_dashpot):
     """Tangential contact force.
 
     e_old : tangential spring force carried from the last step (N).
@@ -14,8 +14,10 @@ def tangential_history_slider(e_old, du_s, dt, ks, eta_s, mu, f_n):
     slider mu f_n the contact slides: the spring is held at the slider and the
     dashpot is off; the slider takes the mean spring force times the slip,
     (e_old + e_new) / 2 * (du_s - (e_new - e_old) / k_s).  Otherwise the
-    dashpot adds its force, itself capped by the slider, and takes its force
-    times du_s.  ``dissipated`` (J, >= 0) is what the slider and dashpot took.
+    dashpot adds its force and takes its force times du_s; with cap_dashpot
+    the sum is capped by the slider too (the slider in series with spring and
+    dashpot, the paper's Fig. 2), without it the dashpot's force adds on top
+    (YADE's ViscEl and LIGGGHTS' tangential history do that).  ``dissipated`` (J, >= 0) is what the slider and dashpot took.
     """
     e = e_old + ks * du_s
     cap = mu * f_n
@@ -24,8 +26,9 @@ def tangential_history_slider(e_old, du_s, dt, ks, eta_s, mu, f_n):
         slip = du_s - (e_new - e_old) / ks      # ks > 0 here: e_old is within the old cap
         return e_new, e_new, 0.5 * (e_old + e_new) * slip
     f = e + eta_s * du_s / dt
-    if f > cap:
-        f = cap
-    elif f < -cap:
-        f = -cap
+    if cap_dashpot:
+        if f > cap:
+            f = cap
+        elif f < -cap:
+            f = -cap
     return f, e, (f - e) * du_s

@@ -23,3 +23,4 @@ stages:
 - {kind: form_links, tolerance: 0.02}
 - {kind: settle, duration: 0.05, output_every: 0.01, snapshot_every: 0.025}
 - {kind: cutting, output_every: 0.001, snapshot_every: 0.05}
+tangential: {slider_limits: spring, arm: contact_point}

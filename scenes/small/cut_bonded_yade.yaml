@@ -24,5 +24,6 @@ stages:
 - {kind: form_links, tolerance: 0.02}
 - {kind: settle, duration: 0.05, output_every: 0.01, snapshot_every: 0.025}
 - {kind: cutting, output_every: 0.001, snapshot_every: 0.025}
+tangential: {arm: contact_point}
 integrator: {local_damping: 0.2}
 links: {relink: false, form_on_contact: false}

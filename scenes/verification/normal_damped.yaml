@@ -15,3 +15,4 @@ walls:
   to: [0.2, 0.0]
   material: wall
 checks: {initial_overlap_tolerance: 0.05}
+tangential: {arm: contact_point, slider_limits: spring}

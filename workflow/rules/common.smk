@@ -12,6 +12,7 @@ from native_model.runner import signature
 
 sys.path.insert(0, "yade_scripts")
 from bonds import bond_problem  # noqa: E402  (the YADE adapter's own rule for tension as bonds)
+from options import option_problem  # noqa: E402  (the adapters' rule for slider and damping options)
 
 PY = sys.executable
 ENGINES = list(config["engines"])
@@ -45,6 +46,12 @@ def base_scene(sid):
 
 
 @functools.lru_cache(maxsize=None)
+def resolved_base(sid):
+    """The resolved scene (every element and contact parameter) that the adapters read."""
+    return resolved_scene(Simulation(base_scene(sid), allow_unstable_dt=True))
+
+
+@functools.lru_cache(maxsize=None)
 def can_run(engine, sid):
     """(True, "") or (False, why): the capability check the adapters also apply (once per
     engine and scene: the DAG asks many times)."""
@@ -54,7 +61,7 @@ def can_run(engine, sid):
     missing = [law for law in sc.laws if law not in cap["laws"]]
     bond = [law for law in missing if law in cap.get("bond_laws", ())]
     if bond and bond == missing:
-        why = bond_problem(resolved_scene(Simulation(sc, allow_unstable_dt=True)))
+        why = bond_problem(resolved_base(sid))
         if why is None:
             missing = []
         else:
@@ -68,6 +75,9 @@ def can_run(engine, sid):
     if not cap["moving_fixed_elements"] and any(
             f and (vx or vy or w) for f, vx, vy, w in zip(sc.fixed, sc.vx, sc.vy, sc.omega)):
         return False, "fixed elements with a prescribed velocity"
+    why = option_problem(resolved_base(sid), cap)
+    if why:
+        return False, why
     return True, ""
 
 
