@@ -192,11 +192,11 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                 pairs.ft[k] = 0.0
                 pairs.flags[k] = _cut(pairs.flags[k], relink)
                 acc[NBROKEN] += 1.0
-                if pairs.flags[k] & TOUCHING:      # a bond's tangential spring goes with it
-                    diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
-                    pairs.es[k] = 0.0
-                    pairs.mr[k] = 0.0
-                    pairs.flags[k] &= ~TOUCHING
+                # a bond's tangential spring goes with it (also one formed across a gap)
+                diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
+                pairs.es[k] = 0.0
+                pairs.mr[k] = 0.0
+                pairs.flags[k] &= ~TOUCHING
                 continue
             pairs.sep[k] = sep
             pairs.ft[k] = ft
@@ -207,8 +207,9 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             F[i, 1] += fy
             F[j, 0] -= fx
             F[j, 1] -= fy
-            if shear:
+            if shear:           # the bond's spring is engaged: no new-contact share when they touch
                 pairs.es[k] = es
+                pairs.flags[k] |= TOUCHING
                 T[i] -= ai * fs
                 T[j] -= aj * fs
             if measure:

@@ -22,7 +22,7 @@ from . import __version__, kernel
 from .errors import SceneError, UnstableRun
 from .materials import pair_tables
 from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
-from .params import CD, KT
+from .params import CD, ETA_T, FT_MAX, KT
 from .stability import AUTO_FRACTION, WARN_FRACTION, contact_bounds, limiting
 from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
                     grow, thread_work)
@@ -41,6 +41,22 @@ def _threading_layer():
         return numba.threading_layer()
     except ValueError:
         return None
+
+
+def link_extension(P, r_min, formed_at=0.0):
+    """How far a link can stretch, as a fraction of r_i + r_j: c_d, or less when a plain-spring
+    link (eta_t = inf) is cut at ft_max first: its force is k_t (sep - sep_0), sep_0 the gap it was
+    formed at (at most ``formed_at`` (r_i + r_j), form_links' tolerance), so sep <= sep_0 +
+    ft_max / k_t.  The pair list reaches (1 + this)(r_i + r_j) + skin: a bonded cross-check scene
+    with c_d = 1 and a strength would otherwise carry three times the pairs."""
+    kt, cd, eta, fmax = P[:, :, KT], P[:, :, CD], P[:, :, ETA_T], P[:, :, FT_MAX]
+    linked = kt > 0.0
+    if not linked.any():
+        return 0.0
+    ext = cd.copy()
+    spring = linked & np.isinf(eta) & np.isfinite(fmax)
+    ext[spring] = np.minimum(cd[spring], formed_at + fmax[spring] / (kt[spring] * 2.0 * r_min))
+    return float(ext[linked].max())
 
 
 class Simulation:
@@ -104,8 +120,8 @@ class Simulation:
                 self.walls.group[w] = 1
         self.use_tension = "maxwell_tension" in scene.laws
         self.use_rolling = "rolling_resistance" in scene.laws
-        tension_cd = self.P[:, :, CD][self.P[:, :, KT] > 0.0]
-        self.reach = 1.0 + (float(tension_cd.max()) if self.use_tension and tension_cd.size else 0.0)
+        tol = max([st["tolerance"] for st in scene.stages if st["kind"] == "form_links"], default=0.0)
+        self.reach = 1.0 + (link_extension(self.P, float(scene.r.min()), tol) if self.use_tension else 0.0)
         self.skin = scene.skin if scene.skin is not None else 0.25 * float(scene.r.min())
         cap = 8 * n + 16
         self.pairs, self.scratch = empty_pairs(cap), empty_pairs(cap)

@@ -47,6 +47,19 @@ class Reference:
         self.broken = set()
         self.dissipated = 0.0
         self.n_broken = 0
+        pr = sim.pairs                  # contact history the simulation already has (form_links)
+        for k in range(pr.n[0]):
+            key = (int(pr.i[k]), int(pr.j[k]))
+            f = int(pr.flags[k])
+            if f & 1:
+                self.bonded.add(key)
+            if f & 2:
+                self.broken.add(key)
+            if f & 4:
+                self.touching.add(key)
+            for store, arr in ((self.es, pr.es), (self.ft, pr.ft), (self.sep, pr.sep), (self.mr, pr.mr)):
+                if arr[k] != 0.0:
+                    store[key] = float(arr[k])
         self.n_sheared = 0  # bonds that broke in shear (a subset of n_broken)
         self.n_apart_shear = 0  # steps at which a bond carried shear while apart
 
@@ -176,6 +189,7 @@ class Reference:
                             self._open(key, P[KS], P[KR])
                             continue
                         fs, self.es[key], d4 = bond
+                        self.touching.add(key)          # the bond's spring is engaged
                         self.n_apart_shear += fs != 0.0
                         self.dissipated += d4
                         T[i] -= ai * fs

@@ -108,3 +108,31 @@ def test_slider_limits_the_dashpot_only_in_the_papers_mode():
     f_add, e_add, _ = tangential_history_slider(0.0, du, dt, ks, eta, mu, fn, False)
     assert f_cap == pytest.approx(mu * fn) and e_cap == pytest.approx(ks * du)
     assert f_add == pytest.approx(ks * du + eta * du / dt) and e_add == pytest.approx(ks * du)
+
+
+@pytest.mark.parametrize("shear", [False, True])
+def test_kernel_matches_reference_with_links_formed_across_gaps(shear):
+    """Links made by form_links between elements up to 10 % of r_i + r_j apart (stress-free at that
+    gap), no relinking: a bond then loads its tangential spring before the pair ever touches."""
+    from native_model.runner import form_links
+    d = random_scene(6, relink=False, bond_shear=shear, arm="contact_point").raw
+    d = dict(d, links={"relink": False, "form_on_contact": False})
+    sim = Simulation(scene_from_dict(d, "<gaps>"))
+    from native_model import kernel
+    sim.settings[kernel.S_FORM] = 0.0              # links only from form_links, as in the stages
+    sim._advance(1)
+    made = form_links(sim, 0.1)
+    ref = Reference(sim)
+    d0 = sim.acc[0]
+    assert made > 10 and any(D > 0 for D in ref.sep.values())
+    for _ in range(300):
+        ref.step()
+    assert sim._advance(300)
+    p = sim.particles
+    assert np.allclose(p.pos, np.array(ref.pos), rtol=0, atol=1e-12)
+    assert np.allclose(p.vel, np.array(ref.vel), rtol=1e-9, atol=1e-12)
+    assert np.allclose(p.omega, np.array(ref.om), rtol=1e-9, atol=1e-9)
+    assert int(sim.acc[2]) == ref.n_broken > 0
+    assert sim.acc[0] - d0 == pytest.approx(ref.dissipated, rel=1e-9, abs=1e-18)
+    i, j, _ = sim.links()
+    assert set(zip(i.tolist(), j.tolist())) == ref.bonded

@@ -309,6 +309,12 @@ def main():
                 ip2.setCohesionNow = False
                 bo1.aabbEnlargeFactor = 1.0
                 ig2.interactionDetectionFactor = 1.0
+                # stress-free at the gap it is made across, as native's form_links: a CohFrict bond
+                # pulls with k_n (penetrationDepth - unp), so its rest is set to that gap
+                for i in O.interactions:
+                    if i.isReal and hasattr(i.phys, "unp") and not i.phys.cohesionBroken \
+                            and i.geom.penetrationDepth < 0:
+                        i.phys.unp = i.geom.penetrationDepth
                 acc["bonds_made"] = sum(1 for i in O.interactions if i.isReal and hasattr(i.phys, "cohesionBroken")
                                         and not i.phys.cohesionBroken)
                 info["links_formed"] = acc["bonds_made"]

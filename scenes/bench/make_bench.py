@@ -17,6 +17,8 @@ def scene(name, size, rows, steps=2000, dt=1.0e-6):
     return {"name": name, "mass": {"model": "sphere"}, "gravity": [0.0, -9.81],
             "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 4},
             "materials": MATS,
+            # the conventions all three engines share (README: cross-checks)
+            "tangential": {"slider_limits": "spring", "arm": "contact_point"},
             "block": {"packing": "hex", "size": list(size), "radius": 1.0e-3, "rows": rows,
                       "material": "soil", "container": {"material": "wall"}}}
 

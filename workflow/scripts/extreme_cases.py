@@ -30,7 +30,9 @@ def no_tension(d):
 
 def cases():
     out = {}
-    out["Table 3, sphere mass, dt = 1e-5 s (no tension)"] = no_tension(load("scenes/verification/table3_sphere_dt1e-5.yaml"))
+    d = no_tension(load("scenes/verification/table3_sphere_dt1e-5.yaml"))
+    d["tangential"] = {"slider_limits": "spring", "arm": "contact_point"}    # what every engine can run
+    out["Table 3, sphere mass, dt = 1e-5 s (no tension)"] = d
     d = load("scenes/small/fig09_root12_v04.yaml")
     d["materials"]["root"]["kt"] *= 10
     out["root k_t x 10 (small root-matted cut)"] = d
