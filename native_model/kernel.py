@@ -230,13 +230,66 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
 
 
 @njit
-def _zero_chunk(F, T, FC, acc, meas, measure):
-    F[:, :] = 0.0
-    T[:] = 0.0
+def _zero_chunk(acc, meas):
+    """(The chunk's force buffers were zeroed by the last kick, kick_drift_range.)"""
     acc[:] = 0.0
     meas[:] = 0.0
-    if measure:
-        FC[:] = 0.0
+
+
+@njit
+def plan_strips(pairs, work):
+    """Cut the pair list into the blocks of ThreadWork and check that two blocks of one parity
+    never share an element: block b touches elements i_first(b) .. (largest j of b), so it is
+    enough that each block's largest j lies below the first i two blocks on."""
+    nb = work.bounds.shape[0] - 1
+    n = pairs.n[0]
+    for b in range(nb + 1):
+        work.bounds[b] = (n * b) // nb
+    ok = 1
+    jmax = np.full(nb, -1, np.int64)
+    ifirst = np.full(nb, -1, np.int64)
+    for b in range(nb):
+        lo = work.bounds[b]
+        hi = work.bounds[b + 1]
+        if hi > lo:
+            ifirst[b] = pairs.i[lo]
+            for k in range(lo, hi):
+                if pairs.j[k] > jmax[b]:
+                    jmax[b] = pairs.j[k]
+    for b in range(nb - 2):
+        if ifirst[b + 2] >= 0 and jmax[b] >= ifirst[b + 2]:
+            ok = 0
+    work.strips[0] = ok
+
+
+@njit_parallel
+def pair_forces_strips(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                       measure, acc, meas, work):
+    """The pair loop as strips (ThreadWork): even blocks in parallel, then odd ones, straight into
+    the particle arrays; the per-block sums are added in block order (reproducible)."""
+    nb = work.bounds.shape[0] - 1
+    half = nb // 2
+    for parity in range(2):
+        for h in prange(half):
+            b = 2 * h + parity
+            _zero_chunk(work.acc[b], work.meas[b])
+            pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                        measure, work.acc[b], work.meas[b], p.force, p.torque, p.fcontact,
+                        work.bounds[b], work.bounds[b + 1])
+    _reduce_blocks(work, nb, measure, acc, meas)
+
+
+@njit
+def _reduce_blocks(work, nb, measure, acc, meas):
+    for c in range(nb):
+        acc[DISS] += work.acc[c, DISS]
+        acc[NBROKEN] += work.acc[c, NBROKEN]
+        if measure:
+            meas[EL] += work.meas[c, EL]
+            meas[NCONTACT] += work.meas[c, NCONTACT]
+            meas[NLINK] += work.meas[c, NLINK]
+            if work.meas[c, MAXOVERLAP] > meas[MAXOVERLAP]:
+                meas[MAXOVERLAP] = work.meas[c, MAXOVERLAP]
 
 
 @njit_parallel
@@ -251,19 +304,11 @@ def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form,
     n = pairs.n[0]
     N = p.pos.shape[0]
     for c in prange(nc):
-        _zero_chunk(work.F[c], work.T[c], work.FC[c], work.acc[c], work.meas[c], measure)
+        _zero_chunk(work.acc[c], work.meas[c])
         pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
                     work.acc[c],
                     work.meas[c], work.F[c], work.T[c], work.FC[c], (n * c) // nc, (n * (c + 1)) // nc)
-    for c in range(nc):
-        acc[DISS] += work.acc[c, DISS]
-        acc[NBROKEN] += work.acc[c, NBROKEN]
-        if measure:
-            meas[EL] += work.meas[c, EL]
-            meas[NCONTACT] += work.meas[c, NCONTACT]
-            meas[NLINK] += work.meas[c, NLINK]
-            if work.meas[c, MAXOVERLAP] > meas[MAXOVERLAP]:
-                meas[MAXOVERLAP] = work.meas[c, MAXOVERLAP]
+    _reduce_blocks(work, nc, measure, acc, meas)
 
 
 @njit
@@ -375,15 +420,24 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, l
     finite = 1
     rebuild = 0
     for i in range(lo, hi):
+        # the force buffers are read once and zeroed for the next step here, in this (parallel)
+        # pass, rather than in a pass of their own
         fx = p.force[i, 0]
         fy = p.force[i, 1]
         tq = p.torque[i]
+        p.force[i, 0] = 0.0
+        p.force[i, 1] = 0.0
+        p.torque[i] = 0.0
         for c in range(nc):
             fx += WF[c, i, 0]
             fy += WF[c, i, 1]
             tq += WT[c, i]
+            WF[c, i, 0] = 0.0
+            WF[c, i, 1] = 0.0
+            WT[c, i] = 0.0
             if measure:
                 p.fcontact[i] += WFC[c, i]
+                WFC[c, i] = 0.0
         if p.fixed[i]:
             # power of the kinematic body on the elements: minus the force they exert on it
             work -= (fx * p.vel[i, 0] + fy * p.vel[i, 1] + tq * p.omega[i]) * dt
@@ -434,11 +488,11 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, l
 
 
 @njit_parallel
-def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam):
+def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam, nbuf):
     nc = tw.red.shape[0]
     n = p.pos.shape[0]
     for c in prange(nc):
-        w, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, nc,
+        w, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, nbuf,
                                                      do_drift, lim, (n * c) // nc, (n * (c + 1)) // nc, lam)
         _store(tw.red[c], w, ke, pe, fin + 2 * reb, lost)
 
@@ -460,7 +514,9 @@ def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_sk
     Returns (work of the kinematic bodies, all finite, rebuild needed)."""
     lim = half_skin * half_skin
     if tw.F.shape[0] > 1:
-        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam)
+        # the strips wrote straight into the particle arrays: no chunk buffers to add
+        nbuf = 0 if tw.strips[0] else tw.F.shape[0]
+        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam, nbuf)
         work = 0.0
         ke = 0.0
         pe = 0.0
@@ -602,20 +658,26 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         ctrl[C_PENDING_DRIFT] = 0
         if drift(p, walls, dt, 0.5 * skin, tw):
             ctrl[C_REBUILD] = 1
+    if tw.F.shape[0] > 1:             # the pair list may have been replaced between calls
+        plan_strips(pairs, tw)
     for step in range(nsteps):
         if ctrl[C_REBUILD]:
             status = rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl)
             if status != OK:
                 return step, status
+            if tw.F.shape[0] > 1:
+                plan_strips(pairs, tw)
         measure = measure_first and step == 0
         if measure:
             meas[:] = 0.0
             p.fcontact[:] = 0.0
-        p.force[:, :] = 0.0
-        p.torque[:] = 0.0
+        # (p.force, p.torque and the chunk buffers are zero here: the last kick zeroed them)
         if has_walls:
             walls.force[:, :] = 0.0
-        if tw.F.shape[0] > 1:
+        if tw.F.shape[0] > 1 and tw.strips[0]:
+            pair_forces_strips(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                               measure, acc, meas, tw)
+        elif tw.F.shape[0] > 1:
             pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
                                 measure, acc, meas,
                                 tw)
