@@ -154,8 +154,8 @@ def staged_deck(scene, types, table, dt, stages, python, scene_json):
         lines.append(f"# stage {k}: {kind}")
         if kind in ("form_links", "cutting"):
             lines.append(f"write_dump all custom stage{k}.dump id type x z vx vz omegay radius {DUMP_FORMAT}")
-            cmd = [python, "-m", "liggghts_scripts", "stage", kind, f"stage{k}.dump", scene_json, str(k)]
-            lines.append("shell " + " ".join(shlex.quote(c) for c in cmd) + f" > stage{k}.in")
+            # through stage.sh: LIGGGHTS' shell hands its words to system() unquoted
+            lines.append(f"shell sh stage.sh {kind} stage{k}.dump {k} > stage{k}.in")
             lines.append(f"include stage{k}.in")
         if steps:
             lines.append(f"thermo {every}")
@@ -165,6 +165,9 @@ def staged_deck(scene, types, table, dt, stages, python, scene_json):
     _final_dump(lines, "final.dump")
     files = {f"{fid}.stl": stl(fid, segs, 3 * rmax) for fid, _, _, segs in meshes}
     files["in.scene"] = "\n".join(lines) + "\n"
+    files["stage.sh"] = (f"# stage.sh KIND DUMP INDEX: the commands of a state-dependent stage\n"
+                         f"exec {shlex.quote(python)} -m liggghts_scripts stage \"$1\" \"$2\" "
+                         f"{shlex.quote(scene_json)} \"$3\"\n")
     return files
 
 
