@@ -79,6 +79,7 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     # 3 x 3 stencil finds their pair; a larger element searches as far as it can interact
     # pass 1: find the pairs (lo, hi) once each, in scan order
     m = 0
+    ordered = True
     cap_tmp = 8 * n + 64
     ti = np.empty(cap_tmp, np.int64)
     tj = np.empty(cap_tmp, np.int64)
@@ -115,10 +116,26 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
                             bj[:m] = tj[:m]
                             ti = bi
                             tj = bj
-                        ti[m] = min(i, j)
+                        a = min(i, j)
+                        if m > 0 and a < ti[m - 1]:
+                            ordered = False
+                        ti[m] = a
                         tj[m] = max(i, j)
                         m += 1
     if m > cap:
+        return m
+    if ordered:
+        # the usual case (no large element found a partner of smaller index): the pairs came
+        # out in i order, only each i's partners need sorting
+        out_i[:m] = ti[:m]
+        out_j[:m] = tj[:m]
+        lo = 0
+        while lo < m:
+            hi = lo + 1
+            while hi < m and out_i[hi] == out_i[lo]:
+                hi += 1
+            _sort_run(out_j, lo, hi)
+            lo = hi
         return m
     # pass 2: counting sort by i, then each i's partners in order
     cnt = np.zeros(n + 1, np.int64)
@@ -133,16 +150,20 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
         out_j[pos_w[a]] = tj[q]
         pos_w[a] += 1
     for i in range(n):
-        lo = cnt[i]
-        hi = cnt[i + 1]
-        for a in range(lo + 1, hi):          # insertion sort of i's few partners
-            v = out_j[a]
-            b = a - 1
-            while b >= lo and out_j[b] > v:
-                out_j[b + 1] = out_j[b]
-                b -= 1
-            out_j[b + 1] = v
+        _sort_run(out_j, cnt[i], cnt[i + 1])
     return m
+
+
+@njit
+def _sort_run(a, lo, hi):
+    """Insertion sort of a[lo:hi] (an element's few partners)."""
+    for q in range(lo + 1, hi):
+        v = a[q]
+        b = q - 1
+        while b >= lo and a[b] > v:
+            a[b + 1] = a[b]
+            b -= 1
+        a[b + 1] = v
 
 
 @njit
