@@ -1,7 +1,6 @@
 """python -m liggghts_scripts run SCENE.json --out DIR"""
 import argparse
 import json
-import math
 import os
 import shutil
 import subprocess
@@ -13,6 +12,7 @@ from .template import base_commands, blade_commands, deck, stl, staged_deck
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "yade_scripts"))
+from adapter_io import fmt, num, refuse  # noqa: E402  (shared with the YADE script)
 from options import option_problem  # noqa: E402
 from placement import base_elements, blade_start, cutting_duration  # noqa: E402  (shared with YADE)
 
@@ -22,23 +22,6 @@ COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipa
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
 STAGE_KINDS = ("consolidation", "form_links", "settle", "cutting")
-
-
-def refuse(path, what, fix):
-    print(f"error: {path}: {what}; {fix}", file=sys.stderr)
-    sys.exit(2)
-
-
-def num(v):
-    return float("inf") if v == "inf" else float(v)
-
-
-def fmt(v):
-    if isinstance(v, str):
-        return v
-    if isinstance(v, int) and not isinstance(v, bool):
-        return str(v)
-    return "%.17g" % v
 
 
 def capabilities(path, scene):

@@ -59,13 +59,17 @@ def _cut(flags, relink):
 
 
 @njit
-def _opened(es, mr, ks, kr):
-    """Spring energy lost when a contact opens with a loaded tangential or rolling spring."""
+def _open(c, k, ks, kr):
+    """Contact k of list c (Pairs or WallPairs) opens: its tangential and rolling springs are
+    unloaded and it is no longer touching.  Returns the spring energy that is lost."""
     e = 0.0
-    if es != 0.0:
-        e += 0.5 * es * es / ks
-    if mr != 0.0:
-        e += 0.5 * mr * mr / kr
+    if c.es[k] != 0.0:
+        e += 0.5 * c.es[k] * c.es[k] / ks
+    if c.mr[k] != 0.0:
+        e += 0.5 * c.mr[k] * c.mr[k] / kr
+    c.es[k] = 0.0
+    c.mr[k] = 0.0
+    c.flags[k] &= ~TOUCHING
     return e
 
 
@@ -94,10 +98,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
         bonded = (pairs.flags[k] & BONDED) != 0
         if d2 >= sum_r * sum_r and not bonded:
             if pairs.flags[k] & TOUCHING:  # contact opened: its spring energies are lost
-                diss += _opened(pairs.es[k], pairs.mr[k], P[mat[i], mat[j], KS], P[mat[i], mat[j], KR])
-                pairs.es[k] = 0.0
-                pairs.mr[k] = 0.0
-                pairs.flags[k] &= ~TOUCHING
+                diss += _open(pairs, k, P[mat[i], mat[j], KS], P[mat[i], mat[j], KR])
             continue
         dist = math.sqrt(d2)
         nx = dx / dist
@@ -169,10 +170,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
         else:                                                               # linked, apart
             shear = P[mi, mj, FS_MAX] > 0.0        # a bond keeps its tangential spring apart
             if (pairs.flags[k] & TOUCHING) and not shear:
-                diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
-                pairs.es[k] = 0.0
-                pairs.mr[k] = 0.0
-                pairs.flags[k] &= ~TOUCHING
+                diss += _open(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
             sep = dist - sum_r
             kt = P[mi, mj, KT]
             # separation grown since the last step (from 0 if it was in contact then):
@@ -193,10 +191,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                 pairs.flags[k] = _cut(pairs.flags[k], relink)
                 acc[NBROKEN] += 1.0
                 # a bond's tangential spring goes with it (also one formed across a gap)
-                diss += _opened(pairs.es[k], pairs.mr[k], P[mi, mj, KS], P[mi, mj, KR])
-                pairs.es[k] = 0.0
-                pairs.mr[k] = 0.0
-                pairs.flags[k] &= ~TOUCHING
+                diss += _open(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
                 continue
             pairs.sep[k] = sep
             pairs.ft[k] = ft
@@ -335,11 +330,7 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
         r = rad[i]
         if d2 >= r * r or d2 == 0.0:
             if wp.flags[k] & TOUCHING:
-                diss += _opened(wp.es[k], wp.mr[k], PW[mat[i], walls.material[w], KS],
-                                PW[mat[i], walls.material[w], KR])
-                wp.es[k] = 0.0
-                wp.mr[k] = 0.0
-                wp.flags[k] &= ~TOUCHING
+                diss += _open(wp, k, PW[mat[i], walls.material[w], KS], PW[mat[i], walls.material[w], KR])
             continue
         dist = math.sqrt(d2)
         nx = dx / dist

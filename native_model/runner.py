@@ -173,6 +173,19 @@ def write_state(sim, path, stage_index, rows):
     tmp.replace(path)
 
 
+def _load_list(z, prefix, lst, scratch):
+    """A contact list (and its scratch twin, grown alike) filled from a state file's arrays."""
+    from .state import grow
+    n = len(z[f"{prefix}_i"])
+    if n > len(lst.i):
+        lst, scratch = grow(lst, 2 * n), grow(scratch, 2 * n)
+    for k, arr in lst._asdict().items():
+        if k != "n":
+            arr[:n] = z[f"{prefix}_{k}"]
+    lst.n[0] = n
+    return lst, scratch
+
+
 def load_state(sim, path):
     from .state import grow
     path = Path(path)
@@ -190,20 +203,8 @@ def load_state(sim, path):
         arr[...] = z[f"p_{k}"]
     for k, arr in sim.walls._asdict().items():
         arr[...] = z[f"w_{k}"]
-    n = len(z["pr_i"])
-    if n > len(sim.pairs.i):
-        sim.pairs, sim.scratch = grow(sim.pairs, 2 * n), grow(sim.scratch, 2 * n)
-    for k, arr in sim.pairs._asdict().items():
-        if k != "n":
-            arr[:n] = z[f"pr_{k}"]
-    sim.pairs.n[0] = n
-    nw = len(z["wp_i"])
-    if nw > len(sim.wpairs.i):
-        sim.wpairs, sim.wscratch = grow(sim.wpairs, 2 * nw), grow(sim.wscratch, 2 * nw)
-    for k, arr in sim.wpairs._asdict().items():
-        if k != "n":
-            arr[:nw] = z[f"wp_{k}"]
-    sim.wpairs.n[0] = nw
+    sim.pairs, sim.scratch = _load_list(z, "pr", sim.pairs, sim.scratch)
+    sim.wpairs, sim.wscratch = _load_list(z, "wp", sim.wpairs, sim.wscratch)
     nb = len(z["broken_keys"])
     if nb > len(sim.broken.keys):
         sim.broken = grow(sim.broken, 2 * nb)

@@ -2,9 +2,7 @@
 imports it inside yade, the pipeline in the project's Python)."""
 import math
 
-
-def num(v):
-    return float("inf") if v == "inf" else float(v)
+from adapter_io import num
 
 
 def bond_problem(scene):

@@ -36,7 +36,8 @@ _HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.arg
                                               "yade_scripts/run_scene.py")))
 CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
 sys.path.insert(0, _HERE)
-from bonds import bond_problem, num  # noqa: E402  (standard library only; the pipeline uses it too)
+from bonds import bond_problem  # noqa: E402  (standard library only; the pipeline uses it too)
+from adapter_io import fmt, num, refuse  # noqa: E402  (shared with the LIGGGHTS adapter)
 from options import option_problem  # noqa: E402
 from placement import base_elements, blade_start, cutting_duration  # noqa: E402  (shared with LIGGGHTS)
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
@@ -44,19 +45,6 @@ BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds wh
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
            "external_work", "n_contacts", "n_links", "n_links_broken", "max_overlap_ratio", "stage")
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
-
-
-def refuse(path, what, fix):
-    sys.stderr.write(f"error: {path}: {what}; {fix}\n")
-    sys.exit(2)
-
-
-def fmt(v):
-    if isinstance(v, str):
-        return v
-    if isinstance(v, int) and not isinstance(v, bool):
-        return str(v)
-    return "%.17g" % v
 
 
 def args():
