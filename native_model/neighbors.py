@@ -36,18 +36,23 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     A return value larger than the capacity means overflow: nothing past the
     capacity was written and the caller must grow the buffers and call again.
 
-    The cells are sized for the median element, so that a few large ones (roots)
-    do not make every cell large: a pair of two ordinary elements is found by the
-    smaller index in its 3 x 3 stencil, a pair with a large element by the large one
-    in a stencil wide enough for it.  The pairs are then put in (i, j) order by a
-    counting sort on i and a small sort of each i's partners.
+    The cells are sized for the ordinary elements (all but the largest tenth: a few large
+    ones, roots, do not make every cell large).  Two ordinary elements that can interact
+    lie in the same or adjacent cells, so each cell is paired with itself and with its
+    four forward neighbours (east, and the three cells of the next row), over the
+    elements gathered in cell order: every such pair is met once, with no index test.  A
+    large element searches as far as it can interact, the ordinary elements around it and
+    the large ones of higher index.  The pairs are then put in (i, j) order by a counting
+    sort on i and a small sort of each i's partners.
     """
     n = pos.shape[0]
     cap = out_i.shape[0]
     if n < 2:
         return 0
     rmax = radius.max()
-    r_typ = np.median(radius)
+    r_typ = rmax
+    if radius.min() < rmax:
+        r_typ = np.partition(radius, (9 * (n - 1)) // 10)[(9 * (n - 1)) // 10]
     cell = 2.0 * r_typ * reach + skin
     xmin = pos[:, 0].min()
     xmax = pos[:, 0].max()
@@ -60,82 +65,56 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
         nx = int((xmax - xmin) / cell) + 1
         ny = int((ymax - ymin) / cell) + 1
     ncell = nx * ny
-    cx = np.empty(n, np.int64)
-    cy = np.empty(n, np.int64)
-    start = np.zeros(ncell + 1, np.int64)
+    cid = np.empty(n, np.int64)
+    start = np.zeros(ncell + 2, np.int64)       # ordinary elements per cell (one spare cell)
+    lstart = np.zeros(ncell + 1, np.int64)      # large elements per cell
+    nlarge = 0
     for p in range(n):
-        cx[p] = min(int((pos[p, 0] - xmin) / cell), nx - 1)
-        cy[p] = min(int((pos[p, 1] - ymin) / cell), ny - 1)
-        start[cy[p] * nx + cx[p] + 1] += 1
+        c = (min(int((pos[p, 1] - ymin) / cell), ny - 1) * nx
+             + min(int((pos[p, 0] - xmin) / cell), nx - 1))
+        cid[p] = c
+        if radius[p] > r_typ:
+            lstart[c + 1] += 1
+            nlarge += 1
+        else:
+            start[c + 1] += 1
     for c in range(ncell):
         start[c + 1] += start[c]
-    fill = start[:-1].copy()
-    order = np.empty(n, np.int64)
+        lstart[c + 1] += lstart[c]
+    start[ncell + 1] = start[ncell]
+    nord = n - nlarge
+    # the ordinary elements gathered in cell order: index, x, y, r side by side
+    order = np.empty(nord, np.int32)
+    xs = np.empty(nord)
+    ys = np.empty(nord)
+    rs = np.empty(nord)
+    lorder = np.empty(nlarge, np.int32)
+    fill = start[:-2].copy()
+    lfill = lstart[:-1].copy()
     for p in range(n):
-        c = cy[p] * nx + cx[p]
-        order[fill[c]] = p
-        fill[c] += 1
-    # two elements no larger than the median are within one cell when they interact, so the
-    # 3 x 3 stencil finds their pair; a larger element searches as far as it can interact
-    # pass 1: find the pairs (lo, hi) once each, in scan order
-    m = 0
-    ordered = True
-    cap_tmp = 8 * n + 64
-    ti = np.empty(cap_tmp, np.int64)
-    tj = np.empty(cap_tmp, np.int64)
-    for i in range(n):
-        large_i = radius[i] > r_typ
-        k = 1
-        if large_i:
-            k = int(math.ceil((reach * (radius[i] + rmax) + skin) / cell))
-        for gy in range(max(cy[i] - k, 0), min(cy[i] + k + 1, ny)):
-            for gx in range(max(cx[i] - k, 0), min(cx[i] + k + 1, nx)):
-                c = gy * nx + gx
-                for q in range(start[c], start[c + 1]):
-                    j = order[q]
-                    if j == i:
-                        continue
-                    large_j = radius[j] > r_typ
-                    # who finds the pair: the large one, else the smaller index
-                    if large_i and large_j:
-                        if j < i:
-                            continue
-                    elif large_j:
-                        continue
-                    elif not large_i and j < i:
-                        continue
-                    dx = pos[j, 0] - pos[i, 0]
-                    dy = pos[j, 1] - pos[i, 1]
-                    lim = reach * (radius[i] + radius[j]) + skin
-                    if dx * dx + dy * dy < lim * lim:
-                        if m == cap_tmp:
-                            cap_tmp *= 2
-                            bi = np.empty(cap_tmp, np.int64)
-                            bj = np.empty(cap_tmp, np.int64)
-                            bi[:m] = ti[:m]
-                            bj[:m] = tj[:m]
-                            ti = bi
-                            tj = bj
-                        a = min(i, j)
-                        if m > 0 and a < ti[m - 1]:
-                            ordered = False
-                        ti[m] = a
-                        tj[m] = max(i, j)
-                        m += 1
+        c = cid[p]
+        if radius[p] > r_typ:
+            lorder[lfill[c]] = p
+            lfill[c] += 1
+        else:
+            q = fill[c]
+            order[q] = p
+            xs[q] = pos[p, 0]
+            ys[q] = pos[p, 1]
+            rs[q] = radius[p]
+            fill[c] += 1
+    # pass 1: every pair once, (min, max) in scan order (a second try with longer buffers when
+    # the first fills them: the scan must not reallocate, a reassigned array slows it ~5x)
+    ti = np.empty(8 * n + 64, np.int32)
+    tj = np.empty(8 * n + 64, np.int32)
+    m = _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
+                    lstart, lorder, ti, tj)
+    if m > ti.shape[0]:
+        ti = np.empty(m, np.int32)
+        tj = np.empty(m, np.int32)
+        _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
+                    lstart, lorder, ti, tj)
     if m > cap:
-        return m
-    if ordered:
-        # the usual case (no large element found a partner of smaller index): the pairs came
-        # out in i order, only each i's partners need sorting
-        out_i[:m] = ti[:m]
-        out_j[:m] = tj[:m]
-        lo = 0
-        while lo < m:
-            hi = lo + 1
-            while hi < m and out_i[hi] == out_i[lo]:
-                hi += 1
-            _sort_run(out_j, lo, hi)
-            lo = hi
         return m
     # pass 2: counting sort by i, then each i's partners in order
     cnt = np.zeros(n + 1, np.int64)
@@ -150,7 +129,79 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
         out_j[pos_w[a]] = tj[q]
         pos_w[a] += 1
     for i in range(n):
-        _sort_run(out_j, cnt[i], cnt[i + 1])
+        if cnt[i + 1] - cnt[i] > 1:
+            _sort_run(out_j, cnt[i], cnt[i + 1])
+    return m
+
+
+@njit
+def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs, lstart, lorder,
+                ti, tj):
+    """Pass 1 of build_pairs: the pairs into ti, tj while they fit; returns how many there are."""
+    m = 0
+    cap_tmp = ti.shape[0]
+    ncell = nx * ny
+    nlarge = lorder.shape[0]
+    for c in range(ncell):
+        gx = c % nx
+        gy = c // nx
+        # the rest of this cell and the east one: one run of the cell order
+        end1 = start[c + 2] if gx + 1 < nx else start[c + 1]
+        # the next row's three cells: another run
+        lo2 = 0
+        hi2 = 0
+        if gy + 1 < ny:
+            lo2 = start[c + nx - 1] if gx > 0 else start[c + nx]
+            hi2 = start[c + nx + 2] if gx + 1 < nx else start[c + nx + 1]
+        for qa in range(start[c], start[c + 1]):
+            xa = xs[qa]
+            ya = ys[qa]
+            ra = rs[qa]
+            for run in range(2):
+                lo = qa + 1 if run == 0 else lo2
+                hi = end1 if run == 0 else hi2
+                for qb in range(lo, hi):
+                    dx = xs[qb] - xa
+                    dy = ys[qb] - ya
+                    lim = reach * (ra + rs[qb]) + skin
+                    if dx * dx + dy * dy < lim * lim:
+                        if m < cap_tmp:
+                            a = order[qa]
+                            b = order[qb]
+                            ti[m] = min(a, b)
+                            tj[m] = max(a, b)
+                        m += 1
+    # the large elements: the ordinary ones around them, and the large ones of higher index
+    for s in range(nlarge):
+        i = lorder[s]
+        k = int(math.ceil((reach * (radius[i] + rmax) + skin) / cell))
+        ci = cid[i]
+        cxi = ci % nx
+        cyi = ci // nx
+        for gy in range(max(cyi - k, 0), min(cyi + k + 1, ny)):
+            for gx in range(max(cxi - k, 0), min(cxi + k + 1, nx)):
+                c = gy * nx + gx
+                for q in range(start[c], start[c + 1]):
+                    dx = xs[q] - pos[i, 0]
+                    dy = ys[q] - pos[i, 1]
+                    lim = reach * (radius[i] + rs[q]) + skin
+                    if dx * dx + dy * dy < lim * lim:
+                        if m < cap_tmp:
+                            ti[m] = min(i, order[q])
+                            tj[m] = max(i, order[q])
+                        m += 1
+                for q in range(lstart[c], lstart[c + 1]):
+                    j = lorder[q]
+                    if j <= i:
+                        continue
+                    dx = pos[j, 0] - pos[i, 0]
+                    dy = pos[j, 1] - pos[i, 1]
+                    lim = reach * (radius[i] + radius[j]) + skin
+                    if dx * dx + dy * dy < lim * lim:
+                        if m < cap_tmp:
+                            ti[m] = i
+                            tj[m] = j
+                        m += 1
     return m
 
 
@@ -201,6 +252,20 @@ def _in_sorted(keys, n, key):
 
 
 @njit
+def _dropped_broken(old, new, n_new, nbody):
+    """How many cut pairs of the old list are missing from the new one."""
+    lost = 0
+    b = 0
+    for a in range(old.n[0]):
+        ka = np.int64(old.i[a]) * nbody + old.j[a]
+        while b < n_new and np.int64(new.i[b]) * nbody + new.j[b] < ka:
+            b += 1
+        if not (b < n_new and np.int64(new.i[b]) * nbody + new.j[b] == ka) and old.flags[a] & BROKEN:
+            lost += 1
+    return lost
+
+
+@njit
 def transfer_pairs(old, new, n_new, nbody, broken):
     """Carry es/ft/flags from the old sorted list to the new one (a merge).
 
@@ -209,36 +274,35 @@ def transfer_pairs(old, new, n_new, nbody, broken):
     ``broken`` is full (the caller grows it and retries; nothing is changed).
     """
     n_old = old.n[0]
-    # first count the cut pairs that will drop out, so a full set changes nothing
-    lost = 0
-    a = 0
-    b = 0
-    while a < n_old:
-        ka = np.int64(old.i[a]) * nbody + old.j[a]
-        while b < n_new and np.int64(new.i[b]) * nbody + new.j[b] < ka:
-            b += 1
-        if not (b < n_new and np.int64(new.i[b]) * nbody + new.j[b] == ka):
-            if old.flags[a] & BROKEN:
-                lost += 1
-        a += 1
-    if broken.n[0] + lost > broken.keys.shape[0]:
-        return False
+    # a full set must change nothing: count what would drop out when it might not fit
+    n_cut = 0
+    for a in range(n_old):
+        if old.flags[a] & BROKEN:
+            n_cut += 1
+    if broken.n[0] + n_cut > broken.keys.shape[0]:
+        if broken.n[0] + _dropped_broken(old, new, n_new, nbody) > broken.keys.shape[0]:
+            return False
     a = 0
     nb = broken.n[0]
+    ka = np.int64(old.i[0]) * nbody + old.j[0] if n_old > 0 else np.int64(-1)
     for b in range(n_new):
         kb = np.int64(new.i[b]) * nbody + new.j[b]
-        while a < n_old and np.int64(old.i[a]) * nbody + old.j[a] < kb:
+        while a < n_old and ka < kb:
             if old.flags[a] & BROKEN:            # dropped: remember it
-                broken.keys[nb] = np.int64(old.i[a]) * nbody + old.j[a]
+                broken.keys[nb] = ka
                 nb += 1
             a += 1
-        if a < n_old and np.int64(old.i[a]) * nbody + old.j[a] == kb:
+            if a < n_old:
+                ka = np.int64(old.i[a]) * nbody + old.j[a]
+        if a < n_old and ka == kb:
             new.es[b] = old.es[a]
             new.ft[b] = old.ft[a]
             new.sep[b] = old.sep[a]
             new.mr[b] = old.mr[a]
             new.flags[b] = old.flags[a]
             a += 1
+            if a < n_old:
+                ka = np.int64(old.i[a]) * nbody + old.j[a]
         else:
             new.es[b] = 0.0
             new.ft[b] = 0.0

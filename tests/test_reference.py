@@ -73,7 +73,8 @@ def test_kernel_matches_reference(seed, relink, threads, shear, slider, arm):
     assert set(zip(i.tolist(), j.tolist())) == ref.bonded
 
 
-@pytest.mark.parametrize("seed,sizes", [(4, "uniform"), (5, "uniform"), (6, "roots"), (7, "roots")])
+@pytest.mark.parametrize("seed,sizes", [(4, "uniform"), (5, "uniform"), (6, "roots"), (7, "roots"),
+                                        (8, "equal"), (9, "scattered")])
 def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     rng = np.random.default_rng(seed)
     n = 400
@@ -81,6 +82,10 @@ def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     pos[:50] = rng.uniform(0, 0.004, size=(50, 2))      # a dense corner
     if sizes == "uniform":
         radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
+    elif sizes in ("equal", "scattered"):                # one size; scattered: a few far away (coarse grid)
+        radius = np.full(n, 1e-3)
+        if sizes == "scattered":
+            pos[-3:] = [[0.9, 0.0], [0.9, 0.0021], [-0.5, 0.7]]
     else:                                                # equal soil elements and a few large ones
         radius = np.full(n, 1e-3)
         big = rng.choice(n, 20, replace=False)
@@ -136,3 +141,36 @@ def test_kernel_matches_reference_with_links_formed_across_gaps(shear):
     assert sim.acc[0] - d0 == pytest.approx(ref.dissipated, rel=1e-9, abs=1e-18)
     i, j, _ = sim.links()
     assert set(zip(i.tolist(), j.tolist())) == ref.bonded
+
+
+def test_transfer_carries_history_and_remembers_cut_pairs():
+    """The merge of a rebuilt list: history follows the pair, a cut pair that drops out goes into
+    the broken set (and comes back BROKEN), a full set refuses without changing anything."""
+    from native_model.neighbors import transfer_pairs
+    from native_model.state import BROKEN, empty_broken, empty_pairs
+    nbody = 10
+    old = empty_pairs(16)
+    old_pairs = [(0, 1), (0, 2), (1, 5), (3, 4), (6, 9)]
+    for k, (i, j) in enumerate(old_pairs):
+        old.i[k], old.j[k], old.es[k], old.ft[k] = i, j, 1.0 + k, 10.0 + k
+    old.flags[:5] = [1, BROKEN, BROKEN, 0, BROKEN]
+    old.n[0] = 5
+    new_pairs = [(0, 1), (0, 3), (3, 4), (7, 8)]          # (0, 2), (1, 5), (6, 9) drop out
+    new = empty_pairs(16)
+    for k, (i, j) in enumerate(new_pairs):
+        new.i[k], new.j[k] = i, j
+    full = empty_broken(16)
+    full.n[0] = 14                                           # room for 2, 3 would drop
+    full.keys[:14] = np.arange(100, 114)
+    assert not transfer_pairs(old, new, 4, nbody, full)
+    assert full.n[0] == 14 and (full.keys[:14] == np.arange(100, 114)).all()
+    broken = empty_broken(16)
+    assert transfer_pairs(old, new, 4, nbody, broken)
+    assert new.n[0] == 4
+    assert list(new.es[:4]) == [1.0, 0.0, 4.0, 0.0] and list(new.ft[:4]) == [10.0, 0.0, 13.0, 0.0]
+    assert list(new.flags[:4]) == [1, 0, 0, 0]
+    assert list(broken.keys[:broken.n[0]]) == [0 * nbody + 2, 1 * nbody + 5, 6 * nbody + 9]
+    back = empty_pairs(16)                                   # (1, 5) meets again: stays cut
+    back.i[:2], back.j[:2] = [1, 2], [5, 3]
+    assert transfer_pairs(new, back, 2, nbody, broken)
+    assert list(back.flags[:2]) == [BROKEN, 0]
