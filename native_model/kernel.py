@@ -31,7 +31,7 @@ from .state import BONDED, BROKEN, TOUCHING
 
 # acc: accumulated over the run (PENDING_WORK: the work of a kick whose drift is pending)
 DISS, WORK, NBROKEN, PENDING_WORK = 0, 1, 2, 3
-# meas: measured at the first step of an advance() call, snapshots of acc included
+# meas: measured at the first step of an advance call (ADVANCE), snapshots of acc included
 KE, EL, PE, NCONTACT, NLINK, MAXOVERLAP, M_DISS, M_WORK, M_NBROKEN = 0, 1, 2, 3, 4, 5, 6, 7, 8
 NMEAS = 9
 # settings
@@ -45,7 +45,7 @@ NMEAS = 9
 NSETTINGS = 12
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
-# status codes returned by advance()
+# status codes returned by the step loop (ADVANCE)
 OK, PAIR_OVERFLOW, WALL_OVERFLOW, BROKEN_OVERFLOW, NONFINITE = 0, 1, 2, 3, 4
 
 
@@ -77,7 +77,9 @@ def _open(c, k, ks, kr):
 def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
                 acc, meas,
                 F, T, FC, lo, hi):
-    """Contact forces of pairs lo..hi-1, accumulated into F, T (and FC when measuring)."""
+    """Contact forces of pairs lo..hi-1, accumulated into F, T (and FC when measuring).
+    use_tension and use_rolling are compile-time constants (see ADVANCE): without links the
+    link, bond and formation code is not in the loop at all."""
     pos = p.pos
     vel = p.vel
     om = p.omega
@@ -95,50 +97,57 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
         dy = pos[j, 1] - pos[i, 1]
         sum_r = rad[i] + rad[j]
         d2 = dx * dx + dy * dy
-        bonded = (pairs.flags[k] & BONDED) != 0
-        if d2 >= sum_r * sum_r and not bonded:
+        in_contact = d2 < sum_r * sum_r
+        bonded = False
+        if use_tension:
+            bonded = (pairs.flags[k] & BONDED) != 0
+        if not in_contact and not bonded:
             if pairs.flags[k] & TOUCHING:  # contact opened: its spring energies are lost
                 diss += _open(pairs, k, P[mat[i], mat[j], KS], P[mat[i], mat[j], KR])
             continue
         dist = math.sqrt(d2)
-        nx = dx / dist
-        ny = dy / dist
+        inv_dist = 1.0 / dist
+        nx = dx * inv_dist
+        ny = dy * inv_dist
         mi = mat[i]
         mj = mat[j]
         dvx = vel[i, 0] - vel[j, 0]
         dvy = vel[i, 1] - vel[j, 1]
-        du_n = (dvx * nx + dvy * ny) * dt                                  # eq. (1)
+        v_n = dvx * nx + dvy * ny                                          # eq. (1): du_n = v_n dt
         # moment arms: the radii (eqs. 2, 8) or the distances to the contact point, r - overlap / 2
         # (LIGGGHTS; YADE without avoidGranularRatcheting); apart, the overlap is negative
         h = 0.5 * (sum_r - dist) if contact_arm else 0.0
         ai = rad[i] - h
         aj = rad[j] - h
-        if dist < sum_r:                                                    # in contact
-            du_s = (-dvx * ny + dvy * nx + ai * om[i] + aj * om[j]) * dt    # eq. (2)
+        if in_contact:
+            v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]            # eq. (2): du_s = v_s dt
             overlap = sum_r - dist
             if (pairs.flags[k] & TOUCHING) == 0:       # new contact: only the share of the
                 pairs.flags[k] |= TOUCHING               # step spent in contact loads the spring
-                if du_n > overlap:
-                    du_s *= overlap / du_n
+                if v_n * dt > overlap:
+                    v_s *= overlap / (v_n * dt)
             kn = P[mi, mj, KN]
             ks = P[mi, mj, KS]
-            fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, P[mi, mj, ETA_N])
+            fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, P[mi, mj, ETA_N])
             intact = False
-            if bonded and P[mi, mj, FS_MAX] > 0.0:                         # a bond: its strength
-                fs, es, ds, intact = bond_shear(pairs.es[k], du_s, dt, ks, P[mi, mj, ETA_S],
-                                                P[mi, mj, FS_MAX], P[mi, mj, MU], fn)
-                if not intact:                                              # sheared off
-                    pairs.flags[k] = _cut(pairs.flags[k], relink)
-                    acc[NBROKEN] += 1.0
+            if use_tension:
+                if bonded and P[mi, mj, FS_MAX] > 0.0:                     # a bond: its strength
+                    fs, es, ds, intact = bond_shear(pairs.es[k], v_s, dt, ks, P[mi, mj, ETA_S],
+                                                    P[mi, mj, FS_MAX], P[mi, mj, MU], fn)
+                    if not intact:                                          # sheared off
+                        pairs.flags[k] = _cut(pairs.flags[k], relink)
+                        acc[NBROKEN] += 1.0
             if not intact:
-                fs, es, ds = tangential_history_slider(pairs.es[k], du_s, dt, ks,
+                fs, es, ds = tangential_history_slider(pairs.es[k], v_s, dt, ks,
                                                        P[mi, mj, ETA_S], P[mi, mj, MU], fn, cap_dashpot)
             pairs.es[k] = es
             diss += dn + ds
-            if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
-                pairs.flags[k] |= BONDED
-            pairs.ft[k] = 0.0
-            pairs.sep[k] = 0.0
+            if use_tension:
+                if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
+                    pairs.flags[k] |= BONDED
+                if pairs.flags[k] & BONDED:     # a link in contact: unstretched (only links read these)
+                    pairs.ft[k] = 0.0
+                    pairs.sep[k] = 0.0
             fx = -fn * nx + fs * ny                                         # eq. (6)
             fy = -fn * ny - fs * nx                                         # eq. (7)
             F[i, 0] += fx
@@ -147,16 +156,17 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             F[j, 1] -= fy
             T[i] -= ai * fs                                                 # eq. (8)
             T[j] -= aj * fs
-            if use_rolling and P[mi, mj, KR] > 0.0:
-                kr = P[mi, mj, KR]
-                mr, dr = rolling_resistance(pairs.mr[k], (om[i] - om[j]) * dt, kr, P[mi, mj, MU_R],
-                                            rad[i] * rad[j] / sum_r, fn)
-                pairs.mr[k] = mr
-                diss += dr
-                T[i] -= mr
-                T[j] += mr
-                if measure:
-                    elastic += 0.5 * mr * mr / kr
+            if use_rolling:
+                if P[mi, mj, KR] > 0.0:
+                    kr = P[mi, mj, KR]
+                    mr, dr = rolling_resistance(pairs.mr[k], (om[i] - om[j]) * dt, kr, P[mi, mj, MU_R],
+                                                rad[i] * rad[j] / sum_r, fn)
+                    pairs.mr[k] = mr
+                    diss += dr
+                    T[i] -= mr
+                    T[j] += mr
+                    if measure:
+                        elastic += 0.5 * mr * mr / kr
             if measure:
                 ncontact += 1
                 elastic += 0.5 * kn * overlap * overlap
@@ -167,7 +177,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                 fm = math.sqrt(fn * fn + fs * fs)
                 FC[i] += fm
                 FC[j] += fm
-        else:                                                               # linked, apart
+        elif use_tension:                                                   # linked, apart
             shear = P[mi, mj, FS_MAX] > 0.0        # a bond keeps its tangential spring apart
             if (pairs.flags[k] & TOUCHING) and not shear:
                 diss += _open(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
@@ -182,8 +192,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             ds = 0.0
             intact = sep <= P[mi, mj, CD] * sum_r and ft <= P[mi, mj, FT_MAX]  # eq. (10), ultimate yield
             if intact and shear:
-                du_s = (-dvx * ny + dvy * nx + ai * om[i] + aj * om[j]) * dt
-                fs, es, ds, intact = bond_shear(pairs.es[k], du_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
+                v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]
+                fs, es, ds, intact = bond_shear(pairs.es[k], v_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
                                                 P[mi, mj, FS_MAX], P[mi, mj, MU], -ft)
             if not intact:                                                  # cut
                 diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
@@ -213,7 +223,7 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                     elastic += 0.5 * es * es / P[mi, mj, KS]
                 FC[i] += math.sqrt(ft * ft + fs * fs)
                 FC[j] += math.sqrt(ft * ft + fs * fs)
-        if measure and (pairs.flags[k] & BONDED):
+        if use_tension and measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
     if measure:
@@ -333,24 +343,25 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
                 diss += _open(wp, k, PW[mat[i], walls.material[w], KS], PW[mat[i], walls.material[w], KR])
             continue
         dist = math.sqrt(d2)
-        nx = dx / dist
-        ny = dy / dist
+        inv_dist = 1.0 / dist
+        nx = dx * inv_dist
+        ny = dy * inv_dist
         mi = mat[i]
         mw = walls.material[w]
         dvx = vel[i, 0] - walls.vel[w, 0]
         dvy = vel[i, 1] - walls.vel[w, 1]
-        du_n = (dvx * nx + dvy * ny) * dt
+        v_n = dvx * nx + dvy * ny
         overlap = r - dist
         arm = r - 0.5 * overlap if contact_arm else r
-        du_s = (-dvx * ny + dvy * nx + arm * om[i]) * dt
+        v_s = -dvx * ny + dvy * nx + arm * om[i]
         if (wp.flags[k] & TOUCHING) == 0:
             wp.flags[k] |= TOUCHING
-            if du_n > overlap:
-                du_s *= overlap / du_n
+            if v_n * dt > overlap:
+                v_s *= overlap / (v_n * dt)
         kn = PW[mi, mw, KN]
         ks = PW[mi, mw, KS]
-        fn, dn = normal_spring_dashpot(overlap, du_n, dt, kn, PW[mi, mw, ETA_N])
-        fs, es, ds = tangential_history_slider(wp.es[k], du_s, dt, ks, PW[mi, mw, ETA_S],
+        fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, PW[mi, mw, ETA_N])
+        fs, es, ds = tangential_history_slider(wp.es[k], v_s, dt, ks, PW[mi, mw, ETA_S],
                                                PW[mi, mw, MU], fn, cap_dashpot)
         wp.es[k] = es
         diss += dn + ds
@@ -361,14 +372,15 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
         T[i] -= arm * fs
         walls.force[w, 0] -= fx
         walls.force[w, 1] -= fy
-        if use_rolling and PW[mi, mw, KR] > 0.0:
-            kr = PW[mi, mw, KR]
-            mr, dr = rolling_resistance(wp.mr[k], om[i] * dt, kr, PW[mi, mw, MU_R], r, fn)
-            wp.mr[k] = mr
-            diss += dr
-            T[i] -= mr
-            if measure:
-                elastic += 0.5 * mr * mr / kr
+        if use_rolling:
+            if PW[mi, mw, KR] > 0.0:
+                kr = PW[mi, mw, KR]
+                mr, dr = rolling_resistance(wp.mr[k], om[i] * dt, kr, PW[mi, mw, MU_R], r, fn)
+                wp.mr[k] = mr
+                diss += dr
+                T[i] -= mr
+                if measure:
+                    elastic += 0.5 * mr * mr / kr
         if measure:
             ncontact += 1
             elastic += 0.5 * kn * overlap * overlap
@@ -620,8 +632,23 @@ def rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl):
 
 
 @njit
-def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
-            acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
+def _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+               acc, meas, tw):
+    """One pass over the pair list: strips, chunks or the serial loop."""
+    if tw.F.shape[0] > 1 and tw.strips[0]:
+        pair_forces_strips(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                           measure, acc, meas, tw)
+    elif tw.F.shape[0] > 1:
+        pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
+                            measure, acc, meas, tw)
+    else:
+        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                    acc, meas, p.force, p.torque, p.fcontact, 0, pairs.n[0])
+
+
+@njit
+def _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+             acc, meas, vhalf, tw, nsteps, measure_first, drift_last, use_tension, use_rolling):
     """Advance ``nsteps`` steps.  Returns (steps_done, status).
 
     The first step measures the energies (``meas``) at its time; the last
@@ -629,16 +656,15 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
     the time of that step, velocities half a step ahead).
     A status other than OK stops early: the caller grows a buffer
     (overflow) or stops the run (NONFINITE); the state stays consistent.
+    use_tension and use_rolling are literal constants (the ADVANCE entry points).
     """
     dt = settings[S_DT]
     gx = settings[S_GX]
     gy = settings[S_GY]
     skin = settings[S_SKIN]
     reach = settings[S_REACH]
-    use_tension = settings[S_TENSION] != 0.0
     relink = settings[S_RELINK] != 0.0
-    use_rolling = settings[S_ROLLING] != 0.0
-    form = use_tension and settings[S_FORM] != 0.0
+    form = settings[S_FORM] != 0.0
     lam = settings[S_DAMP]
     cap_dashpot = settings[S_CAP_DASHPOT] != 0.0
     contact_arm = settings[S_CONTACT_ARM] != 0.0
@@ -665,17 +691,13 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         # (p.force, p.torque and the chunk buffers are zero here: the last kick zeroed them)
         if has_walls:
             walls.force[:, :] = 0.0
-        if tw.F.shape[0] > 1 and tw.strips[0]:
-            pair_forces_strips(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-                               measure, acc, meas, tw)
-        elif tw.F.shape[0] > 1:
-            pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-                                measure, acc, meas,
-                                tw)
+        # measure as a literal too: the steps that measure nothing run a loop without the measuring code
+        if measure:
+            _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, True,
+                       acc, meas, tw)
         else:
-            pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
-                        acc, meas,
-                        p.force, p.torque, p.fcontact, 0, pairs.n[0])
+            _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, False,
+                       acc, meas, tw)
         if has_walls:
             wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
             for w in range(walls.a.shape[0]):
@@ -704,3 +726,44 @@ def advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctr
         if reb:
             ctrl[C_REBUILD] = 1
     return nsteps, OK
+
+
+# The step loop specialised to the physics a scene uses (settings[S_TENSION], settings[S_ROLLING]):
+# one entry point per combination, compiled (and cached) only when a scene asks for it.  Same
+# arguments as _advance without the two flags.
+@njit
+def advance_contact(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
+    return _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last, False, False)
+
+
+@njit
+def advance_tension(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
+    return _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last, True, False)
+
+
+@njit
+def advance_rolling(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
+    return _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last, False, True)
+
+
+@njit
+def advance_tension_rolling(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                            acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
+    return _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
+                    acc, meas, vhalf, tw, nsteps, measure_first, drift_last, True, True)
+
+
+# (tension, rolling) -> entry point
+ADVANCE = {(False, False): advance_contact, (True, False): advance_tension,
+           (False, True): advance_rolling, (True, True): advance_tension_rolling}
+
+
+def advance_for(settings):
+    """The step loop for a scene's settings (plain Python: the kernels never parse config)."""
+    return ADVANCE[(bool(settings[S_TENSION] != 0.0), bool(settings[S_ROLLING] != 0.0))]

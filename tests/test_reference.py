@@ -109,8 +109,8 @@ def test_slider_limits_the_dashpot_only_in_the_papers_mode():
     (f = mu f_n), YADE's ViscEl / LIGGGHTS' tangential history add the dashpot on top."""
     from native_model.laws.tangential import tangential_history_slider
     ks, eta, mu, fn, dt, du = 300.0, 0.65, 0.5, 1.0, 1e-5, 1e-4   # spring 0.03 N, dashpot 6.5 N, cap 0.5 N
-    f_cap, e_cap, _ = tangential_history_slider(0.0, du, dt, ks, eta, mu, fn, True)
-    f_add, e_add, _ = tangential_history_slider(0.0, du, dt, ks, eta, mu, fn, False)
+    f_cap, e_cap, _ = tangential_history_slider(0.0, du / dt, dt, ks, eta, mu, fn, True)
+    f_add, e_add, _ = tangential_history_slider(0.0, du / dt, dt, ks, eta, mu, fn, False)
     assert f_cap == pytest.approx(mu * fn) and e_cap == pytest.approx(ks * du)
     assert f_add == pytest.approx(ks * du + eta * du / dt) and e_add == pytest.approx(ks * du)
 

@@ -3,9 +3,10 @@ from ..jit import njit
 
 
 @njit
-def bond_shear(e_old, du_s, dt, ks, eta_s, fs_max, mu, f_n):
+def bond_shear(e_old, v_s, dt, ks, eta_s, fs_max, mu, f_n):
     """Tangential force of a linked pair, in contact or apart.
 
+    v_s is the tangential rate du_s / dt (m/s), as in tangential_history_slider.
     While the link holds, the tangential spring keeps its history across
     D = r_i + r_j and is limited by the bond's strength, not by the slider:
         e = e_old + k_s du_s,   |e| <= max(0, fs_max + mu f_n),
@@ -16,11 +17,12 @@ def bond_shear(e_old, du_s, dt, ks, eta_s, fs_max, mu, f_n):
     decided here (the caller cuts the link and goes on with the contact's
     own slider, or with no tangential force when the pair is apart).
     """
+    du_s = v_s * dt
     e = e_old + ks * du_s
     cap = fs_max + mu * f_n
     if cap < 0.0:
         cap = 0.0
     if e > cap or e < -cap:
         return 0.0, e_old, 0.0, False
-    f = e + eta_s * du_s / dt
+    f = e + eta_s * v_s
     return f, e, (f - e) * du_s, True
