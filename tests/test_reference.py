@@ -174,3 +174,25 @@ def test_transfer_carries_history_and_remembers_cut_pairs():
     back.i[:2], back.j[:2] = [1, 2], [5, 3]
     assert transfer_pairs(new, back, 2, nbody, broken)
     assert list(back.flags[:2]) == [BROKEN, 0]
+
+
+@pytest.mark.parametrize("scene", ["cut_bonded_yade", "cut_no_tension_sphere"])
+def test_results_do_not_depend_on_the_skin(scene):
+    """Pairs beyond reach in the list add nothing to any sum: a small cut (blade, links, broken
+    bonds) gives the same bits with a skin of r/4 and of r, though the lists differ."""
+    import yaml
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[1] / "scenes" / "small" / f"{scene}.yaml"
+    d = yaml.safe_load(path.read_text())
+    runs = []
+    for skin in (2.5e-4, 1e-3):
+        sim = Simulation(scene_from_dict(dict(d, neighbor={"skin": skin}), str(path)))
+        res = sim.run()
+        runs.append((sim, res))
+    (a, ra), (b, rb) = runs
+    assert ra.meta["neighbor_rebuilds"] > 2 * rb.meta["neighbor_rebuilds"]
+    assert np.array_equal(a.particles.pos, b.particles.pos)
+    assert np.array_equal(a.particles.vel, b.particles.vel)
+    assert np.array_equal(a.walls.impulse, b.walls.impulse)
+    for key in ra.timeseries:
+        assert np.array_equal(ra.timeseries[key], rb.timeseries[key]), key
