@@ -219,16 +219,27 @@ def _sort_run(a, lo, hi):
 
 @njit
 def build_wall_pairs(pos, radius, wa, wb, active, skin, out_i, out_w):
-    """Candidate element-wall pairs (distance to an active segment < r + skin), (i, w) order."""
+    """Candidate element-wall pairs (distance to an active segment < r + skin), (i, w) order.
+    An element outside a wall's box grown by r_max + skin is not tested against it."""
     cap = out_i.shape[0]
     count = 0
+    nw = wa.shape[0]
+    grow = radius.max() + skin
+    box = np.empty((nw, 4))
+    for w in range(nw):
+        box[w, 0] = min(wa[w, 0], wb[w, 0]) - grow
+        box[w, 1] = max(wa[w, 0], wb[w, 0]) + grow
+        box[w, 2] = min(wa[w, 1], wb[w, 1]) - grow
+        box[w, 3] = max(wa[w, 1], wb[w, 1]) + grow
     for i in range(pos.shape[0]):
-        for w in range(wa.shape[0]):
-            if not active[w]:
+        px = pos[i, 0]
+        py = pos[i, 1]
+        for w in range(nw):
+            if not active[w] or px < box[w, 0] or px > box[w, 1] or py < box[w, 2] or py > box[w, 3]:
                 continue
-            qx, qy = segment_closest(pos[i, 0], pos[i, 1], wa[w, 0], wa[w, 1], wb[w, 0], wb[w, 1])
-            dx = qx - pos[i, 0]
-            dy = qy - pos[i, 1]
+            qx, qy = segment_closest(px, py, wa[w, 0], wa[w, 1], wb[w, 0], wb[w, 1])
+            dx = qx - px
+            dy = qy - py
             lim = radius[i] + skin
             if dx * dx + dy * dy < lim * lim:
                 if count < cap:
