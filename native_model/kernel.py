@@ -45,6 +45,8 @@ NMEAS = 9
 NSETTINGS = 12
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
+# plan_strips: the cost of a pair in contact (or linked) in units of one out of reach
+STRIP_WEIGHT = 4
 # status codes returned by the step loop (ADVANCE)
 OK, PAIR_OVERFLOW, WALL_OVERFLOW, BROKEN_OVERFLOW, NONFINITE = 0, 1, 2, 3, 4
 
@@ -245,11 +247,26 @@ def _zero_chunk(acc, meas):
 def plan_strips(pairs, work):
     """Cut the pair list into the blocks of ThreadWork and check that two blocks of one parity
     never share an element: block b touches elements i_first(b) .. (largest j of b), so it is
-    enough that each block's largest j lies below the first i two blocks on."""
+    enough that each block's largest j lies below the first i two blocks on.  The blocks hold
+    equal work, not equal pairs: a pair in contact or linked counts STRIP_WEIGHT pairs out of
+    reach (which stop at the distance test)."""
     nb = work.bounds.shape[0] - 1
     n = pairs.n[0]
-    for b in range(nb + 1):
-        work.bounds[b] = (n * b) // nb
+    total = 0
+    for k in range(n):
+        total += STRIP_WEIGHT if pairs.flags[k] & (TOUCHING | BONDED) else 1
+    work.bounds[0] = 0
+    b = 1
+    run = 0
+    for k in range(n):
+        if b == nb:
+            break
+        run += STRIP_WEIGHT if pairs.flags[k] & (TOUCHING | BONDED) else 1
+        if run * nb >= total * b:
+            work.bounds[b] = k + 1
+            b += 1
+    for c in range(b, nb + 1):
+        work.bounds[c] = n
     ok = 1
     jmax = np.full(nb, -1, np.int64)
     ifirst = np.full(nb, -1, np.int64)
