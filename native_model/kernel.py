@@ -747,7 +747,9 @@ def _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ct
 
 # The step loop specialised to the physics a scene uses (settings[S_TENSION], settings[S_ROLLING]):
 # one entry point per combination, compiled (and cached) only when a scene asks for it.  Same
-# arguments as _advance without the two flags.
+# arguments as _advance without the two flags.  They are written out, not made by a factory:
+# Numba's disk cache keeps module-level functions only, and literal dispatch (numba.literally)
+# costs ~2.5 ms a call from Python.
 @njit
 def advance_contact(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl,
                     acc, meas, vhalf, tw, nsteps, measure_first, drift_last):
