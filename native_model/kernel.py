@@ -244,6 +244,12 @@ def _zero_chunk(acc, meas):
 
 
 @njit
+def _strip_weight(flags):
+    """The work of a pair in the pair loop, in units of a pair out of reach."""
+    return STRIP_WEIGHT if flags & (TOUCHING | BONDED) else 1
+
+
+@njit
 def plan_strips(pairs, work):
     """Cut the pair list into the blocks of ThreadWork and check that two blocks of one parity
     never share an element: block b touches elements i_first(b) .. (largest j of b), so it is
@@ -254,14 +260,14 @@ def plan_strips(pairs, work):
     n = pairs.n[0]
     total = 0
     for k in range(n):
-        total += STRIP_WEIGHT if pairs.flags[k] & (TOUCHING | BONDED) else 1
+        total += _strip_weight(pairs.flags[k])
     work.bounds[0] = 0
     b = 1
     run = 0
     for k in range(n):
         if b == nb:
             break
-        run += STRIP_WEIGHT if pairs.flags[k] & (TOUCHING | BONDED) else 1
+        run += _strip_weight(pairs.flags[k])
         if run * nb >= total * b:
             work.bounds[b] = k + 1
             b += 1

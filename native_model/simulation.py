@@ -155,9 +155,10 @@ class Simulation:
         t0 = time.perf_counter()
         if self.threads > 1:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        out = kernel.advance_for(self.settings)(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
-                             self.wscratch, self.broken, self.P, self.PW, self.settings, self.ctrl,
-                             self.acc, self.meas, self.vsync, self.work, nsteps, measure, drift_last)
+        step_loop = kernel.advance_for(self.settings)
+        out = step_loop(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
+                        self.wscratch, self.broken, self.P, self.PW, self.settings, self.ctrl,
+                        self.acc, self.meas, self.vsync, self.work, nsteps, measure, drift_last)
         if self.compile_seconds is None:
             self.compile_seconds = time.perf_counter() - t0
         return out
