@@ -263,17 +263,18 @@ def _in_sorted(keys, n, key):
 
 
 @njit
-def _dropped_broken(old, new, n_new, nbody):
-    """How many cut pairs of the old list are missing from the new one."""
-    lost = 0
-    b = 0
-    for a in range(old.n[0]):
-        ka = np.int64(old.i[a]) * nbody + old.j[a]
-        while b < n_new and np.int64(new.i[b]) * nbody + new.j[b] < ka:
-            b += 1
-        if not (b < n_new and np.int64(new.i[b]) * nbody + new.j[b] == ka) and old.flags[a] & BROKEN:
-            lost += 1
-    return lost
+def _merge_into(keys, n0, add, na):
+    """keys[:n0] and add[:na], both sorted, merged into keys[:n0 + na] in place, from the back:
+    the cost is what moves, not the size of the set."""
+    a = n0 - 1
+    w = n0 + na - 1
+    for b in range(na - 1, -1, -1):
+        while a >= 0 and keys[a] > add[b]:
+            keys[w] = keys[a]
+            a -= 1
+            w -= 1
+        keys[w] = add[b]
+        w -= 1
 
 
 @njit
@@ -282,26 +283,22 @@ def transfer_pairs(old, new, n_new, nbody, broken):
 
     Cut pairs (BROKEN) that drop out of the list are remembered in ``broken``
     so that they stay unlinked if they meet again.  Returns False when
-    ``broken`` is full (the caller grows it and retries; nothing is changed).
+    ``broken`` is full (the caller grows it, rebuilds ``new`` and retries; ``old`` and
+    ``broken`` are unchanged).
     """
     n_old = old.n[0]
-    # a full set must change nothing: count what would drop out when it might not fit
-    n_cut = 0
-    for a in range(n_old):
-        if old.flags[a] & BROKEN:
-            n_cut += 1
-    if broken.n[0] + n_cut > broken.keys.shape[0]:
-        if broken.n[0] + _dropped_broken(old, new, n_new, nbody) > broken.keys.shape[0]:
-            return False
+    nb0 = broken.n[0]
+    # the cut pairs that drop out, in key order (the merge walks the old list in order)
+    dropped = np.empty(n_old, np.int64)
+    nd = 0
     a = 0
-    nb = broken.n[0]
     ka = np.int64(old.i[0]) * nbody + old.j[0] if n_old > 0 else np.int64(-1)
     for b in range(n_new):
         kb = np.int64(new.i[b]) * nbody + new.j[b]
         while a < n_old and ka < kb:
-            if old.flags[a] & BROKEN:            # dropped: remember it
-                broken.keys[nb] = ka
-                nb += 1
+            if old.flags[a] & BROKEN and not (nb0 > 0 and _in_sorted(broken.keys, nb0, ka)):
+                dropped[nd] = ka
+                nd += 1
             a += 1
             if a < n_old:
                 ka = np.int64(old.i[a]) * nbody + old.j[a]
@@ -320,16 +317,19 @@ def transfer_pairs(old, new, n_new, nbody, broken):
             new.sep[b] = 0.0
             new.mr[b] = 0.0
             new.flags[b] = 0
-            if broken.n[0] > 0 and _in_sorted(broken.keys, broken.n[0], kb):
+            if nb0 > 0 and _in_sorted(broken.keys, nb0, kb):
                 new.flags[b] = BROKEN
     while a < n_old:
-        if old.flags[a] & BROKEN:
-            broken.keys[nb] = np.int64(old.i[a]) * nbody + old.j[a]
-            nb += 1
+        ka = np.int64(old.i[a]) * nbody + old.j[a]
+        if old.flags[a] & BROKEN and not (nb0 > 0 and _in_sorted(broken.keys, nb0, ka)):
+            dropped[nd] = ka
+            nd += 1
         a += 1
-    if nb > broken.n[0]:
-        broken.keys[:nb].sort()
-        broken.n[0] = nb
+    if nb0 + nd > broken.keys.shape[0]:
+        return False
+    if nd > 0:
+        _merge_into(broken.keys, nb0, dropped, nd)
+        broken.n[0] = nb0 + nd
     new.n[0] = n_new
     return True
 

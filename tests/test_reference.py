@@ -174,6 +174,16 @@ def test_transfer_carries_history_and_remembers_cut_pairs():
     back.i[:2], back.j[:2] = [1, 2], [5, 3]
     assert transfer_pairs(new, back, 2, nbody, broken)
     assert list(back.flags[:2]) == [BROKEN, 0]
+    gone = empty_pairs(16)                                   # and drops out again: kept once
+    gone.i[0], gone.j[0] = 2, 3
+    assert transfer_pairs(back, gone, 1, nbody, broken)
+    assert list(broken.keys[:broken.n[0]]) == [0 * nbody + 2, 1 * nbody + 5, 6 * nbody + 9]
+    # new keys merge into a set that holds keys on both sides of them
+    mixed = empty_broken(16)
+    mixed.keys[:3] = [1, 30, 200]
+    mixed.n[0] = 3
+    assert transfer_pairs(old, new, 4, nbody, mixed)
+    assert list(mixed.keys[:mixed.n[0]]) == [1, 2, 15, 30, 69, 200]
 
 
 @pytest.mark.parametrize("scene", ["cut_bonded_yade", "cut_no_tension_sphere"])
