@@ -42,8 +42,8 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     four forward neighbours (east, and the three cells of the next row), over the
     elements gathered in cell order: every such pair is met once, with no index test.  A
     large element searches as far as it can interact, the ordinary elements around it and
-    the large ones of higher index.  The pairs are then put in (i, j) order by a counting
-    sort on i and a small sort of each i's partners.
+    the large ones of higher index.  The pairs are then put in (i, j) order by two counting
+    sorts.
     """
     n = pos.shape[0]
     cap = out_i.shape[0]
@@ -109,37 +109,49 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     tj = np.empty(8 * n + 64, np.int32)
     m = _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
                     lstart, lorder, ti, tj)
-    if m > ti.shape[0]:
-        ti = np.empty(m, np.int32)
-        tj = np.empty(m, np.int32)
+    if m >= ti.shape[0]:
+        ti = np.empty(m + 1, np.int32)
+        tj = np.empty(m + 1, np.int32)
         _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
                     lstart, lorder, ti, tj)
     if m > cap:
         return m
-    # pass 2: counting sort by i, then each i's partners in order
-    cnt = np.zeros(n + 1, np.int64)
+    # pass 2: (i, j) order by two stable counting sorts, by j and then by i (no comparisons)
+    cj = np.zeros(n + 1, np.int64)
+    ci = np.zeros(n + 1, np.int64)
     for q in range(m):
-        cnt[ti[q] + 1] += 1
+        cj[tj[q] + 1] += 1
+        ci[ti[q] + 1] += 1
     for i in range(n):
-        cnt[i + 1] += cnt[i]
-    pos_w = cnt[:-1].copy()
+        cj[i + 1] += cj[i]
+        ci[i + 1] += ci[i]
+    ui = np.empty(m, np.int32)
+    uj = np.empty(m, np.int32)
     for q in range(m):
-        a = ti[q]
-        out_i[pos_w[a]] = a
-        out_j[pos_w[a]] = tj[q]
-        pos_w[a] += 1
-    for i in range(n):
-        if cnt[i + 1] - cnt[i] > 1:
-            _sort_run(out_j, cnt[i], cnt[i + 1])
+        b = tj[q]
+        w = cj[b]
+        ui[w] = ti[q]
+        uj[w] = b
+        cj[b] = w + 1
+    for q in range(m):
+        a = ui[q]
+        w = ci[a]
+        out_i[w] = a
+        out_j[w] = uj[q]
+        ci[a] = w + 1
     return m
 
 
 @njit
 def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs, lstart, lorder,
                 ti, tj):
-    """Pass 1 of build_pairs: the pairs into ti, tj while they fit; returns how many there are."""
+    """Pass 1 of build_pairs: the pairs into ti, tj while they fit (the last slot is spare);
+    returns how many there are.  The ordinary elements' candidates are written without a branch:
+    each goes to slot min(m, last) and counts when it is within reach (the outcome of the
+    distance test is close to a coin toss, a branch on it mispredicts)."""
     m = 0
-    cap_tmp = ti.shape[0]
+    cap_tmp = ti.shape[0] - 1
+    last = cap_tmp
     ncell = nx * ny
     nlarge = lorder.shape[0]
     for c in range(ncell):
@@ -157,6 +169,7 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
             xa = xs[qa]
             ya = ys[qa]
             ra = rs[qa]
+            a = order[qa]
             for run in range(2):
                 lo = qa + 1 if run == 0 else lo2
                 hi = end1 if run == 0 else hi2
@@ -164,13 +177,11 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
                     dx = xs[qb] - xa
                     dy = ys[qb] - ya
                     lim = reach * (ra + rs[qb]) + skin
-                    if dx * dx + dy * dy < lim * lim:
-                        if m < cap_tmp:
-                            a = order[qa]
-                            b = order[qb]
-                            ti[m] = min(a, b)
-                            tj[m] = max(a, b)
-                        m += 1
+                    b = order[qb]
+                    w = m if m < last else last
+                    ti[w] = min(a, b)
+                    tj[w] = max(a, b)
+                    m += dx * dx + dy * dy < lim * lim
     # the large elements: the ordinary ones around them, and the large ones of higher index
     for s in range(nlarge):
         i = lorder[s]
@@ -203,18 +214,6 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
                             tj[m] = j
                         m += 1
     return m
-
-
-@njit
-def _sort_run(a, lo, hi):
-    """Insertion sort of a[lo:hi] (an element's few partners)."""
-    for q in range(lo + 1, hi):
-        v = a[q]
-        b = q - 1
-        while b >= lo and a[b] > v:
-            a[b + 1] = a[b]
-            b -= 1
-        a[b + 1] = v
 
 
 @njit
