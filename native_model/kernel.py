@@ -92,7 +92,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
     ncontact = 0
     nlink = 0
     maxov = 0.0
-    for k in range(lo, hi):
+    for k_ in range(lo, hi):
+        k = np.uint64(k_)       # unsigned indices: no wraparound code for negative ones
         i = pairs.i[k]
         j = pairs.j[k]
         dx = pos[j, 0] - pos[i, 0]
@@ -352,7 +353,8 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
     elastic = 0.0
     ncontact = 0
     maxov = 0.0
-    for k in range(wp.n[0]):
+    for k_ in range(wp.n[0]):
+        k = np.uint64(k_)
         i = wp.i[k]
         w = wp.w[k]
         qx, qy = segment_closest(pos[i, 0], pos[i, 1], walls.a[w, 0], walls.a[w, 1],
@@ -445,7 +447,8 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, nc, do_drift, l
     pe = 0.0
     finite = 1
     rebuild = 0
-    for i in range(lo, hi):
+    for i_ in range(lo, hi):
+        i = np.uint64(i_)
         # the force buffers are read once and zeroed for the next step here, in this (parallel)
         # pass, rather than in a pass of their own
         fx = p.force[i, 0]
@@ -591,7 +594,8 @@ def drift_walls(walls, dt, lim):
 @njit
 def drift_range(p, dt, lim, lo, hi):
     rebuild = 0
-    for i in range(lo, hi):
+    for i_ in range(lo, hi):
+        i = np.uint64(i_)
         p.pos[i, 0] += dt * p.vel[i, 0]
         p.pos[i, 1] += dt * p.vel[i, 1]
         p.theta[i] += dt * p.omega[i]

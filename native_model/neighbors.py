@@ -84,11 +84,11 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     start[ncell + 1] = start[ncell]
     nord = n - nlarge
     # the ordinary elements gathered in cell order: index, x, y, r side by side
-    order = np.empty(nord, np.int32)
+    order = np.empty(nord, np.uint32)
     xs = np.empty(nord)
     ys = np.empty(nord)
     rs = np.empty(nord)
-    lorder = np.empty(nlarge, np.int32)
+    lorder = np.empty(nlarge, np.uint32)
     fill = start[:-2].copy()
     lfill = lstart[:-1].copy()
     for p in range(n):
@@ -105,13 +105,13 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
             fill[c] += 1
     # pass 1: every pair once, (min, max) in scan order (a second try with longer buffers when
     # the first fills them: the scan must not reallocate, a reassigned array slows it ~5x)
-    ti = np.empty(8 * n + 64, np.int32)
-    tj = np.empty(8 * n + 64, np.int32)
+    ti = np.empty(8 * n + 64, np.uint32)
+    tj = np.empty(8 * n + 64, np.uint32)
     m = _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
                     lstart, lorder, ti, tj)
     if m >= ti.shape[0]:
-        ti = np.empty(m + 1, np.int32)
-        tj = np.empty(m + 1, np.int32)
+        ti = np.empty(m + 1, np.uint32)
+        tj = np.empty(m + 1, np.uint32)
         _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order, xs, ys, rs,
                     lstart, lorder, ti, tj)
     if m > cap:
@@ -125,8 +125,8 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     for i in range(n):
         cj[i + 1] += cj[i]
         ci[i + 1] += ci[i]
-    ui = np.empty(m, np.int32)
-    uj = np.empty(m, np.int32)
+    ui = np.empty(m, np.uint32)
+    uj = np.empty(m, np.uint32)
     for q in range(m):
         b = tj[q]
         w = cj[b]
@@ -173,7 +173,8 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
             for run in range(2):
                 lo = qa + 1 if run == 0 else lo2
                 hi = end1 if run == 0 else hi2
-                for qb in range(lo, hi):
+                for qb_ in range(lo, hi):
+                    qb = np.uint64(qb_)     # unsigned: no wraparound code in the innermost loop
                     dx = xs[qb] - xa
                     dy = ys[qb] - ya
                     lim = reach * (ra + rs[qb]) + skin

@@ -105,12 +105,12 @@ class Simulation:
             pos=pos, vel=np.ascontiguousarray(np.column_stack([scene.vx, scene.vy])),
             omega=scene.omega.astype(np.float64).copy(), theta=np.zeros(n),
             radius=scene.r.astype(np.float64).copy(), mass=mass, inertia=inertia,
-            inv_mass=inv_m, inv_inertia=inv_i, material=scene.material.astype(np.int32),
+            inv_mass=inv_m, inv_inertia=inv_i, material=scene.material.astype(np.uint32),
             fixed=scene.fixed.astype(np.uint8), force=np.zeros((n, 2)), torque=np.zeros(n),
             pos_ref=pos.copy(), fcontact=np.zeros(n))
         nw = len(scene.wall_a)
         self.walls = Walls(a=scene.wall_a.copy(), b=scene.wall_b.copy(), vel=scene.wall_vel.copy(),
-                           material=scene.wall_material.astype(np.int32),
+                           material=scene.wall_material.astype(np.uint32),
                            force=np.zeros((nw, 2)), a_ref=scene.wall_a.copy(),
                            active=np.ones(nw, np.uint8), group=np.zeros(nw, np.int32),
                            fmeas=np.zeros((nw, 2)), impulse=np.zeros((nw, 2)))

@@ -26,7 +26,7 @@ class Particles(NamedTuple):
     inertia: np.ndarray      # (N,) kg m^2
     inv_mass: np.ndarray     # (N,) 1/kg, 0 for fixed elements
     inv_inertia: np.ndarray  # (N,)
-    material: np.ndarray     # (N,) int32 index into the parameter table
+    material: np.ndarray     # (N,) uint32 index into the parameter table
     fixed: np.ndarray        # (N,) uint8, 1 = kinematic (velocity prescribed)
     force: np.ndarray        # (N, 2) N, scratch
     torque: np.ndarray       # (N,) N m, scratch
@@ -38,7 +38,7 @@ class Walls(NamedTuple):
     a: np.ndarray            # (W, 2) segment start, m
     b: np.ndarray            # (W, 2) segment end, m
     vel: np.ndarray          # (W, 2) prescribed velocity, m/s
-    material: np.ndarray     # (W,) int32
+    material: np.ndarray     # (W,) uint32
     force: np.ndarray        # (W, 2) force the elements exert on the wall, N (last step)
     a_ref: np.ndarray        # (W, 2) start point at the last neighbour-list build
     active: np.ndarray       # (W,) uint8, 0 = removed (e.g. a container side after consolidation)
@@ -48,8 +48,8 @@ class Walls(NamedTuple):
 
 
 class Pairs(NamedTuple):
-    i: np.ndarray            # (cap,) int32, i < j
-    j: np.ndarray            # (cap,) int32
+    i: np.ndarray            # (cap,) uint32, i < j
+    j: np.ndarray            # (cap,) uint32
     es: np.ndarray           # (cap,) tangential spring force, N
     ft: np.ndarray           # (cap,) tensile link force, N (> 0 pulls together)
     sep: np.ndarray          # (cap,) separation D - r_i - r_j of a link at the last step (0 in contact), m
@@ -59,8 +59,8 @@ class Pairs(NamedTuple):
 
 
 class WallPairs(NamedTuple):
-    i: np.ndarray            # (cap,) int32 particle
-    w: np.ndarray            # (cap,) int32 wall
+    i: np.ndarray            # (cap,) uint32 particle
+    w: np.ndarray            # (cap,) uint32 wall
     es: np.ndarray           # (cap,) tangential spring force, N
     mr: np.ndarray           # (cap,) rolling-resistance moment, N m
     flags: np.ndarray        # (cap,) uint8: TOUCHING
@@ -101,14 +101,14 @@ class BrokenSet(NamedTuple):
 
 def empty_pairs(cap):
     cap = max(int(cap), 16)
-    return Pairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
+    return Pairs(np.zeros(cap, np.uint32), np.zeros(cap, np.uint32), np.zeros(cap),
                  np.zeros(cap), np.zeros(cap), np.zeros(cap), np.zeros(cap, np.uint8),
                  np.zeros(1, np.int64))
 
 
 def empty_wall_pairs(cap):
     cap = max(int(cap), 16)
-    return WallPairs(np.zeros(cap, np.int32), np.zeros(cap, np.int32), np.zeros(cap),
+    return WallPairs(np.zeros(cap, np.uint32), np.zeros(cap, np.uint32), np.zeros(cap),
                      np.zeros(cap), np.zeros(cap, np.uint8), np.zeros(1, np.int64))
 
 

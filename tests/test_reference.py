@@ -92,15 +92,15 @@ def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
         radius[big] = rng.uniform(2e-3, 4e-3, size=20)
     reach, skin = 1.125, 2e-4
     cap = n * n
-    out_i = np.zeros(cap, np.int32)
-    out_j = np.zeros(cap, np.int32)
+    out_i = np.zeros(cap, np.uint32)
+    out_j = np.zeros(cap, np.uint32)
     count = build_pairs(pos, radius, reach, skin, out_i, out_j)
     got = list(zip(out_i[:count].tolist(), out_j[:count].tolist()))
     assert got == sorted(got), "pairs must come in (i, j) order"
     assert set(got) == brute_force_pairs(pos.tolist(), radius.tolist(), reach, skin)
     # overflow is reported, not written past the end
-    small_i = np.zeros(5, np.int32)
-    small_j = np.zeros(5, np.int32)
+    small_i = np.zeros(5, np.uint32)
+    small_j = np.zeros(5, np.uint32)
     assert build_pairs(pos, radius, reach, skin, small_i, small_j) == count
 
 
