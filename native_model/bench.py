@@ -1,13 +1,16 @@
 """Benchmark: the same scenes on native (1 and 2 threads), YADE and LIGGGHTS, in one run.
 
-    python -m native_model bench [--out results/bench/bench.csv] [--steps 2000] [--full]
+    python -m native_model bench [--out results/bench/bench.csv] [--steps 2000] [--full] [--repeat 3]
 
 Every engine runs as its own process through its real command line; element-steps/s come
 from each engine's own loop time (native: meta.json minus the first call, which holds a cold
 compile; YADE: meta.json; LIGGGHTS: its "Loop time"); peak memory is the process's maximum
 resident set (wait4).  Ratios are taken within this one run: the machines are shared and
-noisy, so the absolute rates are context only.
+noisy, so the absolute rates are context only.  Each native run (a few seconds) is repeated
+``repeat`` times, its 1- and 2-thread runs interleaved, and the median run is reported (the
+column ``runs`` says how many); YADE and LIGGGHTS run once (each run is 5-25 s long).
 """
+import statistics
 import csv
 import json
 import os
@@ -83,7 +86,17 @@ def shorten_stages(d, steps):
             st.pop("snapshot_every", None)
 
 
-def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts")):
+def _median_run(runs):
+    """The run with the median rate (the middle one of an odd count, the slower middle one of an
+    even count), with the number of runs."""
+    rate = [r["n"] * r["steps"] / r["loop_seconds"] for r in runs]
+    med = statistics.median_low(rate)
+    r = dict(runs[rate.index(med)])
+    r["runs"] = len(runs)
+    return r
+
+
+def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3):
     from .resolve import resolved_scene
     from .scene import load_scene, scene_from_dict
     from .simulation import Simulation
@@ -112,7 +125,12 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
         scene_json = work / f"{name}.json"
         scene_json.write_text(json.dumps(resolved_scene(Simulation(scene_from_dict(d, str(path)),
                                                                    allow_unstable_dt=True))))
-        for eng in which:
+        runs = {}
+        # the native runs interleaved (1 thread, 2 threads, 1 thread, ...): a slow spell of the
+        # machine hits both alike
+        order = [e for _ in range(max(1, repeat)) for e in which if e.startswith("native")]
+        order += [e for e in which if not e.startswith("native")]
+        for eng in order:
             base = eng.rstrip("12")
             if base not in engines or (base != "native" and shutil.which(base) is None):
                 continue
@@ -123,12 +141,18 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
                 r = yade(scene_json, work / f"{name}_{eng}")
             else:
                 r = liggghts(scene_json, work / f"{name}_{eng}")
+            runs.setdefault(eng, []).append(r)
+        for eng in which:
+            if eng not in runs:
+                continue
+            base = eng.rstrip("12")
+            r = _median_run(runs[eng])
             r.update(scene=name, engine=base, threads=int(eng[-1]) if base == "native" else 1)
             r["element_steps_per_s"] = r["n"] * r["steps"] / r["loop_seconds"]
             rows.append(r)
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)
-    cols = ["scene", "engine", "threads", "n", "steps", "loop_seconds", "element_steps_per_s", "peak_rss_mb",
+    cols = ["scene", "engine", "threads", "n", "steps", "loop_seconds", "element_steps_per_s", "runs", "peak_rss_mb",
             "compile_seconds", "process_seconds"]
     with open(out_csv, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
@@ -140,10 +164,11 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
 
 def report(rows):
     lines = [f"{'scene':18s} {'engine':9s} {'thr':>3s} {'elements':>8s} {'steps':>7s} {'el-steps/s':>11s} "
-             f"{'peak MB':>8s} {'compile s':>9s}"]
+             f"{'runs':>4s} {'peak MB':>8s} {'compile s':>9s}"]
     for r in rows:
         lines.append(f"{r['scene']:18s} {r['engine']:9s} {r['threads']:3d} {r['n']:8d} {r['steps']:7d} "
-                     f"{r['element_steps_per_s']:11.3g} {r['peak_rss_mb']:8.0f} {r['compile_seconds'] or 0:9.2f}")
+                     f"{r['element_steps_per_s']:11.3g} {r['runs']:4d} {r['peak_rss_mb']:8.0f} "
+                     f"{r['compile_seconds'] or 0:9.2f}")
     rate = {(r["scene"], r["engine"], r["threads"]): r["element_steps_per_s"] for r in rows}
     for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856"):
         n1 = rate.get((sc, "native", 1))

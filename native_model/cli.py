@@ -66,7 +66,8 @@ def cmd_bounds(args):
 
 def cmd_bench(args):
     from .bench import report, run_bench
-    rows = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")))
+    rows = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")),
+                     repeat=args.repeat)
     print(report(rows))
     print(f"-> {args.out}", file=sys.stderr)
     return 0
@@ -104,6 +105,8 @@ def main(argv=None):
     c.add_argument("--steps", type=int, default=2000)
     c.add_argument("--full", action="store_true", help="also the full paper schedule of fig09 (about a minute)")
     c.add_argument("--engines", default="native,yade,liggghts")
+    c.add_argument("--repeat", type=int, default=3,
+                   help="runs of each native case, interleaved; the median is reported (default 3)")
     c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
     try:

@@ -206,3 +206,12 @@ def test_results_do_not_depend_on_the_skin(scene):
     assert np.array_equal(a.walls.impulse, b.walls.impulse)
     for key in ra.timeseries:
         assert np.array_equal(ra.timeseries[key], rb.timeseries[key]), key
+
+
+def test_bench_reports_the_median_run():
+    """The bench reports the run with the median rate of the repeated native runs, and says how many."""
+    from native_model.bench import _median_run
+    runs = [{"n": 10, "steps": 100, "loop_seconds": t} for t in (1.0, 4.0, 2.0)]
+    r = _median_run(runs)
+    assert r["loop_seconds"] == 2.0 and r["runs"] == 3
+    assert _median_run(runs[:2])["loop_seconds"] == 4.0     # an even count: the slower middle run
