@@ -87,6 +87,9 @@ rule bench:
         report("results/bench/bench.csv", caption="../report/bench.rst", category="Studies", subcategory="speed"),
     log:
         "results/logs/bench.log",
+    # every core: a job running beside it would be timed too (a pipeline run had put the 2-thread
+    # settle_2856 at 2.0e6 element-steps/s against 2.3e7 on one thread)
+    threads: workflow.cores
     params:
         py=PY,
         engines=",".join(ENGINES),
