@@ -87,9 +87,10 @@ rule bench:
         report("results/bench/bench.csv", caption="../report/bench.rst", category="Studies", subcategory="speed"),
     log:
         "results/logs/bench.log",
-    # every core: a job running beside it would be timed too (a pipeline run had put the 2-thread
-    # settle_2856 at 2.0e6 element-steps/s against 2.3e7 on one thread)
-    threads: workflow.cores
+    # the two cores its 2-thread runs use, so that no job runs beside it there (a pipeline run had
+    # timed the 2-thread settle_2856 beside other jobs: 2.0e6 element-steps/s against 2.3e7 on one);
+    # not workflow.cores, which a cluster run (no --cores) does not define
+    threads: 2
     params:
         py=PY,
         engines=",".join(ENGINES),
