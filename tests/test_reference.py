@@ -74,15 +74,17 @@ def test_kernel_matches_reference(seed, relink, threads, shear, slider, arm):
 
 
 @pytest.mark.parametrize("seed,sizes", [(4, "uniform"), (5, "uniform"), (6, "roots"), (7, "roots"),
-                                        (8, "equal"), (9, "scattered")])
+                                        (8, "equal"), (9, "scattered"), (10, "crowded")])
 def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     rng = np.random.default_rng(seed)
     n = 400
     pos = rng.uniform(0, 0.05, size=(n, 2))
     pos[:50] = rng.uniform(0, 0.004, size=(50, 2))      # a dense corner
+    if sizes == "crowded":      # ~100 pairs an element: more than the scan's first buffers hold
+        pos = rng.uniform(0, 0.008, size=(n, 2))
     if sizes == "uniform":
         radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
-    elif sizes in ("equal", "scattered"):                # one size; scattered: a few far away (coarse grid)
+    elif sizes in ("equal", "scattered", "crowded"):                # one size; scattered: a few far away (coarse grid)
         radius = np.full(n, 1e-3)
         if sizes == "scattered":
             pos[-3:] = [[0.9, 0.0], [0.9, 0.0021], [-0.5, 0.7]]
@@ -96,6 +98,8 @@ def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
     out_j = np.zeros(cap, np.uint32)
     count = build_pairs(pos, radius, reach, skin, out_i, out_j)
     got = list(zip(out_i[:count].tolist(), out_j[:count].tolist()))
+    if sizes == "crowded":
+        assert count > 8 * n + 64
     assert got == sorted(got), "pairs must come in (i, j) order"
     assert set(got) == brute_force_pairs(pos.tolist(), radius.tolist(), reach, skin)
     # overflow is reported, not written past the end
