@@ -1,6 +1,7 @@
 """Benchmark: the same scenes on native (1 and 2 threads), YADE and LIGGGHTS, in one run.
 
     python -m native_model bench [--out results/bench/bench.csv] [--steps 2000] [--full] [--repeat 3]
+                                 [--repeat-external 1]
 
 Every engine runs as its own process through its real command line; element-steps/s come
 from each engine's own loop time (native: meta.json minus the first call, which holds a cold
@@ -8,7 +9,8 @@ compile; YADE: meta.json; LIGGGHTS: its "Loop time"); peak memory is the process
 resident set (wait4).  Ratios are taken within this one run: the machines are shared and
 noisy, so the absolute rates are context only.  Each native run (a few seconds) is repeated
 ``repeat`` times, its 1- and 2-thread runs interleaved, and the median run is reported (the
-column ``runs`` says how many); YADE and LIGGGHTS run once (each run is 5-25 s long).
+column ``runs`` says how many); YADE and LIGGGHTS run ``repeat_external`` times (default once: a
+run is 5-35 s long, and YADE's rate moved 8.4e5-1.16e6 between runs here).
 """
 import statistics
 import csv
@@ -96,7 +98,8 @@ def _median_run(runs):
     return r
 
 
-def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3):
+def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
+              repeat_external=1):
     from .resolve import resolved_scene
     from .scene import load_scene, scene_from_dict
     from .simulation import Simulation
@@ -129,7 +132,7 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
         # the native runs interleaved (1 thread, 2 threads, 1 thread, ...): a slow spell of the
         # machine hits both alike
         order = [e for _ in range(max(1, repeat)) for e in which if e.startswith("native")]
-        order += [e for e in which if not e.startswith("native")]
+        order += [e for _ in range(max(1, repeat_external)) for e in which if not e.startswith("native")]
         for eng in order:
             base = eng.rstrip("12")
             if base not in engines or (base != "native" and shutil.which(base) is None):

@@ -67,7 +67,7 @@ def cmd_bounds(args):
 def cmd_bench(args):
     from .bench import report, run_bench
     rows = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")),
-                     repeat=args.repeat)
+                     repeat=args.repeat, repeat_external=args.repeat_external)
     print(report(rows))
     print(f"-> {args.out}", file=sys.stderr)
     return 0
@@ -107,6 +107,8 @@ def main(argv=None):
     c.add_argument("--engines", default="native,yade,liggghts")
     c.add_argument("--repeat", type=int, default=3,
                    help="runs of each native case, interleaved; the median is reported (default 3)")
+    c.add_argument("--repeat-external", type=int, default=1,
+                   help="runs of each YADE and LIGGGHTS case; the median is reported (default 1)")
     c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
     try:
