@@ -12,12 +12,12 @@ noisy, so the absolute rates are context only.  Each native run (a few seconds) 
 column ``runs`` says how many); YADE and LIGGGHTS run ``repeat_external`` times (default once: a
 run is 5-35 s long, and YADE's rate moved 8.4e5-1.16e6 between runs here).
 """
-import statistics
 import csv
 import json
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -90,11 +90,12 @@ def shorten_stages(d, steps):
 
 def _median_run(runs):
     """The run with the median rate (the middle one of an odd count, the slower middle one of an
-    even count), with the number of runs."""
+    even count), with its rate and the number of runs."""
     rate = [r["n"] * r["steps"] / r["loop_seconds"] for r in runs]
     med = statistics.median_low(rate)
     r = dict(runs[rate.index(med)])
     r["runs"] = len(runs)
+    r["element_steps_per_s"] = med
     return r
 
 
@@ -151,7 +152,6 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
             base = eng.rstrip("12")
             r = _median_run(runs[eng])
             r.update(scene=name, engine=base, threads=int(eng[-1]) if base == "native" else 1)
-            r["element_steps_per_s"] = r["n"] * r["steps"] / r["loop_seconds"]
             rows.append(r)
     out_csv = Path(out_csv)
     out_csv.parent.mkdir(parents=True, exist_ok=True)

@@ -150,8 +150,7 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
     each goes to slot min(m, last) and counts when it is within reach (the outcome of the
     distance test is close to a coin toss, a branch on it mispredicts)."""
     m = 0
-    cap_tmp = ti.shape[0] - 1
-    last = cap_tmp
+    last = ti.shape[0] - 1
     ncell = nx * ny
     nlarge = lorder.shape[0]
     for c in range(ncell):
@@ -198,7 +197,7 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
                     dy = ys[q] - pos[i, 1]
                     lim = reach * (radius[i] + rs[q]) + skin
                     if dx * dx + dy * dy < lim * lim:
-                        if m < cap_tmp:
+                        if m < last:
                             ti[m] = min(i, order[q])
                             tj[m] = max(i, order[q])
                         m += 1
@@ -210,7 +209,7 @@ def _scan_pairs(pos, radius, reach, skin, rmax, cell, nx, ny, cid, start, order,
                     dy = pos[j, 1] - pos[i, 1]
                     lim = reach * (radius[i] + radius[j]) + skin
                     if dx * dx + dy * dy < lim * lim:
-                        if m < cap_tmp:
+                        if m < last:
                             ti[m] = i
                             tj[m] = j
                         m += 1
@@ -296,7 +295,7 @@ def transfer_pairs(old, new, n_new, nbody, broken):
     for b in range(n_new):
         kb = np.int64(new.i[b]) * nbody + new.j[b]
         while a < n_old and ka < kb:
-            if old.flags[a] & BROKEN and not (nb0 > 0 and _in_sorted(broken.keys, nb0, ka)):
+            if old.flags[a] & BROKEN and not _in_sorted(broken.keys, nb0, ka):
                 dropped[nd] = ka
                 nd += 1
             a += 1
@@ -317,11 +316,11 @@ def transfer_pairs(old, new, n_new, nbody, broken):
             new.sep[b] = 0.0
             new.mr[b] = 0.0
             new.flags[b] = 0
-            if nb0 > 0 and _in_sorted(broken.keys, nb0, kb):
+            if _in_sorted(broken.keys, nb0, kb):
                 new.flags[b] = BROKEN
     while a < n_old:
         ka = np.int64(old.i[a]) * nbody + old.j[a]
-        if old.flags[a] & BROKEN and not (nb0 > 0 and _in_sorted(broken.keys, nb0, ka)):
+        if old.flags[a] & BROKEN and not _in_sorted(broken.keys, nb0, ka):
             dropped[nd] = ka
             nd += 1
         a += 1

@@ -217,5 +217,5 @@ def test_bench_reports_the_median_run():
     from native_model.bench import _median_run
     runs = [{"n": 10, "steps": 100, "loop_seconds": t} for t in (1.0, 4.0, 2.0)]
     r = _median_run(runs)
-    assert r["loop_seconds"] == 2.0 and r["runs"] == 3
+    assert r["loop_seconds"] == 2.0 and r["runs"] == 3 and r["element_steps_per_s"] == 10 * 100 / 2.0
     assert _median_run(runs[:2])["loop_seconds"] == 4.0     # an even count: the slower middle run
