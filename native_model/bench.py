@@ -11,6 +11,10 @@ noisy, so the absolute rates are context only.  Each native run (a few seconds) 
 ``repeat`` times, its 1- and 2-thread runs interleaved, and the median run is reported (the
 column ``runs`` says how many); YADE and LIGGGHTS run ``repeat_external`` times (default once: a
 run is 5-35 s long, and YADE's rate moved 8.4e5-1.16e6 between runs here).
+
+How close the native step is to this machine's limit on each 2856-element scene: a bare linear
+kernel on the contacts of the scene's end state (native_model/ceiling.py, its own process), written
+to ceiling.csv beside the main CSV.
 """
 import csv
 import json
@@ -76,6 +80,19 @@ def liggghts(scene_json, out):
             "process_seconds": wall}
 
 
+def ceiling(scene_file):
+    rc, out, err, _, _ = _popen_rusage([sys.executable, "-m", "native_model.ceiling", str(scene_file)])
+    if rc != 0:
+        raise RuntimeError(err[-500:])
+    return json.loads(out.strip().splitlines()[-1])
+
+
+# the scenes timed against the bare kernel (no rolling resistance: the bare kernel has none)
+CEILING_CASES = ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856")
+CEILING_COLUMNS = ["scene", "n", "pairs", "touching", "native_us_per_step", "bare_us_per_step", "native_over_bare",
+                   "bare_element_steps_per_s"]
+
+
 def shorten_stages(d, steps):
     """A staged scene cut down for timing: steps / 2 of consolidation, steps / 10 of settling and
     the blade's first 0.4 * steps steps into the block, outputs every steps / 10."""
@@ -101,11 +118,13 @@ def _median_run(runs):
 
 def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
               repeat_external=1):
+    """Returns (rows of the engines' runs, rows of the ceiling comparison)."""
     from .resolve import resolved_scene
     from .scene import load_scene, scene_from_dict
     from .simulation import Simulation
     import yaml
     rows = []
+    bounds = []
     work = Path(tempfile.mkdtemp(prefix="bench-"))
     paper = ROOT / "scenes" / "paper"
     cases = [("settle_2856", BENCH / "settle_2856.yaml", ("native1", "native2", "yade", "liggghts")),
@@ -146,6 +165,9 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
             else:
                 r = liggghts(scene_json, work / f"{name}_{eng}")
             runs.setdefault(eng, []).append(r)
+        if name in CEILING_CASES and "native" in engines:
+            print(f"[bench] {name}: native step against a bare kernel ...", file=sys.stderr, flush=True)
+            bounds.append(dict(ceiling(scene_file), scene=name))
         for eng in which:
             if eng not in runs:
                 continue
@@ -161,11 +183,15 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
+    with open(out_csv.with_name("ceiling.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=CEILING_COLUMNS)
+        w.writeheader()
+        w.writerows(bounds)
     shutil.rmtree(work, ignore_errors=True)
-    return rows
+    return rows, bounds
 
 
-def report(rows):
+def report(rows, bounds=()):
     lines = [f"{'scene':18s} {'engine':9s} {'thr':>3s} {'elements':>8s} {'steps':>7s} {'el-steps/s':>11s} "
              f"{'runs':>4s} {'peak MB':>8s} {'compile s':>9s}"]
     for r in rows:
@@ -186,4 +212,9 @@ def report(rows):
     a, b = rate.get(("settle_2856", "native", 1)), rate.get(("settle_45984", "native", 1))
     if a and b:
         lines.append(f"cost per element-step, 45,984 vs 2,856 elements (1 thread): {a / b:.2f}x")
+    for c in bounds:
+        lines.append(f"{c['scene']} at its end state ({c['pairs']} pairs, {c['touching']} touching): pair pass + kick "
+                     f"{c['native_us_per_step']:.0f} us a step, a bare linear kernel {c['bare_us_per_step']:.0f} us "
+                     f"({c['native_over_bare']:.2f}x); the bare kernel's bound {c['bare_element_steps_per_s']:.3g} "
+                     f"element-steps/s a thread")
     return "\n".join(lines)

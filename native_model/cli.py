@@ -66,10 +66,10 @@ def cmd_bounds(args):
 
 def cmd_bench(args):
     from .bench import report, run_bench
-    rows = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")),
-                     repeat=args.repeat, repeat_external=args.repeat_external)
-    print(report(rows))
-    print(f"-> {args.out}", file=sys.stderr)
+    rows, bounds = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")),
+                             repeat=args.repeat, repeat_external=args.repeat_external)
+    print(report(rows, bounds))
+    print(f"-> {args.out}, {Path(args.out).with_name('ceiling.csv')}", file=sys.stderr)
     return 0
 
 

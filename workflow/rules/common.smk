@@ -114,7 +114,7 @@ def study_targets():
     if STUDIES.get("extreme_cases"):
         t.append("results/studies/extreme_cases.html")
     if STUDIES.get("bench"):
-        t.append("results/bench/bench.csv")
+        t += ["results/bench/bench.csv", "results/bench/ceiling.csv"]
     return t
 
 

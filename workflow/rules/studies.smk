@@ -84,7 +84,10 @@ rule extreme_cases:
 rule bench:
     """Native (1, 2 threads) against YADE and LIGGGHTS on the same scenes, in one run."""
     output:
-        report("results/bench/bench.csv", caption="../report/bench.rst", category="Studies", subcategory="speed"),
+        bench=report("results/bench/bench.csv", caption="../report/bench.rst", category="Studies",
+                     subcategory="speed"),
+        ceiling=report("results/bench/ceiling.csv", caption="../report/ceiling.rst", category="Studies",
+                       subcategory="speed"),
     log:
         "results/logs/bench.log",
     # the two cores its 2-thread runs use, so that no job runs beside it there (a pipeline run had
@@ -97,5 +100,5 @@ rule bench:
     conda:
         "../envs/python.yaml"
     shell:
-        "{params.py} -m native_model bench --out {output} --engines {params.engines} > {log} 2>&1 "
+        "{params.py} -m native_model bench --out {output.bench} --engines {params.engines} > {log} 2>&1 "
         "|| (tail -5 {log} >&2; exit 1)"

@@ -1,0 +1,64 @@
+"""The bare kernel the bench compares against (native_model/ceiling.py) computes the engine's forces
+when the engine's conventions match it: otherwise its timing would bound a different problem."""
+import numpy as np
+
+from native_model import ceiling, kernel
+from native_model.params import ETA_N, KN, KS, MU
+from native_model.state import TOUCHING
+
+from helpers import SOIL, scene
+
+
+def _cluster(n=40, seed=3):
+    """Disks of mixed radii in a loose grid, pushed together so that about half the pairs in the list
+    touch, with random velocities and spins."""
+    rng = np.random.default_rng(seed)
+    parts = []
+    for k in range(n):
+        r = 1e-3 * (1.0 + 0.3 * rng.random())
+        parts.append({"x": 2.1e-3 * (k % 8) + 2e-4 * rng.random(), "y": 2.1e-3 * (k // 8) + 2e-4 * rng.random(),
+                      "r": r, "material": "soil", "vx": 0.05 * rng.standard_normal(),
+                      "vy": 0.05 * rng.standard_normal(), "omega": 20.0 * rng.standard_normal()})
+    soil = dict(SOIL, eta_n=0.02)           # a normal dashpot; no tangential one (the bare kernel has none)
+    return scene(parts, materials={"soil": soil, "wall": dict(SOIL)}, checks={"initial_overlap_tolerance": 1.0})
+
+
+def test_bare_kernel_gives_the_engines_forces():
+    from native_model import Simulation
+    sim = Simulation(_cluster())
+    p, pairs, P = sim.particles, sim.pairs, sim.P
+    n = int(pairs.n[0])
+    rng = np.random.default_rng(5)
+    d = np.hypot(*(p.pos[pairs.j[:n]] - p.pos[pairs.i[:n]]).T)
+    touching = d < p.radius[pairs.i[:n]] + p.radius[pairs.j[:n]]
+    assert 10 < touching.sum() < n          # both branches of both kernels are taken
+    # springs already loaded (some beyond the slider) and marked touching: no new-contact share
+    pairs.es[:n] = np.where(touching, 0.05 * rng.standard_normal(n), 0.0)
+    pairs.flags[:n] = np.where(touching, TOUCHING, 0)
+    es_bare = pairs.es.copy()
+    dt = 1e-6
+    Fn, Tn = np.zeros_like(p.force), np.zeros_like(p.torque)
+    kernel.pair_forces(p, pairs, P, dt, False, False, False, False, False, False, False, np.zeros(4),
+                       np.zeros(kernel.NMEAS), Fn, Tn, np.zeros_like(p.fcontact), 0, n)
+    Fb, Tb = np.zeros_like(p.force), np.zeros_like(p.torque)
+    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, pairs.i, pairs.j, es_bare, n, Fb, Tb,
+                             P[0, 0, KN], P[0, 0, KS], P[0, 0, ETA_N], P[0, 0, MU], dt)
+    scale = np.abs(Fn).max()
+    assert scale > 0.0
+    np.testing.assert_allclose(Fb, Fn, rtol=1e-12, atol=1e-12 * scale)
+    np.testing.assert_allclose(Tb, Tn, rtol=1e-12, atol=1e-12 * scale * 1e-3)
+    np.testing.assert_allclose(es_bare[:n], pairs.es[:n], rtol=1e-12, atol=1e-15)
+
+
+def test_ceiling_times_the_scenes_own_contacts():
+    """measure() times the pair list of the state it is given and counts its touching pairs right."""
+    from native_model import Simulation
+    sim = Simulation(_cluster())
+    out = ceiling.measure(sim, steps=5, reps=3)
+    p, n = sim.particles, int(sim.pairs.n[0])
+    d = np.hypot(*(p.pos[sim.pairs.j[:n]] - p.pos[sim.pairs.i[:n]]).T)
+    assert out["pairs"] == n and out["n"] == len(p.pos)
+    assert out["touching"] == int(np.count_nonzero(d < p.radius[sim.pairs.i[:n]] + p.radius[sim.pairs.j[:n]]))
+    assert out["native_us_per_step"] > 0.0 and out["bare_us_per_step"] > 0.0
+    # the state itself is left as it was (the timings ran on copies)
+    assert np.array_equal(sim.particles.pos, p.pos) and sim.steps_done == 0
