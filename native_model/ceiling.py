@@ -110,11 +110,16 @@ def _copy(nt):
     return type(nt)(*[a.copy() for a in nt])
 
 
+def _check(sim):
+    if sim.use_rolling:
+        raise ValueError(f"{sim.scene.source}: laws: rolling_resistance is not compared (the bare kernel has none); "
+                         "time a scene without it")
+
+
 def measure(sim, steps=50, reps=15):
     """Time the native pair pass + kick and the bare kernel on sim's current state (one thread).
     The bare kernel takes the parameters of material pair (0, 0)."""
-    if sim.use_rolling:
-        raise ValueError("ceiling: scenes with rolling resistance are not compared (the bare kernel has none)")
+    _check(sim)
     s, P, p0, pairs0 = sim.settings, sim.P, sim.particles, sim.pairs
     native_steps = _native_tension if sim.use_tension else _native_contact
     n = int(pairs0.n[0])
@@ -162,9 +167,15 @@ def main(argv=None):
     a = ap.parse_args(argv)
     from .scene import load_scene
     from .simulation import Simulation
-    sim = Simulation(load_scene(a.scene), allow_unstable_dt=True)
-    sim.run()
-    print(json.dumps(measure(sim, a.steps, a.reps)))
+    try:
+        sim = Simulation(load_scene(a.scene), allow_unstable_dt=True)
+        _check(sim)             # before the run, not after it
+        sim.run()
+        print(json.dumps(measure(sim, a.steps, a.reps)))
+    except ValueError as exc:          # SceneError included: one line naming the file and the key
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
 
 
 if __name__ == "__main__":

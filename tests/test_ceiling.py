@@ -1,8 +1,12 @@
 """The bare kernel the bench compares against (native_model/ceiling.py) computes the engine's forces
 when the engine's conventions match it: otherwise its timing would bound a different problem."""
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 
-from native_model import ceiling, kernel
+from native_model import Simulation, ceiling, kernel
 from native_model.params import ETA_N, KN, KS, MU
 from native_model.state import TOUCHING
 
@@ -24,7 +28,6 @@ def _cluster(n=40, seed=3):
 
 
 def test_bare_kernel_gives_the_engines_forces():
-    from native_model import Simulation
     sim = Simulation(_cluster())
     p, pairs, P = sim.particles, sim.pairs, sim.P
     n = int(pairs.n[0])
@@ -52,8 +55,8 @@ def test_bare_kernel_gives_the_engines_forces():
 
 def test_ceiling_times_the_scenes_own_contacts():
     """measure() times the pair list of the state it is given and counts its touching pairs right."""
-    from native_model import Simulation
     sim = Simulation(_cluster())
+    pos0, vel0, es0 = sim.particles.pos.copy(), sim.particles.vel.copy(), sim.pairs.es.copy()
     out = ceiling.measure(sim, steps=5, reps=3)
     p, n = sim.particles, int(sim.pairs.n[0])
     d = np.hypot(*(p.pos[sim.pairs.j[:n]] - p.pos[sim.pairs.i[:n]]).T)
@@ -61,4 +64,17 @@ def test_ceiling_times_the_scenes_own_contacts():
     assert out["touching"] == int(np.count_nonzero(d < p.radius[sim.pairs.i[:n]] + p.radius[sim.pairs.j[:n]]))
     assert out["native_us_per_step"] > 0.0 and out["bare_us_per_step"] > 0.0
     # the state itself is left as it was (the timings ran on copies)
-    assert np.array_equal(sim.particles.pos, p.pos) and sim.steps_done == 0
+    assert np.array_equal(p.pos, pos0) and np.array_equal(p.vel, vel0) and np.array_equal(sim.pairs.es, es0)
+
+
+def test_ceiling_command_refuses_what_it_cannot_compare(tmp_path):
+    """One line naming the file, exit 2, before any run: a missing file, a scene with rolling resistance."""
+    root = Path(__file__).resolve().parents[1]
+    for scene, expected in ((tmp_path / "missing.yaml", "no such scene file"),
+                            (root / "scenes" / "small" / "rolling_root12_v04.yaml", "laws: rolling_resistance")):
+        p = subprocess.run([sys.executable, "-m", "native_model.ceiling", str(scene)], capture_output=True,
+                           text=True, cwd=root)
+        assert p.returncode == 2, p.stderr
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith(f"error: {scene}") and expected in lines[0], p.stderr
+        assert p.stdout == ""
