@@ -1,7 +1,7 @@
 """Benchmark: the same scenes on native (1 and 2 threads), YADE and LIGGGHTS, in one run.
 
-    python -m native_model bench [--out results/bench/bench.csv] [--steps 2000] [--full] [--repeat 3]
-                                 [--repeat-external 1]
+    python -m native_model bench [--out results/bench/bench.csv] [--ceiling-out results/bench/ceiling.csv]
+                                 [--steps 2000] [--full] [--repeat 3] [--repeat-external 1]
 
 Every engine runs as its own process through its real command line; element-steps/s come
 from each engine's own loop time (native: meta.json minus the first call, which holds a cold
@@ -14,7 +14,7 @@ run is 5-35 s long, and YADE's rate moved 8.4e5-1.16e6 between runs here).
 
 How close the native step is to this machine's limit on each 2856-element scene: a bare linear
 kernel on the contacts of the scene's end state (native_model/ceiling.py, its own process), written
-to ceiling.csv beside the main CSV.
+to its own CSV (by default ceiling.csv beside the main one).
 """
 import csv
 import json
@@ -116,9 +116,9 @@ def _median_run(runs):
     return r
 
 
-def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
+def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
               repeat_external=1):
-    """Returns (rows of the engines' runs, rows of the ceiling comparison)."""
+    """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows."""
     from .resolve import resolved_scene
     from .scene import load_scene, scene_from_dict
     from .simulation import Simulation
@@ -183,7 +183,8 @@ def run_bench(out_csv, steps=2000, full=False, engines=("native", "yade", "liggg
         w = csv.DictWriter(fh, fieldnames=cols, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    with open(out_csv.with_name("ceiling.csv"), "w", newline="") as fh:
+    Path(ceiling_csv).parent.mkdir(parents=True, exist_ok=True)
+    with open(ceiling_csv, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=CEILING_COLUMNS)
         w.writeheader()
         w.writerows(bounds)

@@ -148,15 +148,14 @@ def measure(sim, steps=50, reps=15):
     for _ in range(reps):
         tn.append(run_native(steps))
         tb.append(run_bare(steps))
-    p = p0.pos.shape[0]
-    x = p0.pos
-    d = np.hypot(*(x[pairs0.j[:n]] - x[pairs0.i[:n]]).T)
+    n_el = p0.pos.shape[0]
+    d = np.hypot(*(p0.pos[pairs0.j[:n]] - p0.pos[pairs0.i[:n]]).T)
     touching = int(np.count_nonzero(d < p0.radius[pairs0.i[:n]] + p0.radius[pairs0.j[:n]]))
     native_us = float(np.median(tn)) / steps * 1e6
     bare_us = float(np.median(tb)) / steps * 1e6
-    return {"n": p, "pairs": n, "touching": touching, "native_us_per_step": native_us,
+    return {"n": n_el, "pairs": n, "touching": touching, "native_us_per_step": native_us,
             "bare_us_per_step": bare_us, "native_over_bare": native_us / bare_us,
-            "bare_element_steps_per_s": p / (bare_us * 1e-6)}
+            "bare_element_steps_per_s": n_el / (bare_us * 1e-6)}
 
 
 def main(argv=None):

@@ -66,10 +66,12 @@ def cmd_bounds(args):
 
 def cmd_bench(args):
     from .bench import report, run_bench
-    rows, bounds = run_bench(args.out, steps=args.steps, full=args.full, engines=tuple(args.engines.split(",")),
-                             repeat=args.repeat, repeat_external=args.repeat_external)
+    ceiling_out = args.ceiling_out or Path(args.out).with_name("ceiling.csv")
+    rows, bounds = run_bench(args.out, ceiling_out, steps=args.steps, full=args.full,
+                             engines=tuple(args.engines.split(",")), repeat=args.repeat,
+                             repeat_external=args.repeat_external)
     print(report(rows, bounds))
-    print(f"-> {args.out}, {Path(args.out).with_name('ceiling.csv')}", file=sys.stderr)
+    print(f"-> {args.out}, {ceiling_out}", file=sys.stderr)
     return 0
 
 
@@ -102,6 +104,7 @@ def main(argv=None):
     b.set_defaults(fn=cmd_bounds)
     c = sub.add_parser("bench", help="the same scenes on native (1, 2 threads), YADE and LIGGGHTS: element-steps/s")
     c.add_argument("--out", default="results/bench/bench.csv")
+    c.add_argument("--ceiling-out", help="the bare-kernel comparison's CSV (default: ceiling.csv beside --out)")
     c.add_argument("--steps", type=int, default=2000)
     c.add_argument("--full", action="store_true", help="also the full paper schedule of fig09 (about a minute)")
     c.add_argument("--engines", default="native,yade,liggghts")

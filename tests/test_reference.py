@@ -84,7 +84,7 @@ def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
         pos = rng.uniform(0, 0.008, size=(n, 2))
     if sizes == "uniform":
         radius = rng.uniform(0.5e-3, 1.5e-3, size=n)
-    elif sizes in ("equal", "scattered", "crowded"):                # one size; scattered: a few far away (coarse grid)
+    elif sizes in ("equal", "scattered", "crowded"):    # one size; scattered: a few far away (coarse grid)
         radius = np.full(n, 1e-3)
         if sizes == "scattered":
             pos[-3:] = [[0.9, 0.0], [0.9, 0.0021], [-0.5, 0.7]]
