@@ -1,12 +1,16 @@
-"""Command line: python -m native_model {run,resolve,bounds} ...
+"""Command line: python -m native_model {run,resolve,bounds,compile,bench} ...
 
-Exit codes: 0 finished, 2 the scene was refused (one line on stderr naming
-the file, the key and the fix), 3 the run went unstable (results written with
-status "unstable").
+Exit codes: 0 finished, 2 the scene (or an option) was refused (one line on
+stderr naming the file, the key and the fix), 3 the run went unstable (results
+written with status "unstable"), 4 the results could not be written (a full
+disk, a read-only directory, a file-size limit: one line naming the file),
+130 interrupted.
 """
 import argparse
 import json
 import math
+import os
+import signal
 import sys
 from pathlib import Path
 
@@ -20,7 +24,21 @@ def _load(path, allow_unstable_dt=False, progress=False, threads=1):
     return Simulation(load_scene(path), allow_unstable_dt=allow_unstable_dt, progress=progress, threads=threads)
 
 
+def _check_threads(args):
+    import numba
+    most = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= args.threads <= most:
+        raise SceneError(args.scene, "--threads", f"{args.threads} is not between 1 and the {most} threads "
+                         f"Numba has here ({os.cpu_count()} cores)", f"give --threads 1 to {most}")
+
+
 def cmd_run(args):
+    _check_threads(args)
+    if args.out is not None and args.out.strip() in ("", "."):
+        raise SceneError(args.scene, "--out", f"{args.out!r} is not a result directory name (an unset variable?)",
+                         "give --out a directory of its own, e.g. results/mine")
+    if args.out is None and not args.consolidate_only:
+        raise SceneError(args.scene, "--out", "no result directory given", "add --out DIR")
     sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet, threads=args.threads)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
@@ -29,13 +47,7 @@ def cmd_run(args):
         if not args.quiet:
             print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
         return 0
-    if args.out is None:
-        raise SceneError(args.scene, "--out", "no result directory given", "add --out DIR")
     res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
-    if not args.quiet and (sim.compile_seconds or 0.0) > 2.0:
-        from .jit import CACHE_DIR
-        print(f"[native] compiled the kernels in {sim.compile_seconds:.1f} s (a cold start; cached in "
-              f"{CACHE_DIR}, later runs load them in well under a second)", file=sys.stderr)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "
@@ -61,6 +73,16 @@ def cmd_bounds(args):
               f"{b.dt_bound:13.4g}")
     print(f"scene dt = {sim.dt:.4g} s ({'auto' if sim.dt_auto else 'given'}), "
           f"{sim.dt / sim.dt_bound:.3g} of the smallest bound")
+    return 0
+
+
+def cmd_compile(args):
+    from .warmup import compile_all
+    try:
+        compile_all(progress=not args.quiet)
+    except RuntimeError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -102,6 +124,9 @@ def main(argv=None):
     b = sub.add_parser("bounds", help="print the stable time step of every contact type")
     b.add_argument("scene")
     b.set_defaults(fn=cmd_bounds)
+    w = sub.add_parser("compile", help="compile every step-loop variant into the JIT cache (set-up does this)")
+    w.add_argument("--quiet", action="store_true")
+    w.set_defaults(fn=cmd_compile)
     c = sub.add_parser("bench", help="the same scenes on native (1, 2 threads), YADE and LIGGGHTS: element-steps/s")
     c.add_argument("--out", default="results/bench/bench.csv")
     c.add_argument("--ceiling-out", help="the bare-kernel comparison's CSV (default: ceiling.csv beside --out)")
@@ -114,6 +139,8 @@ def main(argv=None):
                    help="runs of each YADE and LIGGGHTS case; the median is reported (default 1)")
     c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
+    if hasattr(signal, "SIGXFSZ"):        # a file-size limit: an OSError (EFBIG) to report, not a kill
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:
         return args.fn(args)
     except SceneError as exc:
@@ -122,6 +149,21 @@ def main(argv=None):
     except UnstableRun as exc:
         print(f"unstable: {exc}", file=sys.stderr)
         return 3
+    except OSError as exc:                # the output, not the scene: disk full, read-only, EFBIG
+        where = exc.filename or "the output"
+        print(f"error: cannot write {where}: {exc.strerror or exc}{_partial(exc)}", file=sys.stderr)
+        return 4
+    except MemoryError:
+        print(f"error: {getattr(args, 'scene', '')}: out of memory{_partial(None)}", file=sys.stderr)
+        return 4
+    except KeyboardInterrupt as exc:
+        print(f"interrupted{_partial(exc)}", file=sys.stderr)
+        return 130
+
+
+def _partial(exc):
+    where = getattr(exc, "partial_output", None)
+    return f" (the unfinished run is in {where}, status running; the earlier result is untouched)" if where else ""
 
 
 if __name__ == "__main__":  # pragma: no cover

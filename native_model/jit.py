@@ -15,13 +15,35 @@ contact law).  The cache therefore lives in a directory named after a hash of
 the sources that hold jitted code (``JIT_SOURCES``): an edit of any of them
 starts a fresh cache.  A user-set NUMBA_CACHE_DIR is honoured as the parent
 directory.
+
+Several processes may fill one cache at once (the pipeline, a user's own
+parallel runs).  Two things keep every entry correct (issue: a poisoned cache
+aborted every later run with ``LLVM ERROR: Symbol not found: allocate_sched``):
+
+* Numba's parallel runtime is started when this module is imported, before any
+  kernel loads.  A caller compiled in a process that had loaded its parallel
+  callee from the cache is cached without the hook that starts the runtime,
+  yet its machine code needs the runtime's symbols; with the runtime always
+  started first, such an entry (and every other) loads and runs correctly.
+* Each kernel's cache is a :class:`LockedCache`: a save (read the index, add
+  the entry, write the index and the data) holds an exclusive lock on
+  ``jit-<hash>.lock`` beside the cache, a load a shared one, so two processes
+  never interleave their index updates (Numba's own save is a read-modify-write
+  of the index: two writers could point one signature at the other's code).
+  Compiling itself runs in parallel; only the writes are serialised.  An entry
+  that cannot be read (truncated, foreign, an older Numba) is recompiled, with
+  one warning line naming the cache directory.
 """
+import contextlib
+import fcntl
 import hashlib
 import os
+import sys
 from pathlib import Path
 
 from numba import njit as _njit
 from numba.core import config
+from numba.core.caching import FunctionCache
 
 JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True)
 
@@ -50,8 +72,12 @@ def _prune_stale_caches():
     import shutil
     try:
         for d in _CACHE_PARENT.glob("jit-*"):
-            if d.name != f"jit-{SOURCE_HASH}" and d.is_dir():
+            if d.name == f"jit-{SOURCE_HASH}" or d.name == f"jit-{SOURCE_HASH}.lock":
+                continue
+            if d.is_dir():
                 shutil.rmtree(d, ignore_errors=True)
+            elif d.suffix == ".lock":
+                d.unlink(missing_ok=True)
     except OSError:
         pass
 
@@ -59,12 +85,71 @@ def _prune_stale_caches():
 if "NUMBA_CACHE_DIR" not in os.environ:     # a shared cache dir may hold other checkouts' caches
     _prune_stale_caches()
 
+LOCK_FILE = str(_CACHE_PARENT / f"jit-{SOURCE_HASH}.lock")
+
+
+@contextlib.contextmanager
+def cache_lock(exclusive=True):
+    """An advisory lock on this source hash's cache, shared by every process that uses it
+    (released by the kernel if the holder dies).  Where the lock cannot be had (a read-only
+    cache parent) the cache is used unlocked, as Numba would."""
+    try:
+        Path(LOCK_FILE).parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(LOCK_FILE, os.O_RDWR | os.O_CREAT, 0o666)
+    except OSError:
+        yield
+        return
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX if exclusive else fcntl.LOCK_SH)
+        yield
+    finally:
+        os.close(fd)
+
+
+_warned = set()
+
+
+class LockedCache(FunctionCache):
+    """Numba's function cache with its index updates serialised across processes, and an
+    unreadable entry treated as missing (recompiled and written again)."""
+
+    def load_overload(self, sig, target_context):
+        try:
+            with cache_lock(exclusive=False):
+                return super().load_overload(sig, target_context)
+        except Exception as exc:        # a corrupt or foreign entry: compile instead
+            name = getattr(self, "_name", "kernel")
+            if name not in _warned:
+                _warned.add(name)
+                print(f"warning: JIT cache entry of {name} unreadable ({type(exc).__name__}); "
+                      f"recompiling it (the cache is {CACHE_DIR}; deleting it is always safe)",
+                      file=sys.stderr)
+            return None
+
+    def save_overload(self, sig, data):
+        try:
+            with cache_lock(exclusive=True):
+                super().save_overload(sig, data)
+        except OSError as exc:          # a full or read-only disk: run uncached
+            if "(save)" not in _warned:
+                _warned.add("(save)")
+                print(f"warning: cannot write the JIT cache in {CACHE_DIR} ({exc.strerror or exc}); "
+                      "kernels compiled in this run are not kept", file=sys.stderr)
+
+
+def start_parallel_runtime():
+    """Start Numba's threading layer now (idempotent), before any kernel loads from the cache."""
+    from numba.np.ufunc import parallel
+    parallel._launch_threads()
+
 
 def _compile(fn, **extra):
     old = config.CACHE_DIR
     config.CACHE_DIR = CACHE_DIR
     try:
-        return _njit(**JIT_OPTIONS, **extra)(fn)
+        disp = _njit(**JIT_OPTIONS, **extra)(fn)
+        disp._cache = LockedCache(disp.py_func)
+        return disp
     finally:
         config.CACHE_DIR = old
 
@@ -82,3 +167,5 @@ def njit_parallel(fn):
 # OpenMP measured 1.6x faster than TBB for these kernels; a user's NUMBA_THREADING_LAYER wins
 if "NUMBA_THREADING_LAYER" not in os.environ:
     config.THREADING_LAYER = "omp"
+
+start_parallel_runtime()

@@ -58,12 +58,15 @@ def build_pairs(pos, radius, reach, skin, out_i, out_j):
     xmax = pos[:, 0].max()
     ymin = pos[:, 1].min()
     ymax = pos[:, 1].max()
-    nx = int((xmax - xmin) / cell) + 1
-    ny = int((ymax - ymin) / cell) + 1
-    while nx * ny > 4 * n + 64:          # scattered elements: coarser grid
+    # the cell counts in floating point first: one far element (x = 1e20) would overflow an int
+    fx = (xmax - xmin) / cell + 1.0
+    fy = (ymax - ymin) / cell + 1.0
+    while fx * fy > 4.0 * n + 64.0:      # scattered elements: coarser grid
         cell *= 2.0
-        nx = int((xmax - xmin) / cell) + 1
-        ny = int((ymax - ymin) / cell) + 1
+        fx = (xmax - xmin) / cell + 1.0
+        fy = (ymax - ymin) / cell + 1.0
+    nx = int(fx)
+    ny = int(fy)
     ncell = nx * ny
     cid = np.empty(n, np.int64)
     start = np.zeros(ncell + 2, np.int64)       # ordinary elements per cell (one spare cell)

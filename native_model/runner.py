@@ -9,6 +9,7 @@ over cutting speeds consolidates once.
 import hashlib
 import json
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -17,7 +18,7 @@ import numpy as np
 
 from . import kernel
 from .errors import SceneError, UnstableRun
-from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
+from .output import TIMESERIES_COLUMNS, ResultDir, TimeseriesWriter, write_final, write_meta
 from .snapshots import write_links, write_snapshot
 from .state import BONDED, BROKEN
 
@@ -83,6 +84,34 @@ def cutting_duration(sim):
     b, blk = sim.scene.blade, sim.scene.block
     travel = b["start_gap"] + 1.1 * blk["size"][0] + b["thickness"]
     return travel / b["speed"] + 0.5 * b["ramp"]
+
+
+# ------------------------------------------------------------------ what a run may ask for
+MAX_STEPS = 1.0e10
+MAX_ELEMENT_STEPS = 1.0e13      # about a week at this engine's 2e7 element-steps/s a thread
+MAX_ROWS = 1.0e7                # rows of timeseries.csv (kept in memory too)
+
+
+def check_budget(sim):
+    """Refuse a run whose step or row count no machine here finishes (dt: 1e-300, duration: 1e300)."""
+    dt, n = sim.dt, sim.scene.n_particles
+    steps = rows = 0.0
+    for st in _stages(sim.scene):
+        if st["kind"] == "form_links":
+            continue
+        d = cutting_duration(sim) if st["duration"] == "auto" else st["duration"]
+        k = d / dt
+        steps += k
+        rows += k / max(1.0, round(st["output_every"] / dt))
+    key = "stages" if sim.scene.stages else "time"
+    if not (steps <= MAX_STEPS and steps * n <= MAX_ELEMENT_STEPS):
+        raise SceneError(sim.scene.source, key, f"the run would take {steps:.3g} steps of {dt:.3g} s "
+                         f"({steps * n:.3g} element-steps)",
+                         f"the limit is {MAX_STEPS:.0e} steps and {MAX_ELEMENT_STEPS:.0e} element-steps: "
+                         "shorten the run or raise dt")
+    if not rows <= MAX_ROWS:
+        raise SceneError(sim.scene.source, "output.every" if key == "time" else "stages",
+                         f"the run would write {rows:.3g} rows", f"write at most {MAX_ROWS:.0e}: raise output_every")
 
 
 # ------------------------------------------------------------------ links
@@ -168,9 +197,12 @@ def write_state(sim, path, stage_index, rows):
               "rows": rows, "e0": sim._e0}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays)
-    tmp.replace(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
+    try:
+        np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays)
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def _load_list(z, prefix, lst, scratch):
@@ -191,36 +223,70 @@ def load_state(sim, path):
     path = Path(path)
     if not path.is_file():
         raise SceneError(path, "(state)", "no such state file", "run the consolidation first (--save-state)")
-    z = np.load(path, allow_pickle=False)
-    header = json.loads(str(z["header"]))
-    if header.get("format") != STATE_FORMAT:
-        raise SceneError(path, "(state)", "not a native_model state file", "give a file written by --save-state")
-    if header["signature"] != signature(sim.scene) or header["dt"] != sim.dt:
-        raise SceneError(sim.scene.source, "(resume)", f"the state {path} was consolidated from a different "
-                         "scene (blocks, materials, dt or earlier stages differ)",
-                         "consolidate this scene first, or resume the scene that wrote it")
-    for k, arr in sim.particles._asdict().items():
-        arr[...] = z[f"p_{k}"]
-    for k, arr in sim.walls._asdict().items():
-        arr[...] = z[f"w_{k}"]
-    sim.pairs, sim.scratch = _load_list(z, "pr", sim.pairs, sim.scratch)
-    sim.wpairs, sim.wscratch = _load_list(z, "wp", sim.wpairs, sim.wscratch)
-    nb = len(z["broken_keys"])
-    if nb > len(sim.broken.keys):
-        sim.broken = grow(sim.broken, 2 * nb)
-    sim.broken.keys[:nb] = z["broken_keys"]
-    sim.broken.n[0] = nb
-    for k in ("acc", "ctrl", "settings", "meas", "vsync"):
-        getattr(sim, k)[...] = z[k]
-    sim.steps_done = header["steps_done"]
-    sim._e0 = header["e0"]
+    bad = ("not a readable native_model state file", "give a file written by --save-state or --consolidate-only")
+    try:
+        z = np.load(path, allow_pickle=False)
+        header = json.loads(str(z["header"]))
+        if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
+            raise SceneError(path, "(state)", *bad)
+        if header["signature"] != signature(sim.scene) or header["dt"] != sim.dt:
+            raise SceneError(sim.scene.source, "(resume)", f"the state {path} was consolidated from a different "
+                             "scene (blocks, materials, dt or earlier stages differ)",
+                             "consolidate this scene first, or resume the scene that wrote it")
+        if header["n_particles"] != sim.scene.n_particles:
+            raise SceneError(path, "(state)", f"holds {header['n_particles']} elements, the scene "
+                             f"{sim.scene.n_particles}", bad[1])
+        arrays = {name: z[name] for name in z.files}
+        steps_done, e0, stage_index = int(header["steps_done"]), header["e0"], int(header["stage_index"])
+        if not 0 <= stage_index < len(_stages(sim.scene)):
+            raise SceneError(path, "(state)", f"stage {stage_index} is not a stage of the scene", bad[1])
+    except SceneError:
+        raise
+    except Exception as exc:           # truncated, empty, foreign: zipfile, pickle, key and JSON errors
+        raise SceneError(path, "(state)", f"{bad[0]} ({type(exc).__name__})", bad[1]) from None
+    try:
+        for k, arr in sim.particles._asdict().items():
+            arr[...] = arrays[f"p_{k}"]
+        for k, arr in sim.walls._asdict().items():
+            arr[...] = arrays[f"w_{k}"]
+        sim.pairs, sim.scratch = _load_list(arrays, "pr", sim.pairs, sim.scratch)
+        sim.wpairs, sim.wscratch = _load_list(arrays, "wp", sim.wpairs, sim.wscratch)
+        nb = len(arrays["broken_keys"])
+        if nb > len(sim.broken.keys):
+            sim.broken = grow(sim.broken, 2 * nb)
+        sim.broken.keys[:nb] = arrays["broken_keys"]
+        sim.broken.n[0] = nb
+        for k in ("acc", "ctrl", "settings", "meas", "vsync"):
+            getattr(sim, k)[...] = arrays[k]
+    except (KeyError, ValueError, TypeError) as exc:   # the right kind of file, the wrong shape
+        raise SceneError(path, "(state)", f"does not fit this scene's arrays ({type(exc).__name__}: {exc})",
+                         bad[1]) from None
+    sim.steps_done = steps_done
+    sim._e0 = e0
     return header
 
 
 # ------------------------------------------------------------------ the run
 def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
+    """Run every stage; with out_dir, write the result layout there (through ResultDir:
+    locked, staged, switched into place when the run ends, ok or unstable)."""
+    if out_dir is None:
+        return _run_stages(sim, None, save_state, resume, stop_at_cut)
+    with ResultDir(out_dir, sim.scene.source) as rd:
+        if sim.progress:
+            print(f"[native] {sim.scene.name}: writing into {rd.path} until the run ends", file=sys.stderr,
+                  flush=True)
+        try:
+            result = _run_stages(sim, rd.path, save_state, resume, stop_at_cut)
+        except UnstableRun:
+            rd.commit()
+            raise
+        rd.commit()
+        return result
+
+
+def _run_stages(sim, out, save_state, resume, stop_at_cut):
     scene = sim.scene
-    out = Path(out_dir) if out_dir is not None else None
     has_blade = scene.blade is not None
     columns = TIMESERIES_COLUMNS + ("stage",) + (BLADE_COLUMNS if has_blade else ())
     stages = _stages(scene)
@@ -233,13 +299,7 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
         first_stage = header["stage_index"]
         rows = header["rows"]
     writer = None
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        for name in ("timeseries.csv", "final.csv", "links.csv"):
-            (out / name).unlink(missing_ok=True)
-        if (out / "snapshots").is_dir():
-            for f in (out / "snapshots").iterdir():
-                f.unlink()
+    if out is not None:                   # a fresh staging directory (ResultDir)
         write_meta(out / "meta.json", sim.meta("running", 0.0))
         writer = TimeseriesWriter(out / "timeseries.csv", columns)
         for row in rows:
@@ -248,6 +308,12 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
     durations = [cutting_duration(sim) if st.get("duration") == "auto" else st.get("duration", 0.0)
                  for st in stages]
     total_steps = sum(int(round(d / sim.dt)) for d in durations if d)
+    if sim.progress:
+        print(f"[native] {scene.name}: loading the step loop for {'+'.join(scene.laws)} "
+              "(compiled once per physics and cached)", file=sys.stderr, flush=True)
+    sim.compile()                          # before the clock: progress and ETA count stepping only
+    if sim.progress and sim.compile_seconds > 2.0:
+        print(f"[native] {scene.name}: compiled in {sim.compile_seconds:.1f} s", file=sys.stderr, flush=True)
     t_start = time.perf_counter()
     steps_at_start = sim.steps_done
     last_print = [t_start]

@@ -7,6 +7,7 @@ key and the fix.  Top-level sections are rows of ``SECTIONS``; a new section
 (a generator, a blade, stages) is one parser plus one row.
 """
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
@@ -20,17 +21,37 @@ from .params import NAMES
 
 MATERIAL_KEYS = ("density",) + NAMES
 MASS_MODELS = ("sphere", "disk")
+# what one run may ask for: larger is refused with the count (a typo such as rows: 1000000000
+# or r: 1e-300 would otherwise hang the machine or exhaust its memory)
+MAX_ELEMENTS = 2_000_000
+MAX_CD = 1.0                   # a link reaching past a diameter: O(N^2) pairs, no longer a contact law
+MIN_WALL_LENGTH = 1.0e-9       # m
 
 
 # ----------------------------------------------------------------- YAML reading
 class _UniqueKeyLoader(yaml.SafeLoader):
-    """SafeLoader that refuses duplicate keys (PyYAML keeps the last silently)."""
+    """SafeLoader that refuses duplicate keys (PyYAML keeps the last silently) and reads
+    floats as YAML 1.2 does: ``1e-5``, ``1E-5`` and ``2e3`` are numbers (YAML 1.1, PyYAML's
+    default, reads an exponent without a dot or without a sign as a string).  Merge keys
+    (``<<: *defaults``) work as in YAML 1.1; a key given beside a merge overrides it."""
+
+
+# YAML 1.2 core-schema floats that the YAML 1.1 resolver misses: an exponent with no dot
+# or no sign.  The 1.1 resolvers stay first, so 5 is still an int and 1.0e-5 a float.
+_FLOAT_12 = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
+_UniqueKeyLoader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT_12, list("-+.0123456789"))
 
 
 def _construct_mapping(loader, node, deep=False):
     seen = set()
     for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue
         key = loader.construct_object(key_node, deep=deep)
+        if isinstance(key, (list, dict, set)):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a key must be a name or a number, got {type(key).__name__} {key!r}",
+                key_node.start_mark)
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r}", key_node.start_mark)
@@ -41,18 +62,41 @@ def _construct_mapping(loader, node, deep=False):
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
 
-def read_yaml(path):
-    path = Path(path)
-    if not path.is_file():
-        raise SceneError(path, "(file)", "no such scene file", "check the path")
+def parse_yaml(text, source="<text>"):
+    """The scene reader's YAML (duplicate keys refused, YAML 1.2 floats); errors as SceneError."""
     try:
-        data = yaml.load(path.read_text(), Loader=_UniqueKeyLoader)
+        return yaml.load(text, Loader=_UniqueKeyLoader)
+    except RecursionError:
+        raise SceneError(source, "(yaml)", "nested too deeply", "flatten the file") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         where = f"line {mark.line + 1}" if mark is not None else "(yaml)"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise SceneError(path, where, f"not valid YAML: {problem}", "fix the syntax") from None
-    return data
+        raise SceneError(source, where, f"not valid YAML: {problem}", "fix the syntax") from None
+
+
+MAX_SCENE_BYTES = 64 * 2 ** 20
+
+
+def read_yaml(path):
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, "(file)", "no such scene file" if not path.exists() else "not a file",
+                         "check the path")
+    try:
+        if path.stat().st_size > MAX_SCENE_BYTES:
+            raise SceneError(path, "(file)", f"{path.stat().st_size} bytes is not a scene file",
+                             "give a YAML scene (generators such as block: keep files small)")
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise SceneError(path, "(file)", f"cannot be read: {exc.strerror or exc}",
+                         "check its permissions") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(path, "(file)", f"is not UTF-8 text (byte {exc.start})",
+                         "save it as UTF-8") from None
+    return parse_yaml(text, path)
 
 
 # ----------------------------------------------------------------- the scene
@@ -161,8 +205,12 @@ class _Ctx:
 
     def number(self, value, key, minimum=None, strict=False, allow_inf=False):
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(key, f"must be a number, got {value!r}", "write a number in SI units")
-        value = float(value)
+            shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+            self.fail(key, f"must be a number, got {shown}", "write a number in SI units")
+        try:
+            value = float(value)
+        except OverflowError:
+            self.fail(key, f"an integer of {len(str(value))} digits is out of range", "write a number in SI units")
         if math.isnan(value):
             self.fail(key, "is NaN", "write a finite number")
         if math.isinf(value) and not allow_inf:
@@ -242,6 +290,9 @@ def _p_materials(v, ctx, out):
         if ("kr" in vals) != ("mu_r" in vals):
             ctx.fail(f"{key}.{'mu_r' if 'kr' in vals else 'kr'}",
                      "missing: rolling resistance needs both kr (N m/rad) and mu_r", "give both or neither")
+        if vals.get("cd", 0.0) > MAX_CD:
+            ctx.fail(f"{key}.cd", f"{vals['cd']:g} lets a link reach {vals['cd']:g} (r_i + r_j) past contact",
+                     f"give cd <= {MAX_CD:g} (the paper sweeps 0.04-0.16)")
         if vals.get("kt", 0.0) > 0.0 and "cd" not in vals:
             ctx.fail(f"{key}.cd", "missing: a material with kt needs the coefficient of distance",
                      "add cd (the paper uses 0.125)")
@@ -255,7 +306,7 @@ def _p_materials(v, ctx, out):
 
 
 def _material_ref(val, key, ctx, out):
-    if val not in out["materials"]:
+    if not isinstance(val, str) or val not in out["materials"]:
         ctx.fail(key, f"unknown material {val!r}", f"use one of: {', '.join(out['materials'])}")
     return out["material_names"].index(val)
 
@@ -267,6 +318,8 @@ def _p_particles(v, ctx, out):
     if not isinstance(v, list):
         ctx.fail("particles", "must be a list", "list elements as {x, y, r, material}")
     n = len(v)
+    if n > MAX_ELEMENTS:
+        ctx.fail("particles", f"{n} elements is more than one run takes ({MAX_ELEMENTS})", "split the scene")
     cols = {k: np.zeros(n) for k in ("x", "y", "r", "vx", "vy", "omega")}
     mat = np.zeros(n, np.int32)
     fixed = np.zeros(n, bool)
@@ -300,13 +353,21 @@ def _p_walls(v, ctx, out):
         ctx.mapping(w, key, ("from", "to", "material"), ("from", "to", "material"))
         a[k] = ctx.vector2(w["from"], f"{key}.from")
         b[k] = ctx.vector2(w["to"], f"{key}.to")
-        if np.allclose(a[k], b[k], rtol=0.0, atol=0.0):
-            ctx.fail(key, "has zero length", "give distinct from and to points")
+        length = math.hypot(*(b[k] - a[k]))
+        if not length >= MIN_WALL_LENGTH:
+            ctx.fail(key, f"is {length:.3g} m long" if length > 0 else "has zero length",
+                     f"give from and to points at least {MIN_WALL_LENGTH:g} m apart")
         mat[k] = _material_ref(w["material"], f"{key}.material", ctx, out)
         if out["materials"][w["material"]].get("kt", 0.0) > 0.0:
             ctx.fail(f"materials.{w['material']}.kt", "a wall material carries no tension",
                      "remove kt (element-wall contacts have no tensile link)")
     out.update(wall_a=a, wall_b=b, wall_vel=np.zeros_like(a), wall_material=mat, wall_tag=[""] * len(v))
+
+
+def _check_count(ctx, key, count):
+    if not count <= MAX_ELEMENTS:
+        ctx.fail(key, f"would make {count:.3g} elements, more than one run takes ({MAX_ELEMENTS})",
+                 "give a smaller block or a larger radius")
 
 
 def _add_walls(out, segments, material):
@@ -354,13 +415,22 @@ def _p_block(v, ctx, out):
         ctx.fail("block.fixed_base", f"must be true or false, got {fb!r}", "write fixed_base: true")
     info = {"packing": v["packing"], "origin": origin, "size": size, "radius": radius,
             "material": v["material"], "fixed_base": fb}
+    if size[0] < 4.0 * radius or size[1] < 2.0 * radius:
+        ctx.fail("block.size", f"{size[0]:g} x {size[1]:g} m holds no block of elements of radius {radius:g} m",
+                 "give a size of several element diameters, or a smaller radius")
     if v["packing"] == "hex":
         for k in ("polydispersity", "seed"):
             if k in v:
                 ctx.fail(f"block.{k}", "only a poured block has it", f"remove {k} or use packing: poured")
         rows = None
         if "rows" in v:
-            rows = int(ctx.number(v["rows"], "block.rows", 1.0))
+            rows_f = ctx.number(v["rows"], "block.rows", 1.0)
+            if rows_f != int(rows_f):
+                ctx.fail("block.rows", f"must be a whole number, got {rows_f:g}", "write rows: 48")
+            rows = int(min(rows_f, 1e15))
+        per_row = size[0] / (2.0 * radius)
+        n_rows = rows if rows is not None else (size[1] - 2.0 * radius) / (math.sqrt(3.0) * radius) + 1.0
+        _check_count(ctx, "block", per_row * n_rows)
         x, y, r = builders.hex_block(origin, size, radius, rows)
     else:
         if "rows" in v:
@@ -372,6 +442,7 @@ def _p_block(v, ctx, out):
         if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
             ctx.fail("block.seed", f"must be a non-negative integer, got {seed!r}", "write seed: 1")
         info.update(polydispersity=poly, seed=seed)
+        _check_count(ctx, "block", 0.82 * size[0] * size[1] / (math.pi * radius ** 2))
         x, y, r = builders.poured_block(origin, size, radius, poly, seed)
     out["block_first"] = len(out["r"])
     _add_particles(out, x, y, r, mat)
@@ -380,6 +451,9 @@ def _p_block(v, ctx, out):
         cmat = _material_ref(c["material"], "block.container.material", ctx, out)
         top = float(np.max(y + r)) - origin[1]
         height = ctx.number(c.get("height", 1.25 * top), "block.container.height", 0.0, strict=True)
+        if height < top:
+            ctx.fail("block.container.height", f"{height:g} m is lower than the block ({top:.4g} m of elements)",
+                     f"give a height of at least {top:.4g} m, or leave it out (1.25 x the block)")
         _add_walls(out, builders.container_walls(origin, size, height, 0.5 * size[0]), cmat)
         info["container"] = {"material": c["material"], "height": height}
     out["block"] = info
@@ -409,6 +483,10 @@ def _p_roots(v, ctx, out):
         ctx.fail("roots.form", f"unknown form {form!r}", "use large or chain")
     first = ctx.number(v["first"], "roots.first", 0.0) if "first" in v else None
     blk = out["block"]
+    across = blk["size"][0] if orient == "vertical" else blk["size"][1]
+    if first is not None and not (0.5 * d <= first <= across - 0.5 * d):
+        ctx.fail("roots.first", f"a root at {first:g} m sticks out of the block (0 to {across:g} m across)",
+                 f"give first between {0.5 * d:g} and {across - 0.5 * d:g} m")
     rx, ry, rr, ids = builders.root_elements(blk["origin"], blk["size"], d, sp, orient, form, first)
     if len(rx) == 0:
         ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
@@ -445,7 +523,19 @@ def _p_blade(v, ctx, out):
             "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
     if info["tip_angle"] >= 90:
         ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg is not a tip angle", "give degrees below 90")
+    bevel = info["thickness"] / math.tan(math.radians(info["tip_angle"]))
+    if bevel >= info["height"]:
+        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg makes a bevel {bevel:.3g} m long, longer than the "
+                 f"blade ({info['height']:g} m)",
+                 f"give tip_angle > {math.degrees(math.atan(info['thickness'] / info['height'])):.3g} deg "
+                 "or a taller blade (blade.height)")
     blk = out["block"]
+    if info["depth"] >= blk["size"][1]:
+        ctx.fail("blade.depth", f"{info['depth']:g} m is not less than the block's height {blk['size'][1]:g} m: "
+                 "the tip would run below the floor", f"give a depth below {blk['size'][1]:g} m")
+    if info["height"] <= info["depth"]:
+        ctx.fail("blade.height", f"{info['height']:g} m does not reach above the soil (depth {info['depth']:g} m)",
+                 "give a blade taller than the cutting depth")
     top = blk["origin"][1] + blk["size"][1]
     front = blk["origin"][0] - info["start_gap"]
     segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
@@ -468,9 +558,12 @@ def _p_stages(v, ctx, out):
     stages = []
     for k, st in enumerate(v):
         key = f"stages[{k}]"
-        if not isinstance(st, dict) or st.get("kind") not in STAGE_KINDS:
-            ctx.fail(f"{key}.kind", f"unknown stage kind {st.get('kind') if isinstance(st, dict) else st!r}",
-                     f"use one of: {', '.join(STAGE_KINDS)}")
+        if isinstance(st, str) and st in STAGE_KINDS:     # a bare "- form_links": the kind alone
+            st = {"kind": st}
+        kind = st.get("kind") if isinstance(st, dict) else st
+        if not isinstance(kind, str) or kind not in STAGE_KINDS:
+            ctx.fail(f"{key}.kind", f"unknown stage kind {kind!r}",
+                     f"use one of: {', '.join(STAGE_KINDS)} (a stage is {{kind: ..., duration: ...}})")
         kind = st["kind"]
         ctx.mapping(st, key, STAGE_KINDS[kind], ("kind",))
         spec = {"kind": kind}
@@ -517,9 +610,12 @@ def _p_pairs(v, ctx, out):
             _material_ref(m, f"{key}.materials", ctx, out)
         vals = {}
         for name, val in row.items():
-            if name != "materials":
-                vals[name] = ctx.number(val, f"{key}.{name}", 0.0,
-                                        allow_inf=name in ("eta_t", "ft_max", "fs_max"))
+            if name == "materials":
+                continue
+            vals[name] = ctx.number(val, f"{key}.{name}", 0.0, strict=name in ("kn", "eta_t", "ft_max", "fs_max"),
+                                    allow_inf=name in ("eta_t", "ft_max", "fs_max"))
+            if name == "cd" and vals[name] > MAX_CD:
+                ctx.fail(f"{key}.cd", f"{vals[name]:g} is more than {MAX_CD:g}", f"give cd <= {MAX_CD:g}")
         overrides.append(((ms[0], ms[1]), vals))
     out["pair_overrides"] = overrides
 
@@ -611,7 +707,13 @@ def scene_from_dict(data, source="<dict>"):
         if key == "walls" and key not in data:
             _p_walls([], ctx, out)
         if key in data:
-            parser(data[key], ctx, out)
+            try:
+                parser(data[key], ctx, out)
+            except SceneError:
+                raise
+            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
+                    IndexError) as exc:   # a shape no validator foresaw: still one line, naming the section
+                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", "see README: Scene format")
         elif required:
             ctx.fail(key, "missing", f"add the {key} section (see README: Scene format)")
     if len(out["r"]) == 0:

@@ -147,21 +147,32 @@ class Simulation:
         self.work = thread_work(self.threads, n, kernel.NMEAS)
         self.steps_done = 0
         self.compile_seconds = None
+        from .runner import check_budget
+        check_budget(self)
         self._rebuild_now()
         self._check_initial_overlaps()
 
     # ------------------------------------------------------------ kernels
+    def _loop_args(self, nsteps, measure, drift_last):
+        return (self.particles, self.walls, self.pairs, self.scratch, self.wpairs, self.wscratch, self.broken,
+                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync, self.work,
+                nsteps, measure, drift_last)
+
+    def compile(self):
+        """Compile the step loop this scene's physics uses, or load it from the disk cache,
+        without stepping (a run calls this before its clock starts).  Returns the seconds."""
+        if self.compile_seconds is None:
+            t0 = time.perf_counter()
+            step_loop = kernel.advance_for(self.settings)
+            step_loop.compile(tuple(numba.typeof(a) for a in self._loop_args(1, True, True)))
+            self.compile_seconds = time.perf_counter() - t0
+        return self.compile_seconds
+
     def _call(self, nsteps, measure, drift_last):
-        t0 = time.perf_counter()
+        self.compile()
         if self.threads > 1:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        step_loop = kernel.advance_for(self.settings)
-        out = step_loop(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
-                        self.wscratch, self.broken, self.P, self.PW, self.settings, self.ctrl,
-                        self.acc, self.meas, self.vsync, self.work, nsteps, measure, drift_last)
-        if self.compile_seconds is None:
-            self.compile_seconds = time.perf_counter() - t0
-        return out
+        return kernel.advance_for(self.settings)(*self._loop_args(nsteps, measure, drift_last))
 
     def _grow_for(self, status):
         need = int(self.ctrl[kernel.C_NEEDED])
@@ -204,6 +215,10 @@ class Simulation:
         n = self.pairs.n[0]
         i, j = self.pairs.i[:n], self.pairs.j[:n]
         d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+        if n and d.min() <= 1e-12 * float(p.radius.min()):
+            k = int(np.argmin(d))
+            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                             "sit at the same point (no contact normal)", "move one of them")
         ov = (p.radius[i] + p.radius[j] - d) / np.minimum(p.radius[i], p.radius[j])
         if n and ov.max() > tol:
             k = int(np.argmax(ov))
