@@ -139,6 +139,8 @@ def main(argv=None):
                    help="runs of each YADE and LIGGGHTS case; the median is reported (default 1)")
     c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
+    import numpy as np
+    np.seterr(all="ignore")               # absurd values end in a refusal or "unstable", not in numpy's warnings
     if hasattr(signal, "SIGXFSZ"):        # a file-size limit: an OSError (EFBIG) to report, not a kill
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:

@@ -15,7 +15,12 @@ class SceneError(ValueError):
         msg = f"{self.source}: {key}: {problem}"
         if fix:
             msg += f"; {fix}"
-        super().__init__(msg)
+        super().__init__(_printable(msg))
+
+
+def _printable(text):
+    """One line whatever the scene held: control characters (newlines, NEL, NUL) escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 class UnstableRun(RuntimeError):

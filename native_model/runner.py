@@ -23,6 +23,10 @@ from .snapshots import write_links, write_snapshot
 from .state import BONDED, BROKEN
 
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
+
+
+class BlockGone(Exception):
+    """The cut found nothing to cut (the run ends with status "unstable" and its message)."""
 STATE_FORMAT = "native_model state 1"
 
 
@@ -45,7 +49,7 @@ def block_surface(sim):
     edges = np.arange(x0 + 0.1 * L, x0 + 0.9 * L + 1e-12, 4 * r)
     tops = [top[(x >= a) & (x < b)].max() for a, b in zip(edges[:-1], edges[1:])
             if np.any((x >= a) & (x < b))]
-    return float(np.median(tops))
+    return float(np.median(tops)) if tops else math.nan
 
 
 def blade_walls(sim):
@@ -58,9 +62,12 @@ def place_blade(sim):
     block may have spread once its container sides were removed).  Returns (x0, tip_y)."""
     from .builders import blade_polygon
     b = sim.scene.blade
-    tip_y = block_surface(sim) - b["depth"]
     p = sim.particles
+    tip_y = block_surface(sim) - b["depth"]
     above = (p.fixed == 0) & (p.pos[:, 1] + p.radius > tip_y)
+    if not np.isfinite(tip_y) or not above.any():
+        raise BlockGone(f"no soil above the blade's tip when the cut starts (surface {tip_y + b['depth']:.4g} m): "
+                        "the block fell apart or left its place before cutting")
     front = float(np.min(p.pos[above, 0] - p.radius[above])) - b["start_gap"]
     idx = blade_walls(sim)
     for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"])):
@@ -409,7 +416,11 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             if kind == "consolidation":
                 sim.settings[kernel.S_FORM] = 0.0      # the block settles before links form
             if kind == "cutting":
-                blade["x0"], blade["y"] = place_blade(sim)
+                try:
+                    blade["x0"], blade["y"] = place_blade(sim)
+                except BlockGone as exc:
+                    status, message = "unstable", str(exc)
+                    break
                 info.update(blade_x0=blade["x0"], tip_y=blade["y"], surface=blade["y"] + scene.blade["depth"])
                 blade["impulse"] = sim.walls.impulse[blade_walls(sim)].sum(axis=0).copy()
                 blade["t"] = sim.steps_done * sim.dt

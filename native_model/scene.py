@@ -175,11 +175,12 @@ class Scene:
         """(mass, inertia) of every element under the scene's mass model."""
         rho = np.array([float(self.materials[m].get("density", 0.0)) for m in self.material_names])
         dens = rho[self.material]
-        if self.mass_model == "sphere":
-            m = 4.0 / 3.0 * math.pi * self.r ** 3 * dens
-            return m, 0.4 * m * self.r ** 2
-        m = math.pi * self.r ** 2 * self.thickness * dens
-        return m, 0.5 * m * self.r ** 2
+        with np.errstate(over="ignore", under="ignore"):   # absurd radii: inf / 0, refused by Simulation
+            if self.mass_model == "sphere":
+                m = 4.0 / 3.0 * math.pi * self.r ** 3 * dens
+                return m, 0.4 * m * self.r ** 2
+            m = math.pi * self.r ** 2 * self.thickness * dens
+            return m, 0.5 * m * self.r ** 2
 
 
 # ----------------------------------------------------------------- validators

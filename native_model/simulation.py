@@ -71,6 +71,12 @@ class Simulation:
         self.progress = progress
         self.threads = max(1, int(threads))
         mass, inertia = scene.masses()
+        bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise SceneError(scene.source, f"particles[{k}]", f"radius {scene.r[k]:.3g} m gives the mass "
+                             f"{mass[k]:.3g} kg ({scene.mass_model} model), not a positive finite number",
+                             "give a radius in metres (elements of 1e-9 to 1e3 m make sense)")
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
         lim = limiting(self.bounds) if self.bounds else None
@@ -189,7 +195,10 @@ class Simulation:
         """Advance nsteps, growing contact buffers as needed. Returns False on NaN/inf."""
         left = nsteps
         while left > 0:
-            done, status = self._call(left, measure, drift_last)
+            try:
+                done, status = self._call(left, measure, drift_last)
+            except ZeroDivisionError:        # two elements driven onto one point: the state blew up
+                return False
             if done > 0:
                 measure = False
             left -= done
