@@ -75,7 +75,10 @@ def mutate(d, path, action, value):
     if action == "replace":
         parent[last] = value
     elif action == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
-        parent[last] = old * (value if isinstance(value, (int, float)) and not isinstance(value, bool) else -1)
+        try:
+            parent[last] = old * (value if isinstance(value, (int, float)) and not isinstance(value, bool) else -1)
+        except OverflowError:
+            parent[last] = value
     elif action == "delete":
         del parent[last]
     elif action == "wrap":
