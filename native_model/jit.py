@@ -129,7 +129,13 @@ class LockedCache(FunctionCache):
     def save_overload(self, sig, data):
         try:
             with cache_lock(exclusive=True):
-                super().save_overload(sig, data)
+                try:
+                    super().save_overload(sig, data)
+                except OSError:
+                    raise
+                except Exception:           # the function's index itself is unreadable: start it anew
+                    Path(self._cache_file._index_path).unlink(missing_ok=True)
+                    super().save_overload(sig, data)
         except OSError as exc:          # a full or read-only disk: run uncached
             if "(save)" not in _warned:
                 _warned.add("(save)")
