@@ -1,6 +1,7 @@
 """Write the paper's scenes (scenes/paper/) and their small twins (scenes/small/).
 
-    python scenes/make_scenes.py        # rewrites the YAML files beside this script
+    python scenes/make_scenes.py          # rewrites the YAML files beside this script that differ
+    python scenes/make_scenes.py --check  # compares only (exit 1 naming what differs)
 
 Mass model: disk, 1 m thick (the paper worked per metre of depth: with that mass every
 element-element dashpot of Table 3 is 0.29 of critical and dt = 1e-5 s is 0.7 % of the
@@ -10,6 +11,7 @@ the per-metre mass: gravity presses the lower elements of the 80 mm block deep i
 each other (max_overlap_ratio in timeseries.csv says how deep).
 """
 import copy
+import sys
 from pathlib import Path
 
 import yaml
@@ -131,15 +133,16 @@ MASS_NOTE = {"disk": "disk 1 m thick (the paper worked per metre of depth; see m
              "sphere": "sphere, densities scaled to the 1 m disk's element mass (see make_scenes.py)"}
 
 
-def main():
+def files():
+    out = {}
     for size in SIZES:
-        folder = HERE / size
-        folder.mkdir(exist_ok=True)
         for name, d in family(size).items():
             d["name"] = f"{size}_{name}"
-            text = HEADER.format(size=size, mass=MASS_NOTE[d["mass"]["model"]]) + yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
-            (folder / f"{name}.yaml").write_text(text)
+            out[HERE / size / f"{name}.yaml"] = (HEADER.format(size=size, mass=MASS_NOTE[d["mass"]["model"]])
+                                                 + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
+    return out
 
 
 if __name__ == "__main__":
-    main()
+    import writer
+    sys.exit(writer.main(__doc__.splitlines()[0], files()))

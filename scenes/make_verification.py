@@ -56,15 +56,19 @@ def scenes(resolution=200):
     return out
 
 
-def main():
-    expected = {}
+def files():
+    out, expected = {}, {}
     for name, (d, exp) in scenes().items():
-        (HERE / f"{name}.yaml").write_text("# Written by scenes/make_verification.py; analytic answer in expected.yaml\n"
-                                           + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
+        out[HERE / f"{name}.yaml"] = ("# Written by scenes/make_verification.py; analytic answer in expected.yaml\n"
+                                      + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
         expected[name] = {k: float(v) for k, v in exp.items()}
-    (HERE / "expected.yaml").write_text("# Analytic final velocities (vx, vy m/s; omega rad/s) of element 0\n"
-                                        + yaml.safe_dump(expected, sort_keys=True))
+    out[HERE / "expected.yaml"] = ("# Analytic final velocities (vx, vy m/s; omega rad/s) of element 0\n"
+                                   + yaml.safe_dump(expected, sort_keys=True))
+    return out
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    import writer
+    sys.exit(writer.main(__doc__.splitlines()[0], files()))

@@ -305,3 +305,24 @@ def test_a_damaged_resume_state_is_refused(tmp_path, saved_state, damage):
     p = cli("run", scene, "--resume", bad, "--out", tmp_path / "o", "--quiet")
     one_line(p, 2, str(bad), "(state)")
     assert not (tmp_path / "o").exists()
+
+
+# ------------------------------------------------------------------ the scripts that write scenes
+@pytest.mark.parametrize("script", ["scenes/make_scenes.py", "scenes/make_verification.py",
+                                    "scenes/bench/make_bench.py"])
+def test_scene_writers_take_help_and_check(script, tmp_path):
+    before = {p: p.stat().st_mtime_ns for p in (ROOT / "scenes").rglob("*.yaml")}
+    h = subprocess.run([sys.executable, script, "--help"], cwd=ROOT, capture_output=True, text=True)
+    assert h.returncode == 0 and "--check" in h.stdout
+    c = subprocess.run([sys.executable, script, "--check"], cwd=ROOT, capture_output=True, text=True)
+    assert c.returncode == 0, c.stderr                 # the committed scenes are what their generator writes
+    assert {p: p.stat().st_mtime_ns for p in (ROOT / "scenes").rglob("*.yaml")} == before
+
+
+def test_scene_check_names_a_file_that_differs(tmp_path):
+    sys.path.insert(0, str(ROOT / "scenes"))
+    import writer
+    f = tmp_path / "a.yaml"
+    f.write_text("old\n")
+    assert writer.main("t", {f: "new\n"}, ["--check"]) == 1 and f.read_text() == "old\n"
+    assert writer.main("t", {f: "new\n"}, []) == 0 and f.read_text() == "new\n"

@@ -38,3 +38,8 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
     .venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e .
     echo "$want" > "$stamp"
 fi
+
+# Compile every step-loop variant into the JIT cache once (~1.5 min cold on 2 cores, ~2 s when
+# cached), so that a first run steps within seconds and parallel first runs share a warm cache.
+echo "[setup] compiling the engine's step loops (cached; once per source change)" >&2
+.venv/bin/python -m native_model compile --quiet

@@ -23,12 +23,14 @@ def scene(name, size, rows, steps=2000, dt=1.0e-6):
                       "material": "soil", "container": {"material": "wall"}}}
 
 
-def main():
-    for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45984", (0.48, 0.32), 192)):
-        (HERE / f"{name}.yaml").write_text("# Written by scenes/bench/make_bench.py\n"
-                                           + yaml.safe_dump(scene(name, size, rows), sort_keys=False,
-                                                            default_flow_style=None))
+def files():
+    return {HERE / f"{name}.yaml": "# Written by scenes/bench/make_bench.py\n"
+            + yaml.safe_dump(scene(name, size, rows), sort_keys=False, default_flow_style=None)
+            for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45984", (0.48, 0.32), 192))}
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+    sys.path.insert(0, str(HERE.parent))
+    import writer
+    sys.exit(writer.main(__doc__.splitlines()[0], files()))
