@@ -24,6 +24,10 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/report.smk"
 
 
+onstart:
+    os.environ["RMS_RECORD_FAILURES"] = "1" if workflow.execution_settings.keep_going else "0"
+
+
 rule all:
     input:
         all_targets(),

@@ -24,7 +24,7 @@ MASS_MODELS = ("sphere", "disk")
 # what one run may ask for: larger is refused with the count (a typo such as rows: 1000000000
 # or r: 1e-300 would otherwise hang the machine or exhaust its memory)
 MAX_ELEMENTS = 2_000_000
-MAX_CD = 1.0                   # a link reaching past a diameter: O(N^2) pairs, no longer a contact law
+MAX_CD = 10.0                  # a link reaching ten diameters past contact: O(N^2) pairs, no longer a contact law
 MIN_WALL_LENGTH = 1.0e-9       # m
 
 

@@ -104,9 +104,52 @@ def test_a_failing_engine_job_fails_alone(tmp_path):
     cfg["scenes"] = ["scenes/verification/oblique_sliding.yaml", "scenes/verification/unstable_dt.yaml"]
     cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False}
     (wd / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
+    # without --keep-going the job fails as any snakemake job does, and leaves no result
+    p = smk(wd, "--configfile", "config/bad.yaml", check=False)
+    assert p.returncode != 0
+    assert "exceeds the stable limit" in p.stdout + p.stderr
+    assert not (wd / "results/verification_unstable_dt/native/meta.json").exists()
+    # with it, the failed run is a row marked failed in the summary and the report, and the
+    # workflow still ends non-zero, naming it
     p = smk(wd, "--configfile", "config/bad.yaml", "--keep-going", check=False)
     assert p.returncode != 0
     out = p.stdout + p.stderr
-    assert "exceeds the stable limit" in out
-    assert not (wd / "results/verification_unstable_dt/native/meta.json").exists()
+    assert "exceeds the stable limit" in out and "1 run(s) failed" in out
     assert (wd / "results/compare/verification_oblique_sliding/metrics.csv").exists()
+    import pandas as pd
+    summary = pd.read_csv(wd / "results/compare/summary.csv")
+    row = summary[(summary["scene"] == "verification_unstable_dt") & (summary["engine"] == "native")]
+    assert list(row["status"]) == ["failed"] and "exceeds the stable limit" in row["message"].iloc[0]
+    assert (summary[summary["scene"] == "verification_oblique_sliding"]["status"] == "ok").all()
+    assert "did not finish" in (wd / "results/compare/summary.html").read_text()
+    smk(wd, "--configfile", "config/bad.yaml", "--report", "report.zip")
+    assert any(n.endswith("summary.html") for n in zipfile.ZipFile(wd / "report.zip").namelist())
+
+
+def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_path):
+    import signal
+    import time
+    wd = workdir(tmp_path)
+    cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
+    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False}
+    (wd / "config/stop.yaml").write_text(yaml.safe_dump(cfg))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([SNAKEMAKE, "--cores", "2", "--configfile", "config/stop.yaml"], cwd=wd, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    done = []
+    for _ in range(2400):                      # stop it once some runs are finished, others not
+        done = [p for p in (wd / "results").glob("*/*/meta.json") if '"ok"' in p.read_text()]
+        if len(done) >= 3:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGTERM)
+    proc.wait(timeout=120)
+    assert len(done) >= 3
+    stamps = {p: p.stat().st_mtime_ns for p in done}
+    dry = smk(wd, "--configfile", "config/stop.yaml", "-n")
+    rerun = jobs_of(dry.stdout)
+    assert rerun and "all" in rerun
+    smk(wd, "--configfile", "config/stop.yaml", "-q")       # the plain command: no --rerun-incomplete needed
+    assert {p: p.stat().st_mtime_ns for p in done} == stamps           # finished runs were not redone
+    assert (wd / "results/compare/summary.csv").exists() and (wd / "results/compare/runs_ok.txt").exists()
+    assert not smk(wd, "--configfile", "config/stop.yaml", "-n").stdout.count("job count")  # nothing left

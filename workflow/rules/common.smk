@@ -1,6 +1,7 @@
 # Scenes, engines and what each engine can express.  Read at DAG-building time.
 import functools
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -15,6 +16,16 @@ from bonds import bond_problem  # noqa: E402  (the YADE adapter's own rule for t
 from options import option_problem  # noqa: E402  (the adapters' rule for slider and damping options)
 
 PY = sys.executable
+# Under --keep-going a failed run becomes a row marked failed (workflow/scripts/record_failure.py).
+# Handed to the jobs in the environment (envvars: also to a cluster's job steps), not as a param: a
+# param would make every job rerun whenever the flag changes.  The flag is known only once the
+# execution starts (onstart, Snakefile); until then it is off.
+os.environ.setdefault("RMS_RECORD_FAILURES", "0")
+
+
+envvars:
+    "RMS_RECORD_FAILURES",
+
 ENGINES = list(config["engines"])
 STUDIES = config.get("studies") or {}
 CAPS = {e: json.loads(Path(f"{e}_scripts/capabilities.json").read_text()) for e in ("yade", "liggghts")}
@@ -120,7 +131,7 @@ def study_targets():
 
 def all_targets():
     return ([f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
-            + ["results/compare/summary.html"] + study_targets())
+            + ["results/compare/summary.html", "results/compare/runs_ok.txt"] + study_targets())
 
 
 def conv_inputs(wc):

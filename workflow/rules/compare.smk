@@ -36,3 +36,17 @@ rule summary_table:
         "../envs/python.yaml"
     script:
         "../scripts/summary_table.py"
+
+
+rule check_runs:
+    """The last job: fails, naming them, when runs were recorded as failed (snakemake --keep-going)."""
+    input:
+        "results/compare/summary.csv",
+    output:
+        "results/compare/runs_ok.txt",
+    log:
+        "results/logs/check_runs.log",
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/check_runs.py"

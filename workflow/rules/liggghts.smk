@@ -16,7 +16,8 @@ rule run_liggghts:
         "../envs/liggghts.yaml"
     shell:
         "{params.py} -m liggghts_scripts run {input} --out results/{wildcards.scene}/liggghts > {log} 2>&1 "
-        "|| (grep -E '^error:' {log} >&2; exit 1)"
+        "|| {params.py} workflow/scripts/record_failure.py liggghts "
+        "results/{wildcards.scene}/liggghts {log} $?"
 
 
 rule liggghts:

@@ -35,7 +35,8 @@ rule run_native:
         "../envs/python.yaml"
     shell:
         "{params.py} -m native_model run {input.scene} --out results/{wildcards.scene}/native {params.resume} "
-        "--quiet 2> {log} || (cat {log} >&2; exit 1)"
+        "--quiet 2> {log} || {params.py} workflow/scripts/record_failure.py "
+        "native results/{wildcards.scene}/native {log} $?"
 
 
 rule resolve_scene:

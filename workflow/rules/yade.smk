@@ -10,11 +10,14 @@ rule run_yade:
         meta="results/{scene}/yade/meta.json",
     log:
         "results/logs/yade_{scene}.log",
+    params:
+        py=PY,
     conda:
         "../envs/yade.yaml"
     shell:
         "yade -n -x yade_scripts/run_scene.py {input} --out results/{wildcards.scene}/yade > {log} 2>&1 "
-        "|| (grep -E '^(error|unstable):' {log} >&2; exit 1)"
+        "|| {params.py} workflow/scripts/record_failure.py yade "
+        "results/{wildcards.scene}/yade {log} $?"
 
 
 rule yade:

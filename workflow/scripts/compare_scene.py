@@ -18,6 +18,9 @@ from postprocess.io import load_run  # noqa: E402
 scene = snakemake.wildcards.scene
 engines = snakemake.params.engines
 runs = {e: load_run(Path(f"results/{scene}/{e}")) for e in engines}
+# a run recorded as failed (snakemake --keep-going, workflow/scripts/record_failure.py): a row that says so
+failed = {e: r for e, r in runs.items() if r.meta.get("status") == "failed" or r.timeseries.empty or r.final.empty}
+runs = {e: r for e, r in runs.items() if e not in failed}
 expected = {}
 if snakemake.params.expected and Path(snakemake.params.expected).exists():
     expected = yaml.safe_load(open(snakemake.params.expected)).get(scene.split("_", 1)[1], {})
@@ -42,8 +45,11 @@ for e, run in runs.items():
             scale = max(abs(ref), 1e-3 * (abs(expected.get("vx", 0)) + abs(expected.get("vy", 0))) / (1e-3 if k == "omega" else 1))
             row[f"error_{k}"] = abs(float(f0[k]) - ref) / scale
     rows.append(row)
+for e, run in failed.items():
+    rows.append({"engine": e, "status": run.meta.get("status", "failed"),
+                 "message": run.meta.get("message", "no results")})
 df = pd.DataFrame(rows)
-if "native" in engines:
+if "native" in runs:
     ref = df[df["engine"] == "native"].iloc[0]
     for col in ("mean_draft", "peak_draft", "final_vx", "final_omega", "n_links_broken"):
         if col in df:
@@ -53,6 +59,14 @@ df.to_csv(snakemake.output.metrics, index=False)
 fig, axes = plt.subplots(1, 1 + len(runs), figsize=(5 * (1 + len(runs)), 4), squeeze=False)
 axes = axes[0]
 ax = axes[0]
+if not runs:
+    ax.text(0.5, 0.5, "every engine failed:\n" + "\n".join(f"{e}: {r.meta.get('message', '')[:80]}"
+                                                          for e, r in failed.items()),
+            ha="center", va="center", transform=ax.transAxes, fontsize=8, wrap=True)
+    ax.set_axis_off()
+    fig.suptitle(scene)
+    fig.savefig(snakemake.output.overview, dpi=120)
+    sys.exit(0)
 if any(r.has_blade for r in runs.values()):
     for e, run in runs.items():
         cut = run.timeseries[run.timeseries["stage"] == "cutting"]

@@ -1,0 +1,4 @@
+# Used by every plain `snakemake` run in this folder (Snakemake's default workflow profile):
+# a pipeline stopped half way (Ctrl-C, SIGTERM, a killed SSH session) reruns, when started again,
+# exactly the jobs that did not finish, instead of refusing with IncompleteFilesException.
+rerun-incomplete: true
