@@ -422,6 +422,13 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                     status, message = "unstable", str(exc)
                     break
                 info.update(blade_x0=blade["x0"], tip_y=blade["y"], surface=blade["y"] + scene.blade["depth"])
+                floor = scene.block["origin"][1] + scene.block["radius"]
+                if blade["y"] < floor:      # the block settled lower than the depth asks for
+                    w = (f"the blade's tip starts {1e3 * (floor - blade['y']):.3g} mm below the block's bottom "
+                         f"layer (surface {1e3 * info['surface']:.4g} mm, depth {1e3 * scene.blade['depth']:.4g} "
+                         "mm): it ploughs the floor")
+                    sim.warnings.append(w)
+                    print(f"warning: {scene.source}: {w}", file=sys.stderr, flush=True)
                 blade["impulse"] = sim.walls.impulse[blade_walls(sim)].sum(axis=0).copy()
                 blade["t"] = sim.steps_done * sim.dt
             duration = cutting_duration(sim) if st["duration"] == "auto" else st["duration"]

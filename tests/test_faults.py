@@ -326,3 +326,12 @@ def test_scene_check_names_a_file_that_differs(tmp_path):
     f.write_text("old\n")
     assert writer.main("t", {f: "new\n"}, ["--check"]) == 1 and f.read_text() == "old\n"
     assert writer.main("t", {f: "new\n"}, []) == 0 and f.read_text() == "new\n"
+
+
+def test_a_tip_below_the_settled_block_is_a_warning_in_meta_and_on_stderr(tmp_path):
+    out = tmp_path / "o"
+    p = cli("run", write(tmp_path, short_cut(depth=0.0295)), "--out", out, "--quiet")
+    assert p.returncode == 0, p.stderr
+    meta = json.loads((out / "meta.json").read_text())
+    assert any("below the block's bottom layer" in w for w in meta["warnings"])
+    assert "warning:" in p.stderr and "ploughs the floor" in p.stderr
