@@ -98,6 +98,27 @@ def root_elements(origin, size, diameter, spacing, orientation, form, first=None
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(rs), np.concatenate(ids)
 
 
+def lattice_roots(x, y, origin, size, diameter, spacing, orientation, first=None):
+    """Roots made of the block's own elements: those whose centre lies in the band
+    [axis - d/2, axis + d/2) of a root's axis (vertical: x = x0 + first + k spacing;
+    horizontal: y = y0 + first + k spacing) become root material.  Nothing is added or
+    deleted; on the paper's hex lattice of 1 mm elements a 4 mm root is two elements across
+    in every row (the half-open band holds d / 2r centres whatever the row's offset).
+    Returns the root index of every element, -1 for soil."""
+    x0, y0 = origin
+    across = size[0] if orientation == "vertical" else size[1]
+    c = (np.asarray(x) - x0) if orientation == "vertical" else (np.asarray(y) - y0)
+    first = 0.5 * spacing if first is None else first
+    root = np.full(len(c), -1, int)
+    k, pos = 0, first
+    while pos <= across - 0.5 * diameter + 1e-12:
+        band = (c >= pos - 0.5 * diameter - 1e-12) & (c < pos + 0.5 * diameter - 1e-12)
+        root[band] = k
+        k += 1
+        pos += spacing
+    return root
+
+
 def clear_overlaps(x, y, r, keep_x, keep_y, keep_r, gap=0.0):
     """Mask of the elements (x, y, r) that do not overlap any of (keep_*)."""
     ok = np.ones(len(x), bool)

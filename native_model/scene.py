@@ -24,7 +24,7 @@ MASS_MODELS = ("sphere", "disk")
 # what one run may ask for: larger is refused with the count (a typo such as rows: 1000000000
 # or r: 1e-300 would otherwise hang the machine or exhaust its memory)
 MAX_ELEMENTS = 2_000_000
-MAX_CD = 10.0                  # a link reaching ten diameters past contact: O(N^2) pairs, no longer a contact law
+MAX_CD = 100.0                 # past that a link spans the block: O(N^2) pairs (the stability probes use 100)
 MIN_WALL_LENGTH = 1.0e-9       # m
 
 
@@ -461,6 +461,9 @@ def _p_block(v, ctx, out):
 
 
 ROOT_KEYS = ("material", "diameter", "spacing", "orientation", "form", "first")
+# large: elements of the root's diameter replace the soil they overlap; chain: two rows of quarter-
+# diameter elements, likewise; lattice: the block's elements within d/2 of the axis become roots
+ROOT_FORMS = ("large", "chain", "lattice")
 
 
 def _p_roots(v, ctx, out):
@@ -480,14 +483,25 @@ def _p_roots(v, ctx, out):
     if orient not in ("vertical", "horizontal"):
         ctx.fail("roots.orientation", f"unknown orientation {orient!r}", "use vertical or horizontal")
     form = v.get("form", "large")
-    if form not in ("large", "chain"):
-        ctx.fail("roots.form", f"unknown form {form!r}", "use large or chain")
+    if form not in ROOT_FORMS:
+        ctx.fail("roots.form", f"unknown form {form!r}", f"use one of: {', '.join(ROOT_FORMS)}")
     first = ctx.number(v["first"], "roots.first", 0.0) if "first" in v else None
     blk = out["block"]
     across = blk["size"][0] if orient == "vertical" else blk["size"][1]
     if first is not None and not (0.5 * d <= first <= across - 0.5 * d):
         ctx.fail("roots.first", f"a root at {first:g} m sticks out of the block (0 to {across:g} m across)",
                  f"give first between {0.5 * d:g} and {across - 0.5 * d:g} m")
+    if form == "lattice":                # the block's own elements become root material
+        k0 = out["block_first"]
+        root = builders.lattice_roots(out["x"][k0:], out["y"][k0:], blk["origin"], blk["size"], d, sp, orient,
+                                      first)
+        if not (root >= 0).any():
+            ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
+        out["material"][k0:][root >= 0] = mat
+        out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "orientation": orient,
+                        "form": form, "count": int(root.max()) + 1, "elements": int((root >= 0).sum())}
+        out["initial_links"] = [(v["material"], v["material"])]
+        return
     rx, ry, rr, ids = builders.root_elements(blk["origin"], blk["size"], d, sp, orient, form, first)
     if len(rx) == 0:
         ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")

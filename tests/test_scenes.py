@@ -41,6 +41,47 @@ def test_roots_replace_soil_and_are_linked_from_the_start():
     assert linked == sc.roots["count"] * (per_root - 1)
 
 
+@pytest.mark.parametrize("spacing", [8e-3, 12e-3, 20e-3])
+def test_lattice_roots_keep_the_2856_elements_and_link_along_each_root(spacing):
+    """form: lattice (the paper's "radius 1.0 mm ... total number 2856"): the block's elements
+    within d/2 of each axis become root material, two across a 4 mm root in every one of the
+    48 rows; nothing is added or deleted; the links made at t = 0 join root elements of the same
+    root only (touching neighbours along and across the band), never two roots."""
+    import yaml
+    d = yaml.safe_load((ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml").read_text())
+    d["roots"].update(form="lattice", spacing=spacing)
+    sc = scene_from_dict(d)
+    block = scene_from_dict({k: v for k, v in d.items() if k != "roots"})
+    assert sc.n_particles == block.n_particles == 2856
+    assert np.array_equal(sc.x, block.x) and np.array_equal(sc.y, block.y) and np.array_equal(sc.r, block.r)
+    root = sc.material == sc.material_names.index("root")
+    n_roots = int(math.floor((0.120 - 0.5 * spacing - 2e-3) / spacing + 1e-9)) + 1
+    assert sc.roots["count"] == n_roots and root.sum() == sc.roots["elements"] == n_roots * 48 * 2
+    axes = 0.5 * spacing + spacing * np.arange(n_roots)
+    dist = np.abs(sc.x[root, None] - axes[None, :]).min(axis=1)
+    assert dist.max() <= 2e-3 + 1e-12                  # every root element within d/2 of an axis
+    sim = Simulation(sc)
+    from native_model.runner import link_material_pairs
+    link_material_pairs(sim, sc.initial_links)
+    i, j, _ = sim.links()
+    which = np.abs(sc.x[:, None] - axes[None, :]).argmin(axis=1)
+    assert len(i) > 0 and root[i].all() and root[j].all() and (which[i] == which[j]).all()
+    # each root is one connected chain of links from bottom to top
+    for k in range(n_roots):
+        members = set(np.flatnonzero(root & (which == k)).tolist())
+        seen, todo = set(), [min(members, key=lambda e: sc.y[e])]
+        adj = {}
+        for a, b in zip(i.tolist(), j.tolist()):
+            adj.setdefault(a, []).append(b)
+            adj.setdefault(b, []).append(a)
+        while todo:
+            e = todo.pop()
+            if e not in seen:
+                seen.add(e)
+                todo += adj.get(e, [])
+        assert seen == members
+
+
 def test_blade_polygon_has_the_tip_angle():
     segs = blade_polygon(0.0, 0.0, 5e-3, 11.3, 0.06)
     (tip, _), _, _, (bevel_end, tip2) = segs
