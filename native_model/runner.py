@@ -19,6 +19,7 @@ import numpy as np
 from . import kernel
 from .errors import SceneError, UnstableRun
 from .output import TIMESERIES_COLUMNS, ResultDir, TimeseriesWriter, write_final, write_meta
+from .sanity import OVERLAP_LIMIT, max_pair_overlap, packing_state
 from .snapshots import write_links, write_snapshot
 from .state import BONDED, BROKEN
 
@@ -328,6 +329,21 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     blade = {"x0": 0.0, "y": 0.0, "impulse": np.zeros(2), "t": 0.0}
     snap_index = [0]
     stage_info = []
+    overlap = {"peak": 0.0, "warned": False}
+
+    def block_height():
+        return block_surface(sim) - scene.block["origin"][1] if scene.block else None
+
+    def check_overlap(row):
+        ov = max_pair_overlap(sim)
+        overlap["peak"] = max(overlap["peak"], ov)
+        if ov > OVERLAP_LIMIT and not overlap["warned"]:
+            overlap["warned"] = True
+            w = (f"elements overlap by {ov:.2f} of their radius at t = {row['t']:.4g} s ({row['stage']}), past "
+                 f"{OVERLAP_LIMIT:g}: a linear spring means little there (the mass, gravity or speed press the "
+                 "packing too hard)")
+            sim.warnings.append(w)
+            print(f"warning: {scene.source}: {w}", file=sys.stderr, flush=True)
 
     def blade_row(row):
         if not has_blade:
@@ -352,6 +368,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             message = (f"non-finite state near t = {row['t']:.6g} s (dt = {sim.dt:.3g} s, "
                        f"bound {sim.dt_bound:.3g} s): the integration blew up")
             return False
+        check_overlap(row)
         total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
                  + row["dissipated_energy"] - row["external_work"])
         if sim._e0 is None:
@@ -472,6 +489,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             if kind == "cutting":
                 set_blade_speed(sim, 0.0)
             info["t_end"] = sim.steps_done * sim.dt
+            info["packing"] = packing_state(sim, block_height())
             stage_info.append(info)
             if last:
                 if not sim.finish_row():
@@ -485,6 +503,11 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     meta = sim.meta(status, wall, message)
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
+    before_cut = [st for st in stage_info if st["kind"] != "cutting" and "packing" in st]
+    cut = before_cut and any(st["kind"] == "cutting" for st in stage_info)
+    meta["packing"] = dict(before_cut[-1]["packing"] if cut else packing_state(sim, block_height()),
+                           at="before the cut" if cut else "end")
+    meta["max_pair_overlap_ratio"] = overlap["peak"]
     meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness,
                 soil_density=float(scene.materials[scene.block["material"]].get("density", 0.0))
                 if scene.block else None)

@@ -149,3 +149,37 @@ def test_bad_building_blocks(section, value, msg):
     d[section] = value
     with pytest.raises(SceneError, match=msg.replace(".", r"\.")):
         scene_from_dict(d, "<test>")
+
+
+def test_meta_reports_the_packing_and_warns_when_overlaps_leave_the_linear_range(tmp_path):
+    """The small 1 m disk block is crushed (overlaps past 0.3 r: a warning); the same block with
+    the 42 mm disk of Table 3's element mass stays within it.  The packing numbers are checked
+    against a count from final.csv."""
+    import yaml
+    d = yaml.safe_load((SMALL / "fig12_simple_soil.yaml").read_text())
+    d["stages"] = [{"kind": "consolidation", "duration": 0.1, "output_every": 0.01}]
+    d.pop("blade")
+    metas = {}
+    for thickness in (1.0, 0.042):
+        d["mass"]["thickness"] = thickness
+        f = tmp_path / f"t{thickness}.yaml"
+        f.write_text(yaml.safe_dump(d))
+        out = tmp_path / f"o{thickness}"
+        p = subprocess.run([sys.executable, "-m", "native_model", "run", str(f), "--out", str(out), "--quiet"],
+                           capture_output=True, text=True, cwd=ROOT)
+        assert p.returncode == 0, p.stderr
+        metas[thickness] = json.loads((out / "meta.json").read_text())
+        pack = metas[thickness]["packing"]
+        final = pd.read_csv(out / "final.csv")
+        x, y, r = final["x"].to_numpy(), final["y"].to_numpy(), final["r"].to_numpy()
+        dd = np.hypot(x[:, None] - x[None, :], y[:, None] - y[None, :])
+        ov = (r[:, None] + r[None, :] - dd)[np.triu_indices(len(x), 1)]
+        ratio = ov[ov > 0] / 1e-3
+        assert pack["max_overlap_ratio"] == pytest.approx(ratio.max(), rel=1e-9)
+        assert pack["mean_overlap_ratio"] == pytest.approx(ratio.mean(), rel=1e-9)
+        assert pack["touching_pairs"] == len(ratio)
+        assert 0.0 < pack["consolidated_height"] <= 0.03 + 1e-3
+    assert metas[1.0]["max_pair_overlap_ratio"] > 0.3 and any("overlap" in w for w in metas[1.0]["warnings"])
+    assert metas[0.042]["max_pair_overlap_ratio"] < 0.3 and not metas[0.042]["warnings"]
+    assert metas[0.042]["packing"]["consolidated_height"] > metas[1.0]["packing"]["consolidated_height"]
+    assert 3.0 < metas[0.042]["packing"]["coordination_number"] < 6.5

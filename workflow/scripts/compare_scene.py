@@ -37,6 +37,12 @@ for e, run in runs.items():
     row["energy_residual"] = float(np.nanmax(np.abs(budget - budget.iloc[0])) / flowed) if np.isfinite(budget).all() else float("nan")
     if run.has_blade:
         row.update(analysis.draft(run))
+    pack = run.meta.get("packing") or {}            # native: the packing before the cut (or at the end)
+    for k in ("consolidated_height", "mean_overlap_ratio", "max_overlap_ratio", "coordination_number"):
+        if k in pack:
+            row[k] = pack[k]
+    if "max_pair_overlap_ratio" in run.meta:
+        row["max_pair_overlap_ratio_run"] = run.meta["max_pair_overlap_ratio"]
     f0 = run.final.iloc[0]
     for k in ("vx", "vy", "omega"):
         row[f"final_{k}"] = float(f0[k])
