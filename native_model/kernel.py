@@ -109,9 +109,12 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                 diss += _open(pairs, k, P[mat[i], mat[j], KS], P[mat[i], mat[j], KR])
             continue
         dist = math.sqrt(d2)
-        inv_dist = 1.0 / dist
-        nx = dx * inv_dist
-        ny = dy * inv_dist
+        nx = 1.0                      # coincident centres (D = 0): any normal will do, +x
+        ny = 0.0
+        if dist > 0.0:
+            inv_dist = 1.0 / dist
+            nx = dx * inv_dist
+            ny = dy * inv_dist
         mi = mat[i]
         mj = mat[j]
         dvx = vel[i, 0] - vel[j, 0]
@@ -120,8 +123,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
         # moment arms: the radii (eqs. 2, 8) or the distances to the contact point, r - overlap / 2
         # (LIGGGHTS; YADE without avoidGranularRatcheting); apart, the overlap is negative
         h = 0.5 * (sum_r - dist) if contact_arm else 0.0
-        ai = rad[i] - h
-        aj = rad[j] - h
+        ai = max(rad[i] - h, 0.0)     # a small element deep in a large one: its arm ends at the centre
+        aj = max(rad[j] - h, 0.0)
         if in_contact:
             v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]            # eq. (2): du_s = v_s dt
             overlap = sum_r - dist
@@ -368,9 +371,12 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
                 diss += _open(wp, k, PW[mat[i], walls.material[w], KS], PW[mat[i], walls.material[w], KR])
             continue
         dist = math.sqrt(d2)
-        inv_dist = 1.0 / dist
-        nx = dx * inv_dist
-        ny = dy * inv_dist
+        nx = 1.0                      # the centre on the wall (D = 0): any normal will do, +x
+        ny = 0.0
+        if dist > 0.0:
+            inv_dist = 1.0 / dist
+            nx = dx * inv_dist
+            ny = dy * inv_dist
         mi = mat[i]
         mw = walls.material[w]
         dvx = vel[i, 0] - walls.vel[w, 0]

@@ -127,9 +127,9 @@ class Reference:
                 if D >= sr and key not in self.bonded:
                     self._open(key, P[KS], P[KR])
                     continue
-                nx, ny = dx / D, dy / D
+                nx, ny = (dx / D, dy / D) if D > 0.0 else (1.0, 0.0)
                 h = 0.5 * (sr - D) if self.contact_arm else 0.0     # arm: r or r - overlap / 2
-                ai, aj = self.rad[i] - h, self.rad[j] - h
+                ai, aj = max(self.rad[i] - h, 0.0), max(self.rad[j] - h, 0.0)
                 dvx = self.vel[i][0] - self.vel[j][0]
                 dvy = self.vel[i][1] - self.vel[j][1]
                 du_n = (dvx * nx + dvy * ny) * dt
@@ -209,7 +209,7 @@ class Reference:
                 if D >= self.rad[i] or D == 0.0:
                     self._open(key, P[1], P[9])
                     continue
-                nx, ny = dx / D, dy / D
+                nx, ny = (dx / D, dy / D) if D > 0.0 else (1.0, 0.0)
                 dvx, dvy = self.vel[i]
                 du_n = (dvx * nx + dvy * ny) * dt
                 arm = self.rad[i] - 0.5 * (self.rad[i] - D) if self.contact_arm else self.rad[i]

@@ -145,6 +145,9 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     os.killpg(proc.pid, signal.SIGTERM)
     proc.wait(timeout=120)
     assert len(done) >= 3
+    # what snakemake kept is finished (it removes the outputs of the jobs it stopped)
+    done = [p for p in (wd / "results").glob("*/*/meta.json")]
+    assert done
     stamps = {p: p.stat().st_mtime_ns for p in done}
     dry = smk(wd, "--configfile", "config/stop.yaml", "-n")
     rerun = jobs_of(dry.stdout)

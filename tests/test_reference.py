@@ -73,6 +73,42 @@ def test_kernel_matches_reference(seed, relink, threads, shear, slider, arm):
     assert set(zip(i.tolist(), j.tolist())) == ref.bonded
 
 
+@pytest.mark.parametrize("case", ["small_inside_large", "coincident", "centre_on_wall"])
+def test_degenerate_contacts_stay_finite_and_match_the_reference(case):
+    """D = 0 (coincident centres, or a centre on a wall) takes the normal +x instead of dividing by
+    zero; a small element deep in a large one (contact-point arm r - overlap/2 < 0) gets the arm 0,
+    never a negative one that turns its moment around.  Kernel and reference agree."""
+    mats = {"soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.05, "eta_s": 0.02, "mu": 0.5},
+            "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5}}
+    big = {"x": 0.0, "y": 0.0, "r": 1e-3, "material": "soil", "fixed": True}
+    small = {"x": 3e-4, "y": 0.0, "r": 2e-4, "material": "soil", "vy": 0.05, "omega": 200.0}
+    parts, walls = [big, small], []
+    if case == "centre_on_wall":
+        parts = [{"x": 0.0, "y": 0.0, "r": 1e-3, "material": "soil", "vy": -0.01, "omega": 50.0}]
+        walls = [{"from": [-0.01, 0.0], "to": [0.01, 0.0], "material": "wall"}]
+    d = {"name": case, "mass": {"model": "sphere"}, "time": {"dt": 1e-7, "duration": 1e-5},
+         "output": {"every": 1e-5}, "materials": mats, "particles": parts, "walls": walls,
+         "tangential": {"arm": "contact_point"}, "checks": {"initial_overlap_tolerance": 10.0}}
+    if case == "coincident":
+        d["particles"][1].update(x=1e-9)       # moved onto the big one's centre below
+    sim = Simulation(scene_from_dict(d, "<degenerate>"))
+    if case == "coincident":
+        sim.particles.pos[1] = sim.particles.pos[0]
+    ref = Reference(sim)
+    for _ in range(50):
+        ref.step()
+    assert sim._advance(50)
+    p = sim.particles
+    assert np.isfinite(p.pos).all() and np.isfinite(p.vel).all() and np.isfinite(p.omega).all()
+    assert np.allclose(p.pos, np.array(ref.pos), rtol=0, atol=1e-15)
+    assert np.allclose(p.vel, np.array(ref.vel), rtol=1e-9, atol=1e-12)
+    assert np.allclose(p.omega, np.array(ref.om), rtol=1e-9, atol=1e-9)
+    if case == "small_inside_large":
+        # arm 0: the tangential force turns the small element no more (its spin stays as given, to
+        # rounding), where the negative arm r - h = -0.25 mm would have driven it the other way
+        assert p.omega[1] == pytest.approx(200.0, rel=1e-12)
+
+
 @pytest.mark.parametrize("seed,sizes", [(4, "uniform"), (5, "uniform"), (6, "roots"), (7, "roots"),
                                         (8, "equal"), (9, "scattered"), (10, "crowded")])
 def test_neighbour_search_finds_the_brute_force_pairs(seed, sizes):
