@@ -1,4 +1,6 @@
-"""Command line: python -m native_model {run,resolve,bounds,compile,bench} ...
+"""Command line: python -m native_model {run,resolve,bounds,compile} ...
+
+(The benchmarks drive the engine from outside it: python -m benchmarks bench.)
 
 Exit codes: 0 finished, 2 the scene (or an option) was refused (one line on
 stderr naming the file, the key and the fix), 3 the run went unstable (results
@@ -86,17 +88,6 @@ def cmd_compile(args):
     return 0
 
 
-def cmd_bench(args):
-    from .bench import report, run_bench
-    ceiling_out = args.ceiling_out or Path(args.out).with_name("ceiling.csv")
-    rows, bounds = run_bench(args.out, ceiling_out, steps=args.steps, full=args.full,
-                             engines=tuple(args.engines.split(",")), repeat=args.repeat,
-                             repeat_external=args.repeat_external)
-    print(report(rows, bounds))
-    print(f"-> {args.out}, {ceiling_out}", file=sys.stderr)
-    return 0
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="native_model", description=__doc__.splitlines()[0])
     ap.add_argument("--version", action="version", version=f"native_model {__version__}")
@@ -127,17 +118,6 @@ def main(argv=None):
     w = sub.add_parser("compile", help="compile every step-loop variant into the JIT cache (set-up does this)")
     w.add_argument("--quiet", action="store_true")
     w.set_defaults(fn=cmd_compile)
-    c = sub.add_parser("bench", help="the same scenes on native (1, 2 threads), YADE and LIGGGHTS: element-steps/s")
-    c.add_argument("--out", default="results/bench/bench.csv")
-    c.add_argument("--ceiling-out", help="the bare-kernel comparison's CSV (default: ceiling.csv beside --out)")
-    c.add_argument("--steps", type=int, default=2000)
-    c.add_argument("--full", action="store_true", help="also the full paper schedule of fig09 (about a minute)")
-    c.add_argument("--engines", default="native,yade,liggghts")
-    c.add_argument("--repeat", type=int, default=3,
-                   help="runs of each native case, interleaved; the median is reported (default 3)")
-    c.add_argument("--repeat-external", type=int, default=1,
-                   help="runs of each YADE and LIGGGHTS case; the median is reported (default 1)")
-    c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
     import numpy as np
     np.seterr(all="ignore")               # absurd values end in a refusal or "unstable", not in numpy's warnings

@@ -50,7 +50,7 @@ JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True)
 _PKG = Path(__file__).resolve().parent
 
 
-JIT_SOURCES = ("jit.py", "params.py", "state.py", "neighbors.py", "kernel.py", "ceiling.py", "laws/*.py")
+JIT_SOURCES = ("jit.py", "params.py", "state.py", "neighbors.py", "kernel.py", "laws/*.py")
 
 
 def _source_hash():

@@ -1,4 +1,4 @@
-"""The bare kernel the bench compares against (native_model/ceiling.py) computes the engine's forces
+"""The bare kernel the bench compares against (benchmarks/ceiling.py) computes the engine's forces
 when the engine's conventions match it: otherwise its timing would bound a different problem."""
 import subprocess
 import sys
@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from native_model import Simulation, ceiling, kernel
+from benchmarks import ceiling
+from native_model import Simulation, kernel
 from native_model.params import ETA_N, KN, KS, MU
 from native_model.state import TOUCHING
 
@@ -72,7 +73,7 @@ def test_ceiling_command_refuses_what_it_cannot_compare(tmp_path):
     root = Path(__file__).resolve().parents[1]
     for scene, expected in ((tmp_path / "missing.yaml", "no such scene file"),
                             (root / "scenes" / "small" / "rolling_root12_v04.yaml", "laws: rolling_resistance")):
-        p = subprocess.run([sys.executable, "-m", "native_model.ceiling", str(scene)], capture_output=True,
+        p = subprocess.run([sys.executable, "-m", "benchmarks.ceiling", str(scene)], capture_output=True,
                            text=True, cwd=root)
         assert p.returncode == 2, p.stderr
         lines = p.stderr.strip().splitlines()

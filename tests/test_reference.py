@@ -250,7 +250,7 @@ def test_results_do_not_depend_on_the_skin(scene):
 
 def test_bench_reports_the_median_run():
     """The bench reports the run with the median rate of the repeated native runs, and says how many."""
-    from native_model.bench import _median_run
+    from benchmarks.bench import _median_run
     runs = [{"n": 10, "steps": 100, "loop_seconds": t} for t in (1.0, 4.0, 2.0)]
     r = _median_run(runs)
     assert r["loop_seconds"] == 2.0 and r["runs"] == 3 and r["element_steps_per_s"] == 10 * 100 / 2.0

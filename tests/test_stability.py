@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from helpers import mass_of, scene
-from native_model import Simulation, SceneError, UnstableRun, probes
+from benchmarks import probes
+from native_model import Simulation, SceneError, UnstableRun
 from native_model.stability import (amplification_maxwell, amplification_spring_dashpot,
                                     maxwell_bound, spectral_radius, spring_dashpot_bound)
 

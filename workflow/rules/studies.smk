@@ -100,6 +100,6 @@ rule bench:
     conda:
         "../envs/python.yaml"
     shell:
-        "{params.py} -m native_model bench --out {output.bench} --ceiling-out {output.ceiling} --engines {params.engines} "
+        "{params.py} -m benchmarks bench --out {output.bench} --ceiling-out {output.ceiling} --engines {params.engines} "
         "> {log} 2>&1 "
         "|| (tail -5 {log} >&2; exit 1)"

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from native_model import probes  # noqa: E402
+from benchmarks import probes  # noqa: E402
 
 PARAMS = {"wall normal": [0.0, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0],
           "wall tangential + rotation": [0.0, 0.3, 1.0, 3.0, 10.0],

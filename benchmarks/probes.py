@@ -6,11 +6,11 @@ persistent contact (by gravity, or by a link), plus its predicted bound.
 """
 import math
 
-from .errors import UnstableRun
-from .scene import scene_from_dict
-from .simulation import Simulation
-from .stability import maxwell_bound, spring_dashpot_bound
-from .state import BONDED
+from native_model.errors import UnstableRun
+from native_model.scene import scene_from_dict
+from native_model.simulation import Simulation
+from native_model.stability import maxwell_bound, spring_dashpot_bound
+from native_model.state import BONDED
 
 R, RHO, G = 1e-3, 2650.0, 9.81
 M = 4.0 / 3.0 * math.pi * R ** 3 * RHO

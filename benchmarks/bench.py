@@ -1,6 +1,6 @@
 """Benchmark: the same scenes on native (1 and 2 threads), YADE and LIGGGHTS, in one run.
 
-    python -m native_model bench [--out results/bench/bench.csv] [--ceiling-out results/bench/ceiling.csv]
+    python -m benchmarks bench [--out results/bench/bench.csv] [--ceiling-out results/bench/ceiling.csv]
                                  [--steps 2000] [--full] [--repeat 3] [--repeat-external 1]
 
 Every engine runs as its own process through its real command line; element-steps/s come
@@ -13,7 +13,7 @@ column ``runs`` says how many); YADE and LIGGGHTS run ``repeat_external`` times 
 run is 5-35 s long, and YADE's rate moved 8.4e5-1.16e6 between runs here).
 
 How close the native step is to this machine's limit on each 2856-element scene: a bare linear
-kernel on the contacts of the scene's end state (native_model/ceiling.py, its own process), written
+kernel on the contacts of the scene's end state (benchmarks/ceiling.py, its own process), written
 to its own CSV (by default ceiling.csv beside the main one).
 """
 import csv
@@ -81,7 +81,7 @@ def liggghts(scene_json, out):
 
 
 def ceiling(scene_file):
-    rc, out, err, _, _ = _popen_rusage([sys.executable, "-m", "native_model.ceiling", str(scene_file)])
+    rc, out, err, _, _ = _popen_rusage([sys.executable, "-m", "benchmarks.ceiling", str(scene_file)])
     if rc != 0:
         raise RuntimeError(err[-500:])
     return json.loads(out.strip().splitlines()[-1])
@@ -119,9 +119,9 @@ def _median_run(runs):
 def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
               repeat_external=1):
     """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows."""
-    from .resolve import resolved_scene
-    from .scene import load_scene, scene_from_dict
-    from .simulation import Simulation
+    from native_model.resolve import resolved_scene
+    from native_model.scene import load_scene, scene_from_dict
+    from native_model.simulation import Simulation
     import yaml
     rows = []
     bounds = []

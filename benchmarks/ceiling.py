@@ -1,6 +1,6 @@
 """How close the step is to this machine's limit on a given scene: a bare kernel on the same contacts.
 
-    python -m native_model.ceiling scene.yaml [--steps 50] [--reps 15]   (prints one JSON line)
+    python -m benchmarks.ceiling scene.yaml [--steps 50] [--reps 15]   (prints one JSON line)
 
 The bound is the kind of kernel the speed issue measured its ceiling with: a linear spring-dashpot
 normal force, a tangential spring with history capped by a Coulomb slider, one material, no energy
@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
-from . import kernel
-from .jit import njit
-from .params import ETA_N, KN, KS, MU
+from native_model import kernel
+from native_model.jit import njit
+from native_model.params import ETA_N, KN, KS, MU
 
 
 @njit
@@ -159,13 +159,13 @@ def measure(sim, steps=50, reps=15):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m native_model.ceiling", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.ceiling", description=__doc__.split("\n\n")[0])
     ap.add_argument("scene", help="scene file (YAML); it is run first, then timed at its end state")
     ap.add_argument("--steps", type=int, default=50, help="steps per timing (default 50)")
     ap.add_argument("--reps", type=int, default=15, help="timings per kernel (default 15; the median is kept)")
     a = ap.parse_args(argv)
-    from .scene import load_scene
-    from .simulation import Simulation
+    from native_model.scene import load_scene
+    from native_model.simulation import Simulation
     try:
         sim = Simulation(load_scene(a.scene), allow_unstable_dt=True)
         _check(sim)             # before the run, not after it
