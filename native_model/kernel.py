@@ -344,6 +344,46 @@ def pair_forces_chunked(p, pairs, P, dt, use_tension, relink, use_rolling, form,
 
 
 @njit
+def _wall_d2(pos, i, walls, w):
+    """Squared distance from element i's centre to its closest point on segment w."""
+    qx, qy = segment_closest(pos[i, 0], pos[i, 1], walls.a[w, 0], walls.a[w, 1], walls.b[w, 0], walls.b[w, 1])
+    dx = qx - pos[i, 0]
+    dy = qy - pos[i, 1]
+    return dx * dx + dy * dy
+
+
+@njit
+def _body_contact(wp, walls, pos, k, d2, lo, hi, PW, mat):
+    """Is wall pair k its body's contact with the element (the closest of the body's segments in the
+    element's run [lo, hi) of pairs; ties: the first)?  If so, it takes over the spring of a sibling
+    segment that held the contact until now (the element slid across a joint or round the blade's
+    tip): one contact per element per body, its tangential history carried.  Returns the
+    dissipated energy of stale siblings as well (-1.0 when k is not the body's contact)."""
+    i = wp.i[k]
+    body = walls.body[wp.w[k]]
+    for q in range(lo, hi):
+        w2 = wp.w[q]
+        if q != k and walls.body[w2] == body:
+            d2q = _wall_d2(pos, i, walls, w2)
+            if d2q < d2 or (d2q == d2 and q < k):
+                return -1.0
+    diss = 0.0
+    for q in range(lo, hi):
+        w2 = wp.w[q]
+        if q != k and walls.body[w2] == body and (wp.flags[q] & TOUCHING):
+            if (wp.flags[k] & TOUCHING) == 0:
+                wp.es[k] = wp.es[q]
+                wp.mr[k] = wp.mr[q]
+                wp.flags[k] |= TOUCHING
+                wp.es[q] = 0.0
+                wp.mr[q] = 0.0
+                wp.flags[q] &= ~TOUCHING
+            else:                                   # two held at once (an old state): one is lost
+                diss += _open(wp, q, PW[mat[i], walls.material[w2], KS], PW[mat[i], walls.material[w2], KR])
+    return diss
+
+
+@njit
 def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas):
     pos = p.pos
     vel = p.vel
@@ -356,27 +396,37 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
     elastic = 0.0
     ncontact = 0
     maxov = 0.0
-    for k_ in range(wp.n[0]):
+    nwp = wp.n[0]
+    lo = 0
+    hi = 0
+    for k_ in range(nwp):
         k = np.uint64(k_)
         i = wp.i[k]
         w = wp.w[k]
+        if k_ >= hi:                  # the element's run of wall pairs (the list is sorted by element)
+            lo = k_
+            hi = k_ + 1
+            while hi < nwp and wp.i[hi] == i:
+                hi += 1
         qx, qy = segment_closest(pos[i, 0], pos[i, 1], walls.a[w, 0], walls.a[w, 1],
                                  walls.b[w, 0], walls.b[w, 1])
         dx = qx - pos[i, 0]
         dy = qy - pos[i, 1]
         d2 = dx * dx + dy * dy
         r = rad[i]
+        if hi - lo > 1:               # near several segments: one contact per body
+            dq = _body_contact(wp, walls, pos, k, d2, lo, hi, PW, mat)
+            if dq < 0.0:
+                continue
+            diss += dq
         if d2 >= r * r or d2 == 0.0:
             if wp.flags[k] & TOUCHING:
                 diss += _open(wp, k, PW[mat[i], walls.material[w], KS], PW[mat[i], walls.material[w], KR])
             continue
-        dist = math.sqrt(d2)
-        nx = 1.0                      # the centre on the wall (D = 0): any normal will do, +x
-        ny = 0.0
-        if dist > 0.0:
-            inv_dist = 1.0 / dist
-            nx = dx * inv_dist
-            ny = dy * inv_dist
+        dist = math.sqrt(d2)         # > 0: a centre on the wall's line was skipped above
+        inv_dist = 1.0 / dist
+        nx = dx * inv_dist
+        ny = dy * inv_dist
         mi = mat[i]
         mw = walls.material[w]
         dvx = vel[i, 0] - walls.vel[w, 0]

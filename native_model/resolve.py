@@ -47,6 +47,6 @@ def resolved_scene(sim):
                        "mass": float(p.mass[k]), "inertia": float(p.inertia[k])}
                       for k in range(s.n_particles)],
         "walls": [{"from": [float(v) for v in s.wall_a[k]], "to": [float(v) for v in s.wall_b[k]],
-                   "material": names[s.wall_material[k]], "tag": s.wall_tag[k]}
+                   "material": names[s.wall_material[k]], "tag": s.wall_tag[k], "body": s.wall_body[k]}
                   for k in range(len(s.wall_a))],
     }

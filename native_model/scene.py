@@ -135,6 +135,7 @@ class Scene:
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
     wall_tag: List[str] = field(default_factory=list)      # "", container_bottom, container_side, blade
+    wall_body: List[str] = field(default_factory=list)     # segments of one body touch an element once
     block: Optional[dict] = None
     roots: Optional[dict] = None
     blade: Optional[dict] = None
@@ -349,9 +350,14 @@ def _p_walls(v, ctx, out):
     a = np.zeros((len(v), 2))
     b = np.zeros((len(v), 2))
     mat = np.zeros(len(v), np.int32)
+    bodies = []
     for k, w in enumerate(v):
         key = f"walls[{k}]"
-        ctx.mapping(w, key, ("from", "to", "material"), ("from", "to", "material"))
+        ctx.mapping(w, key, ("from", "to", "material", "body"), ("from", "to", "material"))
+        if "body" in w and (not isinstance(w["body"], str) or not w["body"].strip()):
+            ctx.fail(f"{key}.body", f"must be a name, got {w['body']!r}",
+                     "name the body its segments make up, e.g. body: floor")
+        bodies.append(w["body"] if "body" in w else f"walls[{k}]")
         a[k] = ctx.vector2(w["from"], f"{key}.from")
         b[k] = ctx.vector2(w["to"], f"{key}.to")
         length = math.hypot(*(b[k] - a[k]))
@@ -362,7 +368,8 @@ def _p_walls(v, ctx, out):
         if out["materials"][w["material"]].get("kt", 0.0) > 0.0:
             ctx.fail(f"materials.{w['material']}.kt", "a wall material carries no tension",
                      "remove kt (element-wall contacts have no tensile link)")
-    out.update(wall_a=a, wall_b=b, wall_vel=np.zeros_like(a), wall_material=mat, wall_tag=[""] * len(v))
+    out.update(wall_a=a, wall_b=b, wall_vel=np.zeros_like(a), wall_material=mat, wall_tag=[""] * len(v),
+               wall_body=bodies)
 
 
 def _check_count(ctx, key, count):
@@ -371,8 +378,8 @@ def _check_count(ctx, key, count):
                  "give a smaller block or a larger radius")
 
 
-def _add_walls(out, segments, material):
-    """Append generated walls: segments = [(from, to, tag)]."""
+def _add_walls(out, segments, material, body=None):
+    """Append generated walls: segments = [(from, to, tag)], one body (``body``) or one each."""
     a = np.array([s_[0] for s_ in segments], float).reshape(-1, 2)
     b = np.array([s_[1] for s_ in segments], float).reshape(-1, 2)
     out["wall_a"] = np.vstack([out["wall_a"], a])
@@ -380,6 +387,8 @@ def _add_walls(out, segments, material):
     out["wall_vel"] = np.vstack([out["wall_vel"], np.zeros_like(a)])
     out["wall_material"] = np.concatenate([out["wall_material"], np.full(len(a), material, np.int32)])
     out["wall_tag"] = out["wall_tag"] + [s_[2] for s_ in segments]
+    start = len(out["wall_body"])
+    out["wall_body"] = out["wall_body"] + [body or f"{s_[2]}[{start + k}]" for k, s_ in enumerate(segments)]
 
 
 def _add_particles(out, x, y, r, material):
@@ -555,7 +564,7 @@ def _p_blade(v, ctx, out):
     front = blk["origin"][0] - info["start_gap"]
     segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
                                   info["height"])
-    _add_walls(out, [(a, b, "blade") for a, b in segs], mat)
+    _add_walls(out, [(a, b, "blade") for a, b in segs], mat, body="blade")
     out["blade"] = info
 
 

@@ -119,7 +119,9 @@ class Simulation:
                            material=scene.wall_material.astype(np.uint32),
                            force=np.zeros((nw, 2)), a_ref=scene.wall_a.copy(),
                            active=np.ones(nw, np.uint8), group=np.zeros(nw, np.int32),
-                           fmeas=np.zeros((nw, 2)), impulse=np.zeros((nw, 2)))
+                           fmeas=np.zeros((nw, 2)), impulse=np.zeros((nw, 2)),
+                           body=np.array([sorted(set(scene.wall_body)).index(b) for b in scene.wall_body],
+                                         np.uint32).reshape(nw))
         for w, tag in enumerate(scene.wall_tag):
             if tag == "blade":                 # placed and switched on by the cutting stage
                 self.walls.active[w] = 0

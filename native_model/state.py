@@ -45,6 +45,8 @@ class Walls(NamedTuple):
     group: np.ndarray        # (W,) int32, 0 = static walls, 1 = the blade
     fmeas: np.ndarray        # (W, 2) force at the last measured step, N
     impulse: np.ndarray      # (W, 2) time integral of the force, N s
+    body: np.ndarray         # (W,) uint32: segments of one body (the blade polygon, a floor in pieces)
+                             # touch an element once, through the closest of them
 
 
 class Pairs(NamedTuple):

@@ -31,6 +31,7 @@ class Reference:
         self.wa = [list(map(float, r)) for r in sim.walls.a]
         self.wb = [list(map(float, r)) for r in sim.walls.b]
         self.wmat = [int(x) for x in sim.walls.material]
+        self.wbody = [int(x) for x in sim.walls.body]
         self.dt = sim.dt
         self.g = [float(sim.scene.gravity[0]), float(sim.scene.gravity[1])]
         self.tension = sim.use_tension
@@ -200,8 +201,30 @@ class Reference:
                     F[i][0] += f * nx + fs * ny; F[i][1] += f * ny - fs * nx
                     F[j][0] -= f * nx + fs * ny; F[j][1] -= f * ny - fs * nx
         for i in range(n):
+            # one contact per body: the closest of its segments (ties: the first), which takes over
+            # the spring of the sibling that held the contact (the kernel does this among the
+            # segments within reach, which is where it matters)
+            dist = []
+            for w in range(len(self.wa)):
+                qx, qy = seg_closest(self.pos[i], self.wa[w], self.wb[w])
+                dist.append(math.hypot(qx - self.pos[i][0], qy - self.pos[i][1]))
+            chosen = {}
+            for w in range(len(self.wa)):
+                b = self.wbody[w]
+                if b not in chosen or dist[w] < dist[chosen[b]]:
+                    chosen[b] = w
+            for w in range(len(self.wa)):
+                c = chosen[self.wbody[w]]
+                if c != w and (i, "w", w) in self.touching and (i, "w", c) not in self.touching:
+                    for store in (self.es, self.mr):
+                        if (i, "w", w) in store:
+                            store[(i, "w", c)] = store.pop((i, "w", w))
+                    self.touching.discard((i, "w", w))
+                    self.touching.add((i, "w", c))
             for w in range(len(self.wa)):
                 key = (i, "w", w)
+                if chosen[self.wbody[w]] != w:
+                    continue
                 qx, qy = seg_closest(self.pos[i], self.wa[w], self.wb[w])
                 dx, dy = qx - self.pos[i][0], qy - self.pos[i][1]
                 D = math.hypot(dx, dy)

@@ -75,8 +75,8 @@ def test_kernel_matches_reference(seed, relink, threads, shear, slider, arm):
 
 @pytest.mark.parametrize("case", ["small_inside_large", "coincident", "centre_on_wall"])
 def test_degenerate_contacts_stay_finite_and_match_the_reference(case):
-    """D = 0 (coincident centres, or a centre on a wall) takes the normal +x instead of dividing by
-    zero; a small element deep in a large one (contact-point arm r - overlap/2 < 0) gets the arm 0,
+    """D = 0: coincident centres take the normal +x instead of dividing by zero (a centre on a wall's
+    line has no contact with it); a small element deep in a large one (contact-point arm r - overlap/2 < 0) gets the arm 0,
     never a negative one that turns its moment around.  Kernel and reference agree."""
     mats = {"soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.05, "eta_s": 0.02, "mu": 0.5},
             "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.1, "eta_s": 0.05, "mu": 0.5}}
