@@ -526,7 +526,10 @@ def _p_roots(v, ctx, out):
     out["initial_links"] = [(v["material"], v["material"])]
 
 
-BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height")
+BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height", "contacts")
+# body: the blade polygon is one wall body (an element touches it once); segments: each of its four
+# segments is a contact of its own, as YADE's facets are (twice the contact at the tip)
+BLADE_CONTACTS = ("body", "segments")
 
 
 def _p_blade(v, ctx, out):
@@ -564,7 +567,12 @@ def _p_blade(v, ctx, out):
     front = blk["origin"][0] - info["start_gap"]
     segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
                                   info["height"])
-    _add_walls(out, [(a, b, "blade") for a, b in segs], mat, body="blade")
+    contacts = v.get("contacts", "body")
+    if contacts not in BLADE_CONTACTS:
+        ctx.fail("blade.contacts", f"{contacts!r} is not known",
+                 "use body (one contact per element, default) or segments (one per segment, as YADE's facets)")
+    info["contacts"] = contacts
+    _add_walls(out, [(a, b, "blade") for a, b in segs], mat, body="blade" if contacts == "body" else None)
     out["blade"] = info
 
 

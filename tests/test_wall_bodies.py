@@ -98,3 +98,11 @@ def test_the_blade_is_one_body_and_the_container_sides_are_their_own():
     assert len(set(body[tags == "blade"])) == 1
     others = body[tags != "blade"]
     assert len(set(others)) == len(others) and not set(others) & set(body[tags == "blade"])
+    # blade.contacts: segments makes each of its segments a body of its own (YADE's facets)
+    import yaml
+    from native_model import scene_from_dict
+    d = yaml.safe_load((Path(__file__).resolve().parents[1] / "scenes" / "small" / "cut_no_tension.yaml").read_text())
+    d["blade"]["contacts"] = "segments"
+    sc2 = scene_from_dict(d)
+    body2 = Simulation(sc2).walls.body
+    assert len(set(body2[np.array(sc2.wall_tag) == "blade"])) == 4
