@@ -79,11 +79,22 @@ def write_meta(path, meta):
         tmp.unlink(missing_ok=True)
 
 
+# what a native run writes into its directory
+RESULT_NAMES = frozenset({"timeseries.csv", "final.csv", "meta.json", "links.csv", "snapshots"})
+
+
 def is_result_dir(path):
-    """A directory this project's engines wrote (it holds a meta.json naming an engine)."""
+    """A directory this project's engines wrote: it holds a meta.json naming an engine, or nothing but
+    the names of the result layout (what is left when snakemake removes the declared outputs of a job
+    it stopped: the snapshots stay)."""
     try:
-        return "engine" in json.loads((Path(path) / "meta.json").read_text())
+        if "engine" in json.loads((Path(path) / "meta.json").read_text()):
+            return True
     except (OSError, ValueError, TypeError):
+        pass
+    try:
+        return {p.name for p in Path(path).iterdir()} <= RESULT_NAMES
+    except OSError:
         return False
 
 
@@ -113,7 +124,8 @@ class ResultDir:
         if f.exists() and not f.is_dir():
             raise SceneError(self.source, "--out", f"{f} is a file", "give a directory (new or a result)")
         if f.is_dir() and any(f.iterdir()) and not is_result_dir(f):
-            raise SceneError(self.source, "--out", f"{f} holds files that are not a result (no meta.json)",
+            raise SceneError(self.source, "--out", f"{f} holds files that are not a result (no meta.json, "
+                             "names outside the result layout)",
                              "give a new or empty directory, or an earlier result to replace")
 
     def _lock(self):

@@ -195,6 +195,17 @@ def test_out_naming_a_file_or_a_foreign_directory_is_refused(tmp_path):
     assert f.read_text() == "x" and (tmp_path / "mine" / "notes.txt").read_text() == "keep"
 
 
+def test_a_result_left_without_its_meta_is_replaced(tmp_path):
+    """What snakemake leaves of a job it stopped: the declared outputs removed, the snapshots kept."""
+    out = tmp_path / "o"
+    (out / "snapshots").mkdir(parents=True)
+    (out / "snapshots" / "snap_0000.csv").write_text("x\n")
+    (out / "links.csv").write_text("i,j\n")
+    p = cli("run", TWO_DISKS, "--out", out, "--quiet")
+    assert p.returncode == 0, p.stderr
+    assert ok_meta(out) and not (out / "snapshots").exists()
+
+
 def test_an_old_result_stays_whole_until_the_new_one_is_done(tmp_path):
     out = tmp_path / "o"
     d = short_two_disks()

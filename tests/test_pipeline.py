@@ -102,7 +102,7 @@ def test_a_failing_engine_job_fails_alone(tmp_path):
     (wd / "scenes/verification/unstable_dt.yaml").write_text(yaml.safe_dump(bad))
     cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
     cfg["scenes"] = ["scenes/verification/oblique_sliding.yaml", "scenes/verification/unstable_dt.yaml"]
-    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False}
+    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False, "bench": False}
     (wd / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
     # without --keep-going the job fails as any snakemake job does, and leaves no result
     p = smk(wd, "--configfile", "config/bad.yaml", check=False)
@@ -131,7 +131,7 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     import time
     wd = workdir(tmp_path)
     cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
-    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False}
+    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False, "bench": False}
     (wd / "config/stop.yaml").write_text(yaml.safe_dump(cfg))
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen([SNAKEMAKE, "--cores", "2", "--configfile", "config/stop.yaml"], cwd=wd, env=env,
