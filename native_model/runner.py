@@ -275,6 +275,12 @@ def load_state(sim, path):
 
 
 # ------------------------------------------------------------------ the run
+def warn_during_run(sim, text):
+    """A warning found while running: into meta.json's warnings and on stderr at once (even --quiet)."""
+    sim.warnings.append(text)
+    print(f"warning: {sim.scene.source}: {text}", file=sys.stderr, flush=True)
+
+
 def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
     """Run every stage; with out_dir, write the result layout there (through ResultDir:
     locked, staged, switched into place when the run ends, ok or unstable)."""
@@ -342,8 +348,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             w = (f"elements overlap by {ov:.2f} of their radius at t = {row['t']:.4g} s ({row['stage']}), past "
                  f"{OVERLAP_LIMIT:g}: a linear spring means little there (the mass, gravity or speed press the "
                  "packing too hard)")
-            sim.warnings.append(w)
-            print(f"warning: {scene.source}: {w}", file=sys.stderr, flush=True)
+            warn_during_run(sim, w)
 
     def blade_row(row):
         if not has_blade:
@@ -444,8 +449,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                     w = (f"the blade's tip starts {1e3 * (floor - blade['y']):.3g} mm below the block's bottom "
                          f"layer (surface {1e3 * info['surface']:.4g} mm, depth {1e3 * scene.blade['depth']:.4g} "
                          "mm): it ploughs the floor")
-                    sim.warnings.append(w)
-                    print(f"warning: {scene.source}: {w}", file=sys.stderr, flush=True)
+                    warn_during_run(sim, w)
                 blade["impulse"] = sim.walls.impulse[blade_walls(sim)].sum(axis=0).copy()
                 blade["t"] = sim.steps_done * sim.dt
             duration = cutting_duration(sim) if st["duration"] == "auto" else st["duration"]
