@@ -136,9 +136,20 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen([SNAKEMAKE, "--cores", "2", "--configfile", "config/stop.yaml"], cwd=wd, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    def results(ok_only):
+        """The engines' result meta.json files (not a native run's staging dir, .native.partial-PID,
+        which is renamed away while we look)."""
+        found = []
+        for p in (wd / "results").glob("*/*/meta.json"):
+            try:
+                if not p.parent.name.startswith(".") and (not ok_only or '"ok"' in p.read_text()):
+                    found.append(p)
+            except FileNotFoundError:
+                pass
+        return found
     done = []
     for _ in range(2400):                      # stop it once some runs are finished, others not
-        done = [p for p in (wd / "results").glob("*/*/meta.json") if '"ok"' in p.read_text()]
+        done = results(ok_only=True)
         if len(done) >= 3:
             break
         time.sleep(0.05)
@@ -146,7 +157,7 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     proc.wait(timeout=120)
     assert len(done) >= 3
     # what snakemake kept is finished (it removes the outputs of the jobs it stopped)
-    done = [p for p in (wd / "results").glob("*/*/meta.json")]
+    done = results(ok_only=False)
     assert done
     stamps = {p: p.stat().st_mtime_ns for p in done}
     dry = smk(wd, "--configfile", "config/stop.yaml", "-n")
