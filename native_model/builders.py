@@ -31,6 +31,19 @@ def hex_block(origin, size, radius, rows=None):
     return x, np.concatenate(ys), np.full(len(x), radius)
 
 
+def jitter_block(x, y, r, jitter, seed):
+    """A seeded variant of a packing that adds no overlap: each element shrinks to
+    r (1 - jitter u) and moves by up to what it lost (its new disk stays inside the old
+    one), u and the move uniform.  Keeps the count and the lattice's order; the
+    consolidation stage settles the looser contacts.  Reproducible for a given seed."""
+    rng = np.random.default_rng(seed)
+    n = len(x)
+    r_new = r * (1.0 - float(jitter) * rng.uniform(0.0, 1.0, n))
+    reach = (r - r_new) * np.sqrt(rng.uniform(0.0, 1.0, n))
+    phi = rng.uniform(0.0, 2.0 * math.pi, n)
+    return x + reach * np.cos(phi), y + reach * np.sin(phi), r_new
+
+
 def poured_block(origin, size, radius, polydispersity, seed, solid_fraction=0.82):
     """Elements for a poured block: as many as fill L x H at ``solid_fraction``
     (random 2D packings settle near 0.82), placed on a loose jittered grid that

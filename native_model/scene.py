@@ -401,8 +401,14 @@ def _add_particles(out, x, y, r, material):
     out["fixed"] = np.concatenate([out["fixed"], np.zeros(n, bool)])
 
 
-BLOCK_KEYS = ("packing", "origin", "size", "radius", "rows", "polydispersity", "seed", "material",
+BLOCK_KEYS = ("packing", "origin", "size", "radius", "rows", "polydispersity", "seed", "jitter", "material",
               "container", "fixed_base")
+
+
+def _seed(seed, ctx):
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0 or seed >= 2 ** 63:
+        ctx.fail("block.seed", f"must be a non-negative integer, got {seed!r}", "write seed: 1")
+    return seed
 
 
 def _p_block(v, ctx, out):
@@ -429,9 +435,12 @@ def _p_block(v, ctx, out):
         ctx.fail("block.size", f"{size[0]:g} x {size[1]:g} m holds no block of elements of radius {radius:g} m",
                  "give a size of several element diameters, or a smaller radius")
     if v["packing"] == "hex":
-        for k in ("polydispersity", "seed"):
-            if k in v:
-                ctx.fail(f"block.{k}", "only a poured block has it", f"remove {k} or use packing: poured")
+        if "polydispersity" in v:
+            ctx.fail("block.polydispersity", "only a poured block has it", "remove it or use packing: poured")
+        if ("seed" in v) != ("jitter" in v):
+            have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
+            ctx.fail(f"block.{have}", f"a hex block with {have} needs {lack} too (a jittered lattice)",
+                     "give both, e.g. jitter: 0.05, seed: 1, or neither")
         rows = None
         if "rows" in v:
             rows_f = ctx.number(v["rows"], "block.rows", 1.0)
@@ -442,15 +451,22 @@ def _p_block(v, ctx, out):
         n_rows = rows if rows is not None else (size[1] - 2.0 * radius) / (math.sqrt(3.0) * radius) + 1.0
         _check_count(ctx, "block", per_row * n_rows)
         x, y, r = builders.hex_block(origin, size, radius, rows)
+        if "jitter" in v:
+            jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
+            if jitter >= 0.5:
+                ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
+            seed = _seed(v["seed"], ctx)
+            info.update(jitter=jitter, seed=seed)
+            x, y, r = builders.jitter_block(x, y, r, jitter, seed)
     else:
         if "rows" in v:
             ctx.fail("block.rows", "only a hex block has rows", "remove rows or use packing: hex")
         poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
         if poly >= 0.5:
             ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
-        seed = v.get("seed", 0)
-        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-            ctx.fail("block.seed", f"must be a non-negative integer, got {seed!r}", "write seed: 1")
+        if "jitter" in v:
+            ctx.fail("block.jitter", "only a hex block is jittered", "remove jitter or use packing: hex")
+        seed = _seed(v.get("seed", 0), ctx)
         info.update(polydispersity=poly, seed=seed)
         _check_count(ctx, "block", 0.82 * size[0] * size[1] / (math.pi * radius ** 2))
         x, y, r = builders.poured_block(origin, size, radius, poly, seed)

@@ -3,12 +3,16 @@
     python scenes/make_scenes.py          # rewrites the YAML files beside this script that differ
     python scenes/make_scenes.py --check  # compares only (exit 1 naming what differs)
 
-Mass model: disk, 1 m thick (the paper worked per metre of depth: with that mass every
-element-element dashpot of Table 3 is 0.29 of critical and dt = 1e-5 s is 0.7 % of the
-smallest stable bound; with sphere mass the same dashpots are 5-15 x critical and
-1e-5 s is refused, see scenes/verification/table3_sphere_dt1e-5.yaml).  The price of
-the per-metre mass: gravity presses the lower elements of the 80 mm block deep into
-each other (max_overlap_ratio in timeseries.csv says how deep).
+Mass model: disk, 42 mm thick (m = 3.50e-4 kg for r = 1 mm at 2650 kg/m^3).  That is the
+mass Table 3 implies: each of its six dashpots is the critical value 2 sqrt(m k) of the
+spring beside it with one and the same m (soil 3.52e-4 / 3.52e-4 kg, root 3.50e-4 /
+3.50e-4, wall 3.50e-4 / 3.50e-4 for normal / tangential), i.e. every contact of the
+paper is critically damped (NOTES.md, README "Element mass").  The other readings, a
+disk 1 m thick (per metre of depth) and the sphere, stay as a sensitivity set:
+scenes/paper_mass/, written by this script too.
+
+Roots are made of the lattice's own elements (form: lattice): the elements within d/2 of
+a root's axis become root material, so every paper scene has the paper's 2856 elements.
 """
 import copy
 import sys
@@ -35,8 +39,12 @@ SIZES = {
 }
 
 
+THICKNESS = 0.042     # m: the disk thickness that gives Table 3's m = 3.5e-4 kg (r = 1 mm)
+
+
 def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=True, packing="hex",
-         seed=None, rolling=False, yade_compatible=False, sphere_mass=False, slider=None, arm=None):
+         seed=None, rolling=False, yade_compatible=False, sphere_mass=False, slider=None, arm=None,
+         thickness=THICKNESS, true_sphere=False):
     s = SIZES[size]
     mats = copy.deepcopy(TABLE3)
     for m in ("soil", "root"):
@@ -62,18 +70,21 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
         block["rows"] = s["rows"]
     if packing == "poured":
         block.update(seed=seed, polydispersity=0.15)
-    mass = {"model": "disk", "thickness": 1.0}
+    mass = {"model": "disk", "thickness": thickness}
     if sphere_mass:
         # LIGGGHTS knows only spheres: sphere mass and inertia, with densities scaled so that each
-        # element weighs what the 1 m disk does (rho 3 (1 m) / (4 r)); the forces, the dashpots'
-        # fraction of critical and the stable dt stay those of the disk scene, I is 0.4 m r^2
+        # element weighs what the disk does (rho 3 t / (4 r)); the forces, the dashpots' fraction
+        # of critical and the stable dt stay those of the disk scene, I is 0.4 m r^2
         mass = {"model": "sphere"}
-        for m, r in (("soil", 1.0e-3), ("root", 2.0e-3)):
-            mats[m]["density"] = mats[m]["density"] * 3.0 * 1.0 / (4.0 * r)
+        for m in ("soil", "root"):
+            mats[m]["density"] = round(mats[m]["density"] * 3.0 * thickness / (4.0 * 1.0e-3), 6)
+    if true_sphere:
+        mass = {"model": "sphere"}
     d = {"name": name, "mass": mass, "gravity": [0.0, -9.81],
          "time": {"dt": 1.0e-5}, "materials": mats, "block": block}
     if roots:
-        d["roots"] = {"material": "root", "diameter": 4.0e-3, "spacing": roots, "orientation": "vertical"}
+        d["roots"] = {"material": "root", "diameter": 4.0e-3, "spacing": roots, "orientation": "vertical",
+                      "form": "lattice"}
     stages = [{"kind": "consolidation", "duration": s["consolidation"], "output_every": 1.0e-2},
               {"kind": "form_links", "tolerance": 0.02},
               {"kind": "settle", "duration": s["settle"], "output_every": 1.0e-2,
@@ -126,20 +137,45 @@ def family(size):
     return out
 
 
+def mass_sensitivity():
+    """name -> scene dict: the paper's simple-soil and 12 mm root cuts under the other two
+    readings of the element mass.  Per metre of depth (disk 1 m thick: 8.3 g an element,
+    Table 3's element-element dashpots 0.29 of critical, the wall's 0.21) and the true sphere
+    (1.1e-5 kg: the dashpots are 5-15 x critical, dt: auto takes what that needs)."""
+    out = {}
+    for fig, roots in (("fig12_simple_soil", None), ("fig09_root12_v04", 12.0e-3)):
+        out[f"disk1m_{fig}"] = base("paper", f"disk1m_{fig}", roots=roots, thickness=1.0)
+        d = base("paper", f"sphere_{fig}", roots=roots, true_sphere=True)
+        d["time"] = {"dt": "auto"}
+        out[f"sphere_{fig}"] = d
+    return out
+
+
 HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
 # Mass: {mass}.
 """
-MASS_NOTE = {"disk": "disk 1 m thick (the paper worked per metre of depth; see make_scenes.py)",
-             "sphere": "sphere, densities scaled to the 1 m disk's element mass (see make_scenes.py)"}
+
+
+def mass_note(d):
+    m = d["mass"]
+    if m["model"] == "disk":
+        why = ("Table 3's element mass, 3.5e-4 kg at r = 1 mm" if m["thickness"] == THICKNESS
+               else "per metre of depth: a sensitivity reading")
+        return f"disk {m['thickness']:g} m thick ({why}; see make_scenes.py)"
+    if d["materials"]["soil"]["density"] != TABLE3["soil"]["density"]:
+        return "sphere, densities scaled to the 42 mm disk's element mass (see make_scenes.py)"
+    return "sphere of the material's density (a sensitivity reading; see make_scenes.py)"
 
 
 def files():
     out = {}
-    for size in SIZES:
-        for name, d in family(size).items():
-            d["name"] = f"{size}_{name}"
-            out[HERE / size / f"{name}.yaml"] = (HEADER.format(size=size, mass=MASS_NOTE[d["mass"]["model"]])
-                                                 + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
+    sets = [(size, f"{size}_", family(size)) for size in SIZES]
+    sets.append(("paper_mass", "paper_mass_", mass_sensitivity()))
+    for folder, prefix, scenes in sets:
+        for name, d in scenes.items():
+            d["name"] = f"{prefix}{name}"
+            out[HERE / folder / f"{name}.yaml"] = (HEADER.format(size=folder, mass=mass_note(d))
+                                                   + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
     return out
 
 

@@ -24,8 +24,11 @@ def test_paper_block_is_48_rows_of_60_and_59():
     assert d == pytest.approx(2e-3, rel=1e-12)
 
 
-def test_roots_replace_soil_and_are_linked_from_the_start():
-    sc = load_scene(SMALL / "fig09_root12_v04.yaml")
+def test_large_roots_replace_soil_and_are_linked_from_the_start():
+    import yaml
+    d = yaml.safe_load((SMALL / "fig09_root12_v04.yaml").read_text())
+    d["roots"]["form"] = "large"
+    sc = scene_from_dict(d, "<large roots>")
     roots = sc.material == sc.material_names.index("root")
     assert sc.roots["count"] == 3 and roots.sum() == sc.roots["elements"]
     # no element overlaps a root element
@@ -137,11 +140,38 @@ def test_poured_block_is_reproducible_and_polydisperse():
     assert np.all(d >= (r1[:, None] + r1[None]) * (1 - 1e-12))       # no overlaps
 
 
+def test_jittered_hex_keeps_the_count_adds_no_overlap_and_is_reproducible():
+    """A jittered lattice (the paper scenes' seeded packings): every element stays inside its
+    lattice disk, so the 2856 elements of the paper block keep their count and touch nothing
+    new; the same seed gives the same bits, another seed another packing."""
+    import yaml
+    d = yaml.safe_load((ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml").read_text())
+    scenes = {}
+    for seed in (1, 1, 2):
+        d["block"].update(jitter=0.05, seed=seed)
+        scenes.setdefault(seed, []).append(scene_from_dict(d, "<jitter>"))
+    a, b, c = scenes[1][0], scenes[1][1], scenes[2][0]
+    assert a.n_particles == c.n_particles == 2856
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.r, b.r) and not np.array_equal(a.x, c.x)
+    assert a.r.min() >= 0.95e-3 * (1 - 1e-12) and a.r.max() <= 1e-3 and a.r.std() > 0.01e-3
+    x, y, r = a.x, a.y, a.r
+    dd = np.hypot(x[:, None] - x[None], y[:, None] - y[None]) + np.eye(len(x))
+    assert np.all(dd >= (r[:, None] + r[None]) * (1 - 1e-12))       # no overlaps
+    lattice = scene_from_dict({**d, "block": {k: v for k, v in d["block"].items() if k not in ("jitter", "seed")}})
+    assert np.hypot(a.x - lattice.x, a.y - lattice.y).max() <= 0.05e-3 + 1e-15
+
+
 @pytest.mark.parametrize("section,value,msg", [
     ("roots", {"material": "root", "diameter": 4e-3, "spacing": 2e-3}, "roots.spacing"),
     ("blade", {"material": "wall", "depth": 0.01, "speed": 0.4, "tip_angle": 95}, "blade.tip_angle"),
     ("block", {"packing": "hex", "size": [0.04, 0.03], "radius": 1e-3, "material": "soil", "seed": 3},
-     "block.seed: only a poured block has it"),
+     "block.seed: a hex block with seed needs jitter too"),
+    ("block", {"packing": "hex", "size": [0.04, 0.03], "radius": 1e-3, "material": "soil", "seed": 3,
+               "jitter": 0.6}, "block.jitter: 0.6 is too wide"),
+    ("block", {"packing": "poured", "size": [0.04, 0.03], "radius": 1e-3, "material": "soil", "seed": 3,
+               "jitter": 0.1}, "block.jitter: only a hex block is jittered"),
+    ("block", {"packing": "hex", "size": [0.04, 0.03], "radius": 1e-3, "material": "soil",
+               "polydispersity": 0.1}, "block.polydispersity: only a poured block has it"),
 ])
 def test_bad_building_blocks(section, value, msg):
     import yaml

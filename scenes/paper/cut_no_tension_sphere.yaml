@@ -1,12 +1,12 @@
 # Written by scenes/make_scenes.py (paper); edit that script, not this file.
-# Mass: sphere, densities scaled to the 1 m disk's element mass (see make_scenes.py).
+# Mass: sphere, densities scaled to the 42 mm disk's element mass (see make_scenes.py).
 name: paper_cut_no_tension_sphere
 mass: {model: sphere}
 gravity: [0.0, -9.81]
 time: {dt: 1.0e-05}
 materials:
-  soil: {density: 1987500.0, kn: 1200, ks: 300, eta_n: 1.3, eta_s: 0.65, mu: 0.75}
-  root: {density: 993750.0, kn: 1300, ks: 350, eta_n: 1.35, eta_s: 0.7, mu: 0.75}
+  soil: {density: 83475.0, kn: 1200, ks: 300, eta_n: 1.3, eta_s: 0.65, mu: 0.75}
+  root: {density: 83475.0, kn: 1300, ks: 350, eta_n: 1.35, eta_s: 0.7, mu: 0.75}
   wall: {kn: 12000, ks: 3000, eta_n: 4.1, eta_s: 2.05, mu: 0.75}
 block:
   packing: hex

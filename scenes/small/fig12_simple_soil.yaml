@@ -1,7 +1,7 @@
 # Written by scenes/make_scenes.py (small); edit that script, not this file.
-# Mass: disk 1 m thick (the paper worked per metre of depth; see make_scenes.py).
+# Mass: disk 0.042 m thick (Table 3's element mass, 3.5e-4 kg at r = 1 mm; see make_scenes.py).
 name: small_fig12_simple_soil
-mass: {model: disk, thickness: 1.0}
+mass: {model: disk, thickness: 0.042}
 gravity: [0.0, -9.81]
 time: {dt: 1.0e-05}
 materials:
