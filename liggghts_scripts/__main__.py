@@ -101,7 +101,7 @@ def stage(args):
         bl = scene["blade"]
         top, tip_y, front, pts = blade_start(elements, block, bl)
         rmax = max(p["r"] for p in scene["particles"])
-        (work / "blade.stl").write_text(stl("blade", [(pts[k], pts[(k + 1) % 4]) for k in range(4)], 3 * rmax))
+        (work / "blade.stl").write_text(stl("blade", [(pts[k], pts[(k + 1) % len(pts)]) for k in range(len(pts))], 3 * rmax))
         cmds = blade_commands(scene, int(args.index), types.index(bl["material"]) + 1, bl["speed"])
         info.update(blade_x0=front, tip_y=tip_y, surface=top)
     (work / f"stage{args.index}.json").write_text(json.dumps(info))

@@ -150,12 +150,40 @@ def container_walls(origin, size, height, margin):
             ((x0 + L, y0 + height), (x0 + L, y0), "container_side")]
 
 
-def blade_polygon(front_x, tip_y, thickness, tip_angle_deg, height):
-    """A vertical tine moving in +x, side view: the front face is vertical from the
-    tip up; the bottom is a single bevel rising from the tip to the back face over
-    thickness / tan(tip angle) (5 mm at 11.3 deg: 25 mm).  Returns the four
-    segments (from, to), counter-clockwise."""
-    bevel = thickness / math.tan(math.radians(tip_angle_deg))
-    pts = [(front_x, tip_y), (front_x, tip_y + height), (front_x - thickness, tip_y + height),
-           (front_x - thickness, tip_y + min(bevel, height))]
-    return [(pts[k], pts[(k + 1) % 4]) for k in range(4)]
+BEVELS = ("back", "front", "both")
+
+
+def blade_points(front_x, tip_y, thickness, tip_angle_deg, height, bevel="back"):
+    """The corners of a vertical tine moving in +x, side view, counter-clockwise from the tip.
+
+    back: the front face is vertical from the tip up; the bevel rises from the tip to the back
+    face over thickness / tan(tip angle) (5 mm at 11.3 deg: 25 mm): the tip angle never meets
+    the soil ahead.  front: the mirror image, the bevel faces the soil (a rake face at the tip
+    angle from the vertical) and the back face is vertical.  both: a symmetric wedge with the tip
+    in the middle and each face at half the tip angle (the included angle is the tip angle).
+    ``front_x`` is the blade's foremost x in every case."""
+    t, h = thickness, height
+    if bevel == "back":
+        rise = min(t / math.tan(math.radians(tip_angle_deg)), h)
+        return [(front_x, tip_y), (front_x, tip_y + h), (front_x - t, tip_y + h), (front_x - t, tip_y + rise)]
+    if bevel == "front":
+        rise = min(t / math.tan(math.radians(tip_angle_deg)), h)
+        return [(front_x - t, tip_y), (front_x, tip_y + rise), (front_x, tip_y + h), (front_x - t, tip_y + h)]
+    if bevel == "both":
+        rise = min(0.5 * t / math.tan(math.radians(0.5 * tip_angle_deg)), h)
+        return [(front_x - 0.5 * t, tip_y), (front_x, tip_y + rise), (front_x, tip_y + h), (front_x - t, tip_y + h),
+                (front_x - t, tip_y + rise)]
+    raise ValueError(f"bevel must be one of {BEVELS}, not {bevel!r}")
+
+
+def bevel_length(thickness, tip_angle_deg, bevel="back"):
+    """How far the bevel rises above the tip (m)."""
+    if bevel == "both":
+        return 0.5 * thickness / math.tan(math.radians(0.5 * tip_angle_deg))
+    return thickness / math.tan(math.radians(tip_angle_deg))
+
+
+def blade_polygon(front_x, tip_y, thickness, tip_angle_deg, height, bevel="back"):
+    """The blade's segments (from, to), counter-clockwise (``blade_points``)."""
+    pts = blade_points(front_x, tip_y, thickness, tip_angle_deg, height, bevel)
+    return [(pts[k], pts[(k + 1) % len(pts)]) for k in range(len(pts))]

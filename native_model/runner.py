@@ -71,7 +71,8 @@ def place_blade(sim):
                         "the block fell apart or left its place before cutting")
     front = float(np.min(p.pos[above, 0] - p.radius[above])) - b["start_gap"]
     idx = blade_walls(sim)
-    for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"])):
+    for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"],
+                                                     b.get("bevel", "back"))):
         sim.walls.a[k] = a
         sim.walls.b[k] = c
     sim.walls.active[idx] = 1

@@ -542,7 +542,8 @@ def _p_roots(v, ctx, out):
     out["initial_links"] = [(v["material"], v["material"])]
 
 
-BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height", "contacts")
+BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height", "contacts",
+              "bevel")
 # body: the blade polygon is one wall body (an element touches it once); segments: each of its four
 # segments is a contact of its own, as YADE's facets are (twice the contact at the tip)
 BLADE_CONTACTS = ("body", "segments")
@@ -566,7 +567,11 @@ def _p_blade(v, ctx, out):
             "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
     if info["tip_angle"] >= 90:
         ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg is not a tip angle", "give degrees below 90")
-    bevel = info["thickness"] / math.tan(math.radians(info["tip_angle"]))
+    info["bevel"] = v.get("bevel", "back")
+    if info["bevel"] not in builders.BEVELS:
+        ctx.fail("blade.bevel", f"{info['bevel']!r} is not a side of the blade",
+                 "use back (vertical front face, default), front (the bevel faces the soil) or both")
+    bevel = builders.bevel_length(info["thickness"], info["tip_angle"], info["bevel"])
     if bevel >= info["height"]:
         ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg makes a bevel {bevel:.3g} m long, longer than the "
                  f"blade ({info['height']:g} m)",
@@ -582,7 +587,7 @@ def _p_blade(v, ctx, out):
     top = blk["origin"][1] + blk["size"][1]
     front = blk["origin"][0] - info["start_gap"]
     segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
-                                  info["height"])
+                                  info["height"], info["bevel"])
     contacts = v.get("contacts", "body")
     if contacts not in BLADE_CONTACTS:
         ctx.fail("blade.contacts", f"{contacts!r} is not known",

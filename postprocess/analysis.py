@@ -132,12 +132,11 @@ def loosening(run):
 
 def blade_polygon_at(run, blade_x):
     """The blade's four corners at front-face position blade_x (from the resolved geometry in meta)."""
+    from native_model.builders import blade_points
     st = run.stage("cutting")
     b = run.meta["blade"]
-    tip = st["tip_y"]
-    bevel = b["thickness"] / math.tan(math.radians(b["tip_angle"]))
-    return np.array([(blade_x, tip), (blade_x, tip + b["height"]), (blade_x - b["thickness"], tip + b["height"]),
-                     (blade_x - b["thickness"], tip + min(bevel, b["height"]))])
+    return np.array(blade_points(blade_x, st["tip_y"], b["thickness"], b["tip_angle"], b["height"],
+                                 b.get("bevel", "back")))
 
 
 def _dist_to_polygon(px, py, poly):
@@ -209,6 +208,12 @@ def summary(run):
            "wall_seconds": run.meta.get("wall_seconds"), "status": run.meta.get("status"),
            "n_particles": run.meta.get("n_particles"),
            "n_links_broken": int(run.timeseries["n_links_broken"].iloc[-1])}
+    pack = run.meta.get("packing") or {}       # the packing before the cut (meta.json, native engine)
+    for k in ("consolidated_height", "max_overlap_ratio", "mean_overlap_ratio", "coordination_number"):
+        if k in pack:
+            out[f"packing_{k}"] = pack[k]
+    if "max_pair_overlap_ratio" in run.meta:
+        out["max_pair_overlap_ratio"] = run.meta["max_pair_overlap_ratio"]
     if run.has_blade:
         out.update(draft(run))
         out.update(loosening(run))

@@ -155,3 +155,34 @@ def rotation_plot(runs, labels, out):
     fig.tight_layout()
     fig.savefig(out, dpi=130)
     plt.close(fig)
+
+
+def blade_sides(runs, labels, out, window=15):
+    """The blade's bevel sides (blade.bevel) sketched at the tip, beside their draft curves."""
+    from native_model.builders import blade_points
+    fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(10, 4), gridspec_kw={"width_ratios": [1, 2.2]})
+    for k, (run, lab) in enumerate(zip(runs, labels)):
+        b = run.meta["blade"]
+        pts = np.array(blade_points(k * 12e-3, 0.0, b["thickness"], b["tip_angle"], 0.04, b.get("bevel", "back")))
+        ax0.add_patch(Polygon(pts * 1e3, closed=True, fc="#7a8896", ec="k", lw=0.8))
+        ax0.annotate(lab, (k * 12 - 2.5, -4), ha="center", fontsize=8)
+        cut = run.timeseries[run.timeseries["stage"] == "cutting"]
+        disp = (cut["blade_x"] - cut["blade_x"].iloc[0]) * 1e3
+        d = analysis.draft(run)
+        ax1.plot(disp, analysis.smooth(-cut["blade_fx"].to_numpy(), window), lw=1.5,
+                 label=f"{lab}: mean {d['mean_draft']:.3g} N")
+    ax0.annotate("", xy=(30, 20), xytext=(20, 20), arrowprops={"arrowstyle": "->"})
+    ax0.text(25, 22, "motion", ha="center", fontsize=8)
+    ax0.set_xlim(-10, 36)
+    ax0.set_ylim(-7, 42)
+    ax0.set_aspect("equal")
+    ax0.set_xlabel("x (mm)")
+    ax0.set_ylabel("height above the tip (mm)")
+    ax0.set_title("blade, side view (tip at the bottom)", fontsize=9)
+    ax1.set_xlabel("blade displacement (mm)")
+    ax1.set_ylabel(f"draft (N), smoothed over {window} rows")
+    ax1.grid(alpha=0.3)
+    ax1.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=140)
+    plt.close(fig)

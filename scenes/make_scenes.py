@@ -44,7 +44,7 @@ THICKNESS = 0.042     # m: the disk thickness that gives Table 3's m = 3.5e-4 kg
 
 def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=True, packing="hex",
          seed=None, rolling=False, yade_compatible=False, sphere_mass=False, slider=None, arm=None,
-         thickness=THICKNESS, true_sphere=False):
+         thickness=THICKNESS, true_sphere=False, bevel=None):
     s = SIZES[size]
     mats = copy.deepcopy(TABLE3)
     for m in ("soil", "root"):
@@ -92,6 +92,8 @@ def base(size, name, roots=12.0e-3, speed=0.4, cd=0.125, tension=True, blade=Tru
     if blade:
         d["blade"] = {"material": "wall", "thickness": 5.0e-3, "tip_angle": 11.3, "depth": s["depth"],
                       "speed": speed, "start_gap": 3.0e-3}
+        if bevel:
+            d["blade"]["bevel"] = bevel
         stages.append({"kind": "cutting", "output_every": 1.0e-3, "snapshot_every": s["snap"]})
     else:
         stages[-1]["duration"] = 4 * s["settle"]
@@ -151,6 +153,13 @@ def mass_sensitivity():
     return out
 
 
+def blade_sides():
+    """name -> scene dict: the simple-soil cut with the bevel on the front (facing the soil) and on
+    both sides; the default (back: a vertical front face) is scenes/paper/fig12_simple_soil.yaml."""
+    return {f"bevel_{side}_fig12_simple_soil": base("paper", f"bevel_{side}_fig12_simple_soil", roots=None,
+                                                    bevel=side) for side in ("front", "both")}
+
+
 HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
 # Mass: {mass}.
 """
@@ -171,6 +180,7 @@ def files():
     out = {}
     sets = [(size, f"{size}_", family(size)) for size in SIZES]
     sets.append(("paper_mass", "paper_mass_", mass_sensitivity()))
+    sets.append(("paper_blade", "paper_blade_", blade_sides()))
     for folder, prefix, scenes in sets:
         for name, d in scenes.items():
             d["name"] = f"{prefix}{name}"

@@ -144,26 +144,30 @@ def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
                 assert means[a] == pytest.approx(means[b], rel=0.10), (a, b, means)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
-def test_bonded_cut_native_vs_yade_cohfrict(tmp_path, seed):
+def test_bonded_cut_native_vs_yade_cohfrict(tmp_path):
     """YADE-compatible bonds (k_t = k_n, a tensile and a shear strength, local damping, no dashpots,
     bonds only from form_links) as native links with eta_t = inf + bond_shear and as YADE CohFrictMat
-    bonds: mean draft within 15 %, broken links within 20 %, over two poured packings of equal
-    elements.  (Measured: native's draft 8.7 % and 5.8 % above YADE's, links within 3.4 % and 2.8 %.)"""
+    bonds, with Table 3's element mass: mean draft over six poured packings of equal elements within
+    15 %, broken links within 20 %.  One packing alone does not agree: the 0.2 N bonds are 58 element
+    weights, the small cut breaks about a hundred of them, and which break first is chaotic (measured
+    on seeds 1-6: native/YADE draft 0.60-1.50 per packing, 0.92 on the mean; links 0.96 on the mean)."""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
     from postprocess.io import load_run
-    d = make_scenes.base("small", f"cut_bonded_{seed}", roots=None, yade_compatible=True, packing="poured",
-                         seed=seed)
-    d["block"]["polydispersity"] = 0.0          # CohFrict's k_n follows E r: one radius
-    got = {}
-    for eng in ("native", "yade"):
-        rc, _, err = run_engine(eng, d, tmp_path)
-        assert rc == 0, err
-        s = summary(load_run(tmp_path / f"{d['name']}_{eng}"))
-        got[eng] = (s["mean_draft"], s["n_links_broken"])
-    print(f"seed {seed}: mean draft native {got['native'][0]:.4g} N, yade {got['yade'][0]:.4g} N; "
-          f"links broken native {got['native'][1]}, yade {got['yade'][1]}")
-    assert got["yade"][0] == pytest.approx(got["native"][0], rel=0.15)
-    assert got["yade"][1] == pytest.approx(got["native"][1], rel=0.20)
+    got = {"native": [], "yade": []}
+    for seed in SEEDS:
+        d = make_scenes.base("small", f"cut_bonded_{seed}", roots=None, yade_compatible=True, packing="poured",
+                             seed=seed)
+        d["block"]["polydispersity"] = 0.0          # CohFrict's k_n follows E r: one radius
+        for eng in got:
+            rc, _, err = run_engine(eng, d, tmp_path)
+            assert rc == 0, err
+            s = summary(load_run(tmp_path / f"{d['name']}_{eng}"))
+            got[eng].append((s["mean_draft"], s["n_links_broken"]))
+    for eng, v in got.items():
+        print(f"{eng}: mean draft per packing {[round(x, 3) for x, _ in v]} N, links broken {[n for _, n in v]}")
+    draft = {eng: np.mean([x for x, _ in v]) for eng, v in got.items()}
+    links = {eng: np.mean([n for _, n in v]) for eng, v in got.items()}
+    assert draft["yade"] == pytest.approx(draft["native"], rel=0.15)
+    assert links["yade"] == pytest.approx(links["native"], rel=0.20)

@@ -94,6 +94,24 @@ def test_blade_polygon_has_the_tip_angle():
     assert bevel_end[1] - tip[1] == pytest.approx(5e-3 / math.tan(math.radians(11.3)))    # 25 mm
 
 
+@pytest.mark.parametrize("bevel", ["back", "front", "both"])
+def test_every_bevel_side_has_the_tip_angle_at_the_tip(bevel):
+    """The included angle at the tip is the tip angle whichever side carries the bevel; the
+    polygon is counter-clockwise, foremost at front_x, and its area is the rectangle less the
+    bevel's cut (t rise / 2)."""
+    from native_model.builders import blade_points, bevel_length
+    t, h, ang = 5e-3, 0.06, 20.0
+    pts = np.array(blade_points(0.0, 0.0, t, ang, h, bevel))
+    tip, after, before = pts[0], pts[1], pts[-1]
+    u, w = after - tip, before - tip
+    included = math.degrees(math.acos(u @ w / np.hypot(*u) / np.hypot(*w)))
+    assert included == pytest.approx(ang, abs=1e-9)
+    assert pts[:, 0].max() == pytest.approx(0.0, abs=1e-15) and pts[:, 1].min() == 0.0
+    x, y = pts[:, 0], pts[:, 1]
+    area = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    assert area == pytest.approx(t * h - 0.5 * t * bevel_length(t, ang, bevel), rel=1e-12)
+
+
 def test_cut_records_blade_force_and_passes_through(tmp_path):
     sc = load_scene(SMALL / "fig09_root12_v04.yaml")
     res = Simulation(sc).run(tmp_path)

@@ -31,13 +31,23 @@ def surface(elements, block):
 def blade_start(elements, block, blade):
     """(surface, tip_y, front_x, the blade's four corners counter-clockwise): the tip at the cutting
     depth below the surface, the front face start_gap before the leftmost free element above the
-    tip; a vertical tine with a single bevel rising to the back face."""
+    tip; a vertical tine with its bevel on the back (a vertical front face), the front (facing the
+    soil) or both sides (a wedge, each face at half the tip angle): blade.bevel."""
     top = surface(elements, block)
     tip_y = top - blade["depth"]
     front = min(x - r for x, y, r, fixed in elements if not fixed and y + r > tip_y) - blade["start_gap"]
     t, h = blade["thickness"], blade["height"]
-    bevel = t / math.tan(math.radians(blade["tip_angle"]))
-    pts = [(front, tip_y), (front, tip_y + h), (front - t, tip_y + h), (front - t, tip_y + min(bevel, h))]
+    side, a = blade.get("bevel", "back"), math.radians(blade["tip_angle"])
+    if side == "back":
+        rise = min(t / math.tan(a), h)
+        pts = [(front, tip_y), (front, tip_y + h), (front - t, tip_y + h), (front - t, tip_y + rise)]
+    elif side == "front":
+        rise = min(t / math.tan(a), h)
+        pts = [(front - t, tip_y), (front, tip_y + rise), (front, tip_y + h), (front - t, tip_y + h)]
+    else:
+        rise = min(0.5 * t / math.tan(0.5 * a), h)
+        pts = [(front - 0.5 * t, tip_y), (front, tip_y + rise), (front, tip_y + h), (front - t, tip_y + h),
+               (front - t, tip_y + rise)]
     return top, tip_y, front, pts
 
 

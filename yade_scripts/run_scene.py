@@ -327,7 +327,7 @@ def main():
             surface, tip_y, front, pts = blade_start(elements(), block, bl)
             for j, bid in enumerate(blade_ids):
                 O.bodies.erase(bid)
-                f = facet_for(pts[j], pts[(j + 1) % 4], bl["material"])
+                f = facet_for(pts[j], pts[(j + 1) % len(pts)], bl["material"])
                 f.state.vel = (bl["speed"], 0.0, 0.0)
                 nid = O.bodies.append(f)
                 wall_material[nid] = bl["material"]

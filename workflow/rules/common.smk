@@ -39,14 +39,19 @@ def scene_id(path):
 SCENE_FILES = {scene_id(p): p for p in config["scenes"]}
 SCENES = {sid: load_scene(p) for sid, p in SCENE_FILES.items()}
 _CONV = STUDIES.get("convergence") or {}
+# the findings study (config/paper.yaml): each comparison's scenes over several packings
+FINDINGS = STUDIES.get("findings") or {}
+FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) for f in (c["a"], c.get("b")) if f]
+                                   + FINDINGS.get("scenes", [])))
 # scenes the studies vary (they need not be among the configured scenes)
-BASE_FILES = {**SCENE_FILES, **{scene_id(p): p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")] if p}}
+BASE_FILES = {**SCENE_FILES, **{scene_id(p): p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")]
+                                + FINDING_FILES if p}}
 _LOADED = dict(SCENES)
 
 
 def scene_yaml(sid):
     """The YAML of a configured scene, or of a generated study variant (results/scenes/)."""
-    return SCENE_FILES.get(sid, f"results/scenes/{sid}.yaml")
+    return SCENE_FILES.get(sid) or BASE_FILES.get(sid) or f"results/scenes/{sid}.yaml"
 
 
 def base_scene(sid):
@@ -124,9 +129,25 @@ def study_targets():
         t.append("results/studies/stability/map.png")
     if STUDIES.get("extreme_cases"):
         t.append("results/studies/extreme_cases.html")
+    if FINDINGS:
+        t.append("results/studies/findings/table.csv")
+    if STUDIES.get("paper_figures"):
+        t.append("docs/figures/index.txt")
     if STUDIES.get("bench"):
         t += ["results/bench/bench.csv", "results/bench/ceiling.csv"]
     return t
+
+
+def packing_runs(path):
+    """The runs of one findings scene: the scene itself (packing 0: as configured, the hex lattice)
+    and its seeded variants {scene}__p{k} (results/scenes/, workflow/scripts/make_packing.py)."""
+    sid = scene_id(path)
+    return [sid] + [f"{sid}__p{k}" for k in range(1, int(FINDINGS["packings"]))]
+
+
+def findings_inputs(wc):
+    sids = {sid for f in FINDING_FILES for sid in packing_runs(f)}
+    return sorted(result(sid, "native") for sid in sids)
 
 
 def all_targets():

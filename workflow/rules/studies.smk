@@ -18,6 +18,66 @@ rule dt_variant:
         "../scripts/make_variant.py"
 
 
+rule packing_variant:
+    """A seeded packing of a scene (the variant {base}__p{k}): a hex block jittered with seed k,
+    a poured block poured with seed k."""
+    input:
+        lambda wc: BASE_FILES[wc.base],
+    output:
+        "results/scenes/{base}__p{k}.yaml",
+    log:
+        "results/logs/packing_variant_{base}__p{k}.log",
+    wildcard_constraints:
+        base=r"[A-Za-z0-9_\-]+",
+        k=r"[0-9]+",
+    params:
+        jitter=lambda wc: FINDINGS.get("jitter", 0.05),
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/make_packing.py"
+
+
+rule findings:
+    """The paper's findings over several packings: mean and 95 % interval of each measure, and
+    the verdict the interval of the paired difference supports."""
+    input:
+        findings_inputs,
+    output:
+        table=report("results/studies/findings/table.csv", caption="../report/findings.rst",
+                     category="Paper findings", labels={"table": "findings"}),
+        markdown="results/studies/findings/table.md",
+        scenes_md="results/studies/findings/scenes.md",
+        runs="results/studies/findings/runs.csv",
+        plot=report("results/studies/findings/findings.png", caption="../report/findings.rst",
+                    category="Paper findings", labels={"figure": "findings"}),
+    log:
+        "results/logs/findings.log",
+    params:
+        findings=FINDINGS,
+        scene_ids={f: scene_id(f) for f in FINDING_FILES},
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/findings.py"
+
+
+rule paper_figures:
+    """The README's figures (docs/figures/) from the paper-size runs on the hex lattice."""
+    input:
+        findings_inputs,
+    output:
+        "docs/figures/index.txt",
+    log:
+        "results/logs/paper_figures.log",
+    params:
+        scene_ids={f: scene_id(f) for f in FINDING_FILES},
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/paper_figures.py"
+
+
 rule convergence:
     input:
         conv_inputs,

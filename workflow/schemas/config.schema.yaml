@@ -30,6 +30,32 @@ properties:
               cut_scene: {type: ["string", "null"]}
               cut_dt_factors: {type: array, items: {type: number, exclusiveMinimum: 0}}
               cut_reference_factor: {type: number, exclusiveMinimum: 0}
+      findings:
+        oneOf:
+          - type: "null"
+          - type: object
+            additionalProperties: false
+            required: [packings, comparisons]
+            properties:
+              packings: {type: integer, minimum: 2}
+              jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+              scenes: {type: array, items: {type: string, pattern: "\\.ya?ml$"}}
+              comparisons:
+                type: array
+                minItems: 1
+                items:
+                  type: object
+                  additionalProperties: false
+                  required: [finding, measure, a, expect]
+                  properties:
+                    finding: {type: string}
+                    measure: {type: string}
+                    measure_b: {type: string}
+                    a: {type: string, pattern: "\\.ya?ml$"}
+                    b: {type: string, pattern: "\\.ya?ml$"}
+                    below: {type: number}
+                    expect: {enum: [greater, less]}
+      paper_figures: {type: boolean}
       stability: {type: boolean}
       extreme_cases: {type: boolean}
       bench: {type: boolean}

@@ -1,0 +1,54 @@
+"""Copy tables the pipeline wrote into the README, between markers that name the file:
+
+    <!-- table: results/studies/findings/table.md -->
+    ... (replaced) ...
+    <!-- end table -->
+
+    python tools/readme_tables.py            # after the pipeline run that wrote the tables
+    python tools/readme_tables.py --check    # exit 1 naming a marker whose file is missing
+
+The README's tables of results are never typed by hand: they are these files, and the line
+after the closing marker says which run made them (commit and date of the copy).
+"""
+import re
+import subprocess
+import sys
+from datetime import date
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BLOCK = re.compile(r"(<!-- table: (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- end table -->\n)", re.S)
+
+
+def commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True,
+                              check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def main(argv):
+    readme = ROOT / "README.md"
+    text = readme.read_text()
+    missing = [m["file"] for m in BLOCK.finditer(text) if not (ROOT / m["file"]).is_file()]
+    if missing:
+        print(f"error: README.md: no pipeline output {', '.join(missing)}; run the pipeline that writes it first",
+              file=sys.stderr)
+        return 1
+    if "--check" in argv:
+        return 0
+    stamp = f"(copied from the pipeline's `{{}}` at commit {commit()}, {date.today().isoformat()})\n"
+
+    def fill(m):
+        body = (ROOT / m["file"]).read_text()
+        return m.group(1) + body + "\n" + stamp.format(m["file"]) + m.group(4)
+
+    new, n = BLOCK.subn(fill, text)
+    readme.write_text(new)
+    print(f"README.md: {n} table(s) copied")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
