@@ -151,7 +151,9 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             if use_tension:
                 if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
                     pairs.flags[k] |= BONDED
-                if pairs.flags[k] & BONDED:     # a link in contact: unstretched (only links read these)
+                if pairs.flags[k] & BONDED:     # a link in contact: unstretched (only links read these);
+                    if pairs.ft[k] != 0.0:      # the energy it still held is lost, and booked
+                        diss += 0.5 * pairs.ft[k] * pairs.ft[k] / P[mi, mj, KT]
                     pairs.ft[k] = 0.0
                     pairs.sep[k] = 0.0
             fx = -fn * nx + fs * ny                                         # eq. (6)
@@ -193,6 +195,9 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             # with eta_t = inf the link force stays exactly k_t * sep
             dsep = sep - pairs.sep[k]
             ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
+            if ft < 0.0 and not shear:     # a link only pulls: made across a gap, or relaxed, and
+                dt_loss += 0.5 * ft * ft / kt      # closing, it goes slack instead of pushing apart
+                ft = 0.0
             fs = 0.0
             es = 0.0
             ds = 0.0

@@ -140,6 +140,40 @@ def form_links(sim, tolerance):
     return int(np.count_nonzero(sel))
 
 
+def wall_contact_energy(sim, walls):
+    """Spring energy (J) of the element contacts with the given walls: normal, tangential, rolling."""
+    from .params import KN, KR, KS
+    p, wp, W = sim.particles, sim.wpairs, sim.walls
+    n = wp.n[0]
+    sel = np.isin(wp.w[:n], np.asarray(walls, np.int64))
+    e = 0.0
+    for k in np.flatnonzero(sel):
+        i, w = int(wp.i[k]), int(wp.w[k])
+        a, b, c = W.a[w], W.b[w], p.pos[i]
+        ab = b - a
+        t = min(max(float((c - a) @ ab / (ab @ ab)), 0.0), 1.0) if ab @ ab > 0 else 0.0
+        overlap = p.radius[i] - float(np.hypot(*(c - a - t * ab)))
+        vals = sim.PW[p.material[i], W.material[w]]
+        if overlap > 0:
+            e += 0.5 * vals[KN] * overlap * overlap
+        if wp.es[k] != 0.0 and vals[KS] > 0:
+            e += 0.5 * wp.es[k] ** 2 / vals[KS]
+        if wp.mr[k] != 0.0 and vals[KR] > 0:
+            e += 0.5 * wp.mr[k] ** 2 / vals[KR]
+    return float(e)
+
+
+def remove_walls(sim, walls):
+    """Take walls out (the container's sides once the links hold the block): the energy their
+    contacts held is lost with them and booked as dissipated, so the budget stays closed.
+    Returns that energy (J)."""
+    e = wall_contact_energy(sim, walls)
+    sim.acc[kernel.DISS] += e
+    sim.walls.active[np.asarray(walls, np.int64)] = 0
+    sim.ctrl[kernel.C_REBUILD] = 1
+    return e
+
+
 def fix_base(sim):
     """The soil bin's floor: elements of the block's bottom layer (lower edge within half
     a radius of the floor) become fixed, at rest.  Their energy leaves the budget."""
@@ -427,10 +461,8 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                     info["fixed_base_elements"] = fix_base(sim)
                 sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension and scene.form_on_contact else 0.0
                 if st["remove_container_sides"]:
-                    for w, tag in enumerate(scene.wall_tag):
-                        if tag == "container_side":
-                            sim.walls.active[w] = 0
-                    sim.ctrl[kernel.C_REBUILD] = 1
+                    sides = [w for w, tag in enumerate(scene.wall_tag) if tag == "container_side"]
+                    info["side_contact_energy"] = remove_walls(sim, sides)
                 stage_info.append(info)
                 if last:
                     sim.finish_row()

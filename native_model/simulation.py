@@ -23,7 +23,7 @@ from .errors import SceneError, UnstableRun
 from .materials import pair_tables
 from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
 from .params import CD, ETA_T, FT_MAX, KT
-from .stability import AUTO_FRACTION, WARN_FRACTION, contact_bounds, limiting
+from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
 from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
                     grow, thread_work)
 
@@ -79,6 +79,9 @@ class Simulation:
                              "give a radius in metres (elements of 1e-9 to 1e3 m make sense)")
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
+        # a block is a packed assembly: its elements are held by up to six contacts (stability.py)
+        if scene.block is not None:
+            self.bounds += lattice_bounds(scene, self.P, mass, inertia)
         lim = limiting(self.bounds) if self.bounds else None
         self.dt_bound = lim.dt_bound if lim else math.inf
         self.dt_auto = scene.dt == "auto"
@@ -86,7 +89,7 @@ class Simulation:
             if not math.isfinite(self.dt_bound):
                 raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
                                  "give dt in s")
-            self.dt = AUTO_FRACTION * self.dt_bound
+            self.dt = auto_dt(self.bounds)
         else:
             self.dt = float(scene.dt)
             if self.dt > self.dt_bound and not allow_unstable_dt:
@@ -94,7 +97,7 @@ class Simulation:
                     scene.source, "time.dt",
                     f"{self.dt:.3g} s exceeds the stable limit {self.dt_bound:.3g} s of the "
                     f"{lim.describe()}",
-                    f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {AUTO_FRACTION * self.dt_bound:.3g})"
+                    f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {auto_dt(self.bounds):.3g})"
                     + (" or use the disk mass model" if scene.mass_model == "sphere" else ""))
         self.warnings = []
         if lim is not None and WARN_FRACTION * self.dt_bound < self.dt <= self.dt_bound:

@@ -30,8 +30,10 @@ Effective masses: normal 1/m = 1/m_i + 1/m_j; tangential with rotation
 1/m = 1/m_i + r_i^2/I_i + 1/m_j + r_j^2/I_j (a fixed element or a wall adds
 nothing).  The lightest element of each material sets its contact types.
 These are bounds for one contact; an element held by several contacts is
-stiffer, so ``dt: auto`` takes ``AUTO_FRACTION`` of the smallest bound.
+stiffer: a block also gets the bound of the packed lattice (below), and ``dt: auto`` takes
+AUTO_FRACTION of the smallest one-contact bound or AUTO_LATTICE_FRACTION of the lattice one.
 """
+import functools
 import math
 from dataclasses import asdict, dataclass
 
@@ -57,6 +59,9 @@ class ContactBound:
         return asdict(self)
 
     def describe(self):
+        if self.kind == "lattice":
+            return (f"packed hex lattice of {self.contact} contacts (six an element, k_n={self.k:g} N/m, "
+                    f"eta_n={self.c:g} N s/m, m={self.m_eff:.3g} kg)")
         if self.kind == "tension":
             term = "plain spring" if math.isinf(self.c) else f"eta_t={self.c:g} N s/m"
             return (f"{self.contact} tension link (k_t={self.k:g} N/m, {term}, "
@@ -177,5 +182,104 @@ def contact_bounds(scene, P, PW, mass, inertia):
     return out
 
 
+def auto_dt(bounds):
+    """What dt: auto takes: AUTO_FRACTION of each one-contact bound, AUTO_LATTICE_FRACTION of each
+    lattice bound, the smallest of them."""
+    return min((AUTO_LATTICE_FRACTION if b.kind == "lattice" else AUTO_FRACTION) * b.dt_bound for b in bounds)
+
+
 def limiting(bounds):
     return min(bounds, key=lambda b: b.dt_bound)
+
+
+# --- the assembly ------------------------------------------------------------------------------
+# One contact's bound is exact for one contact.  An element held by several is stiffer: a packed
+# hex lattice of equal elements with Table 3's critically damped contacts blows up at about a
+# fifth of the one-contact bound.  The assembly's bound is that of its normal modes: on the
+# infinite hex lattice (six contacts an element, the densest packing of equal disks) the modes are
+# plane waves, and for each wave vector q the step maps (x, v) of the element's three degrees of
+# freedom (x, y, s = r theta; generalized masses m, m, I / r^2) by
+#     A(q) = [[I - h^2 M^-1 K(q), h (I - h M^-1 C(q))], [-h M^-1 K(q), I - h M^-1 C(q)]],
+# K(q) = sum over the six contacts of k_n (b_n b_n^T + b_n b_n'^T e^{i q.delta}) + k_s (...)_t,
+# b_n = (-n, 0), b_n' = (n, 0), b_t = (t, 1), b_t' = (-t, 1) (C(q) likewise with the dashpots).
+# The bound is the largest h with spectral radius <= 1 for every q of a 24 x 24 grid of the
+# Brillouin zone (it holds the M and K points; with dashpots the extreme mode lies between them
+# and a 12 x 12 grid overshoots by 3 %), by bisection.  A
+# link stands in for the normal spring with max(k_n, k_t) (a stretched lattice); rolling springs
+# keep their one-contact bound.  Measured on packed hex blocks with a fixed rim (tests/
+# test_stability.py): the blow-up comes 1-3 % above this bound, for both element masses, with
+# and without dashpots.
+
+AUTO_LATTICE_FRACTION = 0.5   # dt: auto takes this fraction of the lattice bound (a poured packing
+                              # can hold an element by more than six; the one-contact rule stays 0.3)
+_ANG = np.radians(np.arange(0.0, 360.0, 60.0))
+_N = np.stack([np.cos(_ANG), np.sin(_ANG)], 1)
+_T = np.stack([-_N[:, 1], _N[:, 0]], 1)
+_BN_I = np.concatenate([-_N, np.zeros((6, 1))], 1)
+_BN_J = np.concatenate([_N, np.zeros((6, 1))], 1)
+_BT_I = np.concatenate([_T, np.ones((6, 1))], 1)
+_BT_J = np.concatenate([-_T, np.ones((6, 1))], 1)
+
+
+def _lattice_matrices(kn, ks, m, I_over_r2, nq=24):
+    """M^-1 K(q) of the hex lattice for every q of an nq x nq grid of the Brillouin zone, as an
+    array (nq^2, 3, 3) (complex).  The lattice constant drops out: q.delta runs over the zone."""
+    u = np.arange(nq) / nq
+    uu, vv = np.meshgrid(u, u, indexing="ij")
+    uu, vv = uu.ravel()[1:], vv.ravel()[1:]     # q = 0 left out: rigid translation, a double eigenvalue 1
+    # neighbour c sits at a1 i_c + a2 j_c; its phase is 2 pi (u i_c + v j_c)
+    ij = np.array([(1, 0), (0, 1), (-1, 1), (-1, 0), (0, -1), (1, -1)])
+    phase = np.exp(2j * math.pi * (uu[:, None] * ij[:, 0] + vv[:, None] * ij[:, 1]))   # (Q, 6)
+    own = kn * np.einsum("ca,cb->ab", _BN_I, _BN_I) + ks * np.einsum("ca,cb->ab", _BT_I, _BT_I)
+    cross = (kn * np.einsum("ca,cb->cab", _BN_I, _BN_J) + ks * np.einsum("ca,cb->cab", _BT_I, _BT_J))
+    K = own[None] + np.einsum("qc,cab->qab", phase, cross)
+    minv = np.array([1.0 / m, 1.0 / m, 1.0 / I_over_r2])
+    return minv[None, :, None] * K
+
+
+@functools.lru_cache(maxsize=256)
+def lattice_bound(kn, ks, cn, cs, m, I_over_r2, tol=1e-4):
+    """Largest stable step of the packed hex lattice of equal elements (mass m, I / r^2) with these
+    contacts: bisection on the largest spectral radius of A(q) over the zone (see above)."""
+    MK = _lattice_matrices(kn, ks, m, I_over_r2)
+    MC = _lattice_matrices(cn, cs, m, I_over_r2)
+    eye = np.broadcast_to(np.eye(3), MK.shape)
+
+    def unstable(h):
+        G = eye - h * MC
+        A = np.block([[eye - h * h * MK, h * G], [-h * MK, G]])
+        return np.abs(np.linalg.eigvals(A)).max() > 1.0 + 1e-7
+
+    hi = spring_dashpot_bound(kn, cn, m)            # the lattice is never less strict than one contact
+    if not math.isfinite(hi):
+        return math.inf
+    lo = 0.0
+    while hi - lo > tol * hi:
+        mid = 0.5 * (lo + hi)
+        if unstable(mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo
+
+
+def lattice_bounds(scene, P, mass, inertia):
+    """The hex-lattice bound of every element-element contact type of a block (ContactBound,
+    kind "lattice"), each with the lightest free element of the two materials."""
+    free = ~scene.fixed
+    out = []
+    names = list(scene.material_names)
+    present = [k for k in range(len(names)) if (free & (scene.material == k)).any()]
+    for a_pos, a in enumerate(present):
+        for b in present[a_pos:]:
+            sel = free & ((scene.material == a) | (scene.material == b))
+            k = int(np.argmin(np.where(sel, mass, np.inf)))
+            m, ir2 = float(mass[k]), float(inertia[k] / scene.r[k] ** 2)
+            vals = P[a, b]
+            if vals[KN] <= 0.0:
+                continue
+            kn = float(max(vals[KN], vals[KT]))
+            h = lattice_bound(kn, float(vals[KS]), float(vals[ETA_N]), float(vals[ETA_S]), m, ir2)
+            zeta = vals[ETA_N] / (2.0 * math.sqrt(kn * m))
+            out.append(ContactBound(f"{names[a]}-{names[b]}", "lattice", kn, vals[ETA_N], m, zeta, h))
+    return out

@@ -150,6 +150,8 @@ class Reference:
                     self.dissipated += d1 + d2
                     if self.tension and P[KT] > 0 and key not in self.broken:
                         self.bonded.add(key)
+                    if self.ft.get(key, 0.0) != 0.0:     # a stretched link back in contact: its energy is lost
+                        self.dissipated += 0.5 * self.ft[key] ** 2 / P[KT]
                     self.ft[key] = 0.0
                     self.sep[key] = 0.0
                     fx, fy = -fn * nx + fs * ny, -fn * ny - fs * nx
@@ -176,6 +178,9 @@ class Reference:
                         continue
                     dsep = sep - self.sep.get(key, 0.0)
                     f, d3 = self.maxwell(f_old, dsep, dt, P[KT], P[ETA_T])
+                    if f < 0.0 and not shear:          # a link only pulls: slack, not pushing apart
+                        d3 += 0.5 * f * f / P[KT]
+                        f = 0.0
                     if f > P[FT_MAX]:
                         self._cut(key, f_old, P[KT])
                         self._open(key, P[KS], P[KR])

@@ -107,3 +107,76 @@ def test_energy_budget_closes_with_bonds_that_carry_shear():
     flowed = ts["dissipated_energy"][-1] + np.max(np.abs(ts["external_work"]))
     assert ts["n_links_broken"][-1] > 5
     assert np.max(np.abs(e - e[0])) < 1e-2 * flowed
+
+
+def _linked_pair(gap, v, eta_t=None):
+    """Two free elements a gap apart, linked across it (form_links), approaching (v > 0) or
+    separating (v < 0) at 2 |v|; no dashpots, no gravity."""
+    from native_model.runner import form_links
+    soil = {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.5, "kt": 800, "cd": 0.5}
+    if eta_t is not None:
+        soil["eta_t"] = eta_t
+    half = R + 0.5 * gap
+    d = {"name": "pair", "mass": {"model": "disk", "thickness": 0.042}, "gravity": [0.0, 0.0],
+         "time": {"dt": 1e-6, "duration": 4e-3}, "output": {"every": 1e-5}, "materials": {"soil": soil},
+         "particles": [{"x": -half, "y": 0.0, "r": R, "material": "soil", "vx": v},
+                       {"x": half, "y": 0.0, "r": R, "material": "soil", "vx": -v}]}
+    sim = Simulation(scene_from_dict(d, "<pair>"))
+    assert form_links(sim, 0.05) == 1
+    return sim
+
+
+def test_a_link_made_across_a_gap_pulls_but_never_pushes():
+    """Linked 2 % of 2r apart (form_links' tolerance), the pair closing at 0.02 m/s keeps its speed
+    to the last bit until it touches (the link goes slack: no push before contact); separating,
+    the link pulls it back (the speed falls by 2 % in 0.1 ms)."""
+    gap, v = 0.02 * 2 * R, 0.01
+    steps = int(0.9 * gap / (2 * v) / 1e-6)
+    sim = _linked_pair(gap, v)
+    sim.step_rows(steps)
+    assert sim.particles.vel[0, 0] == v and sim.particles.vel[1, 0] == -v
+    assert sim.links()[0].size == 1                     # still linked, slack
+    sim = _linked_pair(gap, -v)
+    sim.step_rows(100)
+    assert 0 < sim.particles.vel[1, 0] < 0.99 * v and 0 > sim.particles.vel[0, 0] > -0.99 * v
+
+
+def test_a_stretched_link_back_in_contact_books_its_energy():
+    """A link holding f_t when its pair comes into contact is unstretched there (the contact takes
+    over): the energy f_t^2 / (2 k_t) it held is booked as dissipated, exactly (no dashpot, no
+    sliding here, so it is the only loss of the step)."""
+    from native_model import kernel
+    sim = _linked_pair(0.0, 0.0)
+    sim.particles.pos[0, 0] += 1e-7          # now overlapping by 0.2 um: in contact next step
+    sim.particles.pos[1, 0] -= 1e-7
+    ft = 0.01
+    sim.pairs.ft[0] = ft
+    sim.step_rows(1)
+    assert sim.pairs.ft[0] == 0.0
+    assert sim.acc[kernel.DISS] == pytest.approx(ft * ft / (2 * 800.0), rel=1e-12)
+
+
+def test_removing_the_container_sides_books_their_contacts_energy(tmp_path):
+    """The small linked block, consolidated against its container: the spring energy of the contacts
+    with the two side walls (meta: side_contact_energy, from the geometry at removal) is booked
+    as dissipated when form_links removes them, so the budget does not jump across that stage."""
+    import pandas as pd
+    import yaml
+    from pathlib import Path
+    d = yaml.safe_load((Path(__file__).resolve().parents[1] / "scenes" / "small" / "fig07_tension.yaml").read_text())
+    d["stages"] = [{"kind": "consolidation", "duration": 0.05, "output_every": 0.01},
+                   {"kind": "form_links", "tolerance": 0.02},
+                   {"kind": "settle", "duration": 0.01, "output_every": 0.001}]
+    d["block"]["fixed_base"] = False          # fixing the base takes its elements out of the budget
+    sc = scene_from_dict(d, "<sides>")
+    sim = Simulation(sc)
+    res = sim.run(tmp_path)
+    meta_stage = next(st for st in res.meta["stages"] if st["kind"] == "form_links")
+    assert meta_stage["side_contact_energy"] > 0
+    ts = pd.read_csv(tmp_path / "timeseries.csv")
+    e = budget(ts).to_numpy()
+    t = ts["t"].to_numpy()
+    k = int(np.searchsorted(t, meta_stage["t_start"] - 1e-12))
+    jump = abs(e[k + 1] - e[k - 1])
+    flowed = ts["dissipated_energy"].iloc[-1]
+    assert jump < 1e-3 * meta_stage["side_contact_energy"] + 1e-4 * flowed, (jump, meta_stage, flowed)

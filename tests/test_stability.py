@@ -130,3 +130,67 @@ def test_dt_auto_takes_a_fraction_of_the_bound():
     assert sim.dt == pytest.approx(0.3 * sim.dt_bound)
     res = sim.run()
     assert res.meta["dt_auto"] is True and res.meta["dt"] == sim.dt
+
+
+def _packed_hex(thickness, damping, dt, squeeze=0.97, steps=4000):
+    """A hex block of 14 x 12 elements of r = 1 mm with Table 3's soil contacts (dashpots scaled by
+    ``damping``), squeezed by 3 % inside a rim of fixed elements (every element held by six contacts,
+    at rest in equilibrium), no gravity, stirred by 1e-5 m/s of noise."""
+    from native_model.builders import hex_block
+    from native_model.scene import scene_from_dict
+    x, y, _ = hex_block((0.0, 0.0), (0.028, 1.0), R, 12)
+    rim = (x < x.min() + 1.5 * R) | (x > x.max() - 1.5 * R) | (y < y.min() + 0.5 * R) | (y > y.max() - 0.5 * R)
+    rng = np.random.default_rng(1)
+    parts = [{"x": float(a * squeeze), "y": float(b * squeeze), "r": R, "material": "soil",
+              **({"fixed": True} if e else {"vx": float(rng.normal(0, 1e-5)), "vy": float(rng.normal(0, 1e-5))})}
+             for a, b, e in zip(x, y, rim)]
+    soil = {"density": RHO, "kn": 1200.0, "ks": 300.0, "eta_n": 1.3 * damping, "eta_s": 0.65 * damping, "mu": 0.75}
+    d = {"name": "hex", "mass": {"model": "disk", "thickness": thickness}, "gravity": [0.0, 0.0],
+         "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt},
+         "materials": {"soil": soil}, "particles": parts, "checks": {"initial_overlap_tolerance": 0.2}}
+    return Simulation(scene_from_dict(d, "<packed hex>"), allow_unstable_dt=True)
+
+
+def _grows(thickness, damping, dt):
+    sim = _packed_hex(thickness, damping, dt)
+    ok = sim.step_rows(4000)
+    v = float(np.abs(sim.particles.vel).max())
+    return not (ok and math.isfinite(v) and v < 1e-3)       # the noise grew a hundredfold: unstable
+
+
+@pytest.mark.parametrize("thickness", [0.042, 1.0])
+@pytest.mark.parametrize("damping", [1.0, 0.0])
+def test_packed_hex_lattice_blows_up_just_above_the_lattice_bound(thickness, damping):
+    """The assembly bound (stability.lattice_bound: the hex lattice's plane waves) against the
+    observed blow-up of a packed block, for Table 3's element mass and the 1 m disk, with Table 3's
+    dashpots (critical at 42 mm) and without: never below the bound, within 25 % of it (measured
+    1.01-1.03).  The one-contact bound is 3-5 x too optimistic here."""
+    from native_model.stability import lattice_bound
+    m = math.pi * R * R * thickness * RHO
+    b = lattice_bound(1200.0, 300.0, 1.3 * damping, 0.65 * damping, m, m / 2)
+    assert not _grows(thickness, damping, 0.98 * b)
+    assert _grows(thickness, damping, 1.25 * b)
+    lo, hi = 0.98, 1.25
+    for _ in range(5):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if not _grows(thickness, damping, mid * b) else (lo, mid)
+    print(f"disk {thickness} m, dashpots x {damping}: lattice bound {b:.3g} s, blow-up at {lo:.3f}-{hi:.3f} of it, "
+          f"one-contact bound {spring_dashpot_bound(1200.0, 1.3 * damping, m / 2) / b:.2f} of it")
+
+
+def test_a_block_scene_is_bounded_by_its_lattice():
+    """A paper scene (a block) gets lattice bounds: its limiting bound is the packed lattice's, dt: auto
+    takes half of it, and a dt between the lattice and the one-contact bound is refused."""
+    import yaml
+    from pathlib import Path
+    from native_model.scene import scene_from_dict
+    d = yaml.safe_load((Path(__file__).resolve().parents[1] / "scenes" / "paper" / "fig12_simple_soil.yaml").read_text())
+    sim = Simulation(scene_from_dict(d, "<paper>"))
+    lat = [b for b in sim.bounds if b.kind == "lattice"]
+    one = min(b.dt_bound for b in sim.bounds if b.kind != "lattice")
+    assert lat and sim.dt_bound == min(b.dt_bound for b in lat) < 0.5 * one
+    d["time"]["dt"] = "auto"
+    assert Simulation(scene_from_dict(d, "<auto>")).dt == pytest.approx(0.5 * sim.dt_bound, rel=1e-12)
+    d["time"]["dt"] = 0.5 * (sim.dt_bound + one)
+    with pytest.raises(SceneError, match="packed hex lattice"):
+        Simulation(scene_from_dict(d, "<too large>"))
