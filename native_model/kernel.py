@@ -23,7 +23,7 @@ from .laws.bond import bond_shear
 from .laws.normal import normal_spring_dashpot
 from .laws.rolling import rolling_resistance
 from .laws.tangential import tangential_history_slider
-from .laws.tension import maxwell_link
+from .laws.tension import maxwell_link, maxwell_slack_loss
 from .neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
                         segment_closest, transfer_pairs, transfer_wall_pairs)
 from .params import CD, ETA_N, ETA_S, ETA_T, FS_MAX, FT_MAX, KN, KR, KS, KT, MU, MU_R
@@ -151,10 +151,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             if use_tension:
                 if form and P[mi, mj, KT] > 0.0 and (pairs.flags[k] & BROKEN) == 0:
                     pairs.flags[k] |= BONDED
-                if pairs.flags[k] & BONDED:     # a link in contact: unstretched (only links read these);
-                    if pairs.ft[k] != 0.0:      # the energy it still held is lost, and booked
-                        diss += 0.5 * pairs.ft[k] * pairs.ft[k] / P[mi, mj, KT]
-                    pairs.ft[k] = 0.0
+                if pairs.flags[k] & BONDED:     # a link in contact: unstretched (only links read these;
+                    pairs.ft[k] = 0.0           # the last kick apart handed its energy over: see README)
                     pairs.sep[k] = 0.0
             fx = -fn * nx + fs * ny                                         # eq. (6)
             fy = -fn * ny - fs * nx                                         # eq. (7)
@@ -196,8 +194,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
             dsep = sep - pairs.sep[k]
             ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
             if ft < 0.0 and not shear:     # a link only pulls: made across a gap, or relaxed, and
-                dt_loss += 0.5 * ft * ft / kt      # closing, it goes slack instead of pushing apart
-                ft = 0.0
+                dt_loss = maxwell_slack_loss(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])  # closing, it
+                ft = 0.0                   # goes slack instead of pushing the pair apart
             fs = 0.0
             es = 0.0
             ds = 0.0

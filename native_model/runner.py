@@ -140,6 +140,22 @@ def form_links(sim, tolerance):
     return int(np.count_nonzero(sel))
 
 
+def link_keys(sim):
+    """The intact links as a set of element-pair keys."""
+    i, j, _ = sim.links()
+    return set((i.astype(np.int64) << 32 | j.astype(np.int64)).tolist())
+
+
+def crack_count(before, after, breaks):
+    """What the cut did to the links: breaks counts every cut (a pair that breaks, touches, re-links
+    and breaks again counts twice); cracks_open are links of the cut's start that are gone at its
+    end; links_reformed the breaks that did not leave a crack (re-linked since)."""
+    breaks = int(round(breaks))
+    open_ = len(before - after)
+    return {"links_at_start": len(before), "links_at_end": len(after), "link_breaks": breaks,
+            "cracks_open": open_, "links_new": len(after - before), "links_reformed": max(breaks - open_, 0)}
+
+
 def wall_contact_energy(sim, walls):
     """Spring energy (J) of the element contacts with the given walls: normal, tangential, rolling."""
     from .params import KN, KR, KS
@@ -485,6 +501,8 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                     warn_during_run(sim, w)
                 blade["impulse"] = sim.walls.impulse[blade_walls(sim)].sum(axis=0).copy()
                 blade["t"] = sim.steps_done * sim.dt
+                blade["links"] = link_keys(sim)
+                blade["breaks"] = float(sim.acc[kernel.NBROKEN])
             duration = cutting_duration(sim) if st["duration"] == "auto" else st["duration"]
             n_steps = max(1, int(round(duration / sim.dt)))
             spr = max(1, int(round(st["output_every"] / sim.dt)))
@@ -525,6 +543,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             assert sim.steps_done == stage_step0 + n_steps
             if kind == "cutting":
                 set_blade_speed(sim, 0.0)
+                info.update(crack_count(blade["links"], link_keys(sim), sim.acc[kernel.NBROKEN] - blade["breaks"]))
             info["t_end"] = sim.steps_done * sim.dt
             info["packing"] = packing_state(sim, block_height())
             stage_info.append(info)

@@ -214,6 +214,10 @@ def summary(run):
             out[f"packing_{k}"] = pack[k]
     if "max_pair_overlap_ratio" in run.meta:
         out["max_pair_overlap_ratio"] = run.meta["max_pair_overlap_ratio"]
+    cut = run.stage("cutting") or {}
+    for k in ("link_breaks", "cracks_open", "links_reformed", "links_new"):   # native engine's meta
+        if k in cut:
+            out[k] = cut[k]
     if run.has_blade:
         out.update(draft(run))
         out.update(loosening(run))

@@ -103,6 +103,16 @@ class Reference:
         return f, work - (f * f - f_old * f_old) / (2 * kt)
 
     @staticmethod
+    def slack_loss(f_old, dsep, dt, kt, eta):
+        """The dashpot's loss in a step where the closing link's force reaches zero (then slack)."""
+        if math.isinf(eta) or f_old <= 0:
+            return 0.0
+        tau, v = eta / kt, dsep / dt
+        t0 = tau * math.log((f_old - eta * v) / (-eta * v))          # f(t0) = 0
+        one_minus_a = 1 - math.exp(-t0 / tau)
+        return v * (f_old * tau * one_minus_a + eta * v * (t0 - tau * one_minus_a)) + f_old ** 2 / (2 * kt)
+
+    @staticmethod
     def rolling_law(m_old, dth, kr, mu_r, r_eff, fn):
         m = m_old + kr * dth
         cap = mu_r * r_eff * fn
@@ -150,8 +160,6 @@ class Reference:
                     self.dissipated += d1 + d2
                     if self.tension and P[KT] > 0 and key not in self.broken:
                         self.bonded.add(key)
-                    if self.ft.get(key, 0.0) != 0.0:     # a stretched link back in contact: its energy is lost
-                        self.dissipated += 0.5 * self.ft[key] ** 2 / P[KT]
                     self.ft[key] = 0.0
                     self.sep[key] = 0.0
                     fx, fy = -fn * nx + fs * ny, -fn * ny - fs * nx
@@ -179,7 +187,7 @@ class Reference:
                     dsep = sep - self.sep.get(key, 0.0)
                     f, d3 = self.maxwell(f_old, dsep, dt, P[KT], P[ETA_T])
                     if f < 0.0 and not shear:          # a link only pulls: slack, not pushing apart
-                        d3 += 0.5 * f * f / P[KT]
+                        d3 = self.slack_loss(f_old, dsep, dt, P[KT], P[ETA_T])
                         f = 0.0
                     if f > P[FT_MAX]:
                         self._cut(key, f_old, P[KT])

@@ -1,4 +1,6 @@
 """Energy bookkeeping: conservation without dissipation, a closing budget with it."""
+import math
+
 import numpy as np
 import pytest
 
@@ -141,19 +143,19 @@ def test_a_link_made_across_a_gap_pulls_but_never_pushes():
     assert 0 < sim.particles.vel[1, 0] < 0.99 * v and 0 > sim.particles.vel[0, 0] > -0.99 * v
 
 
-def test_a_stretched_link_back_in_contact_books_its_energy():
-    """A link holding f_t when its pair comes into contact is unstretched there (the contact takes
-    over): the energy f_t^2 / (2 k_t) it held is booked as dissipated, exactly (no dashpot, no
-    sliding here, so it is the only loss of the step)."""
-    from native_model import kernel
-    sim = _linked_pair(0.0, 0.0)
-    sim.particles.pos[0, 0] += 1e-7          # now overlapping by 0.2 um: in contact next step
-    sim.particles.pos[1, 0] -= 1e-7
-    ft = 0.01
-    sim.pairs.ft[0] = ft
-    sim.step_rows(1)
-    assert sim.pairs.ft[0] == 0.0
-    assert sim.acc[kernel.DISS] == pytest.approx(ft * ft / (2 * 800.0), rel=1e-12)
+@pytest.mark.parametrize("eta_t,tol", [(None, 2e-6), (2.0, 1e-3), (10.0, 1e-3)])
+def test_a_link_that_returns_to_contact_keeps_the_budget(eta_t, tol):
+    """A pair pulled apart at 0.1 m/s, brought back by its link, through contact and out again, no
+    dashpot in contact: kinetic + elastic + dissipated stays at its start within tol.  The link is
+    unstretched when the pair touches and its stored energy is not booked: the last step apart
+    kicked the pair with the link's force, which hands that energy over (booking it as well drifted
+    the plain spring's budget by 1.7e-6 of E0 against 5.3e-7 without, measured); a Maxwell link has
+    relaxed to slack by then."""
+    sim = _linked_pair(0.0, -0.05, eta_t)
+    ts = sim.run().timeseries
+    e = ts["kinetic_energy"] + ts["elastic_energy"] + ts["dissipated_energy"]
+    assert ts["n_contacts"].max() >= 1 and ts["n_contacts"][-1] == 0     # it touched and parted again
+    assert np.max(np.abs(e - e[0])) < tol * e[0]
 
 
 def test_removing_the_container_sides_books_their_contacts_energy(tmp_path):
@@ -180,3 +182,20 @@ def test_removing_the_container_sides_books_their_contacts_energy(tmp_path):
     jump = abs(e[k + 1] - e[k - 1])
     flowed = ts["dissipated_energy"].iloc[-1]
     assert jump < 1e-3 * meta_stage["side_contact_energy"] + 1e-4 * flowed, (jump, meta_stage, flowed)
+
+
+def test_slack_loss_is_the_dashpot_loss_until_the_force_reaches_zero():
+    """laws.tension.maxwell_slack_loss against a fine explicit integration of the Maxwell element
+    (df/dt = k_t v - f / tau, dashpot loss f^2 / eta_t dt) until f = 0: within 1e-4."""
+    from native_model.laws.tension import maxwell_link, maxwell_slack_loss
+    kt, eta, dt = 800.0, 0.05, 1e-5
+    for f_old, v in ((0.005, -1.0), (0.001, -0.5), (0.0002, -0.05)):
+        assert maxwell_link(f_old, v * dt, dt, kt, eta)[0] < 0          # it goes slack within the step
+        f, loss, h = f_old, 0.0, dt / 200000
+        for _ in range(200000):
+            if f <= 0:
+                break
+            loss += f * f / eta * h
+            f += (kt * v - f * kt / eta) * h
+        assert maxwell_slack_loss(f_old, v * dt, dt, kt, eta) == pytest.approx(loss, rel=1e-4, abs=1e-15)
+    assert maxwell_slack_loss(0.01, -1e-7, dt, kt, math.inf) == 0.0

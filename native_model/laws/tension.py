@@ -34,3 +34,20 @@ def maxwell_link(f_old, dsep, dt, kt, eta_t):
     work = v * (f_old * tau * one_minus_a + eta_t * v * tau * _x_plus_expm1_neg(x))
     stored = (f_new * f_new - f_old * f_old) / (2.0 * kt)
     return f_new, work - stored
+
+
+@njit
+def maxwell_slack_loss(f_old, dsep, dt, kt, eta_t):
+    """Dashpot loss (J) of a step in which a closing link goes slack: the Maxwell force falls from
+    f_old >= 0 to zero at t* inside the step (constant rate v = dsep/dt < 0) and the link carries
+    nothing after it.  Its spring gives back f_old^2 / (2 k_t); the work of the motion on it up to
+    t* is W* = v (f_old tau (1 - a*) + eta_t v (t* - tau (1 - a*))), a* = exp(-t*/tau); the loss is
+    W* + f_old^2 / (2 k_t) (zero for a plain spring: it returns all it held)."""
+    if math.isinf(eta_t) or f_old <= 0.0:
+        return 0.0
+    tau = eta_t / kt
+    v = dsep / dt
+    one_minus_a = f_old / (f_old - eta_t * v)       # f(t*) = 0: a* = -eta v / (f_old - eta v)
+    t_star = -tau * math.log1p(-one_minus_a)
+    work = v * (f_old * tau * one_minus_a + eta_t * v * (t_star - tau * one_minus_a))
+    return work + f_old * f_old / (2.0 * kt)
