@@ -27,7 +27,8 @@ studies:
     scenes: [scenes/paper/fig12_simple_soil.yaml, scenes/paper_blade/bevel_front_fig12_simple_soil.yaml,
              scenes/paper_blade/bevel_both_fig12_simple_soil.yaml]
     comparisons:
-      - {finding: "Fig. 7: without tension the block flows", measure: detached_elements,
+      # (detached elements would say nothing here: without links every element is its own group)
+      - {finding: "Fig. 7: without tension the block flows apart (spread past its edges, m)", measure: spread,
          a: scenes/paper/fig07_no_tension.yaml, b: scenes/paper/fig07_tension.yaml, expect: greater}
       - {finding: "Fig. 7: without tension the block slumps", measure: slump,
          a: scenes/paper/fig07_no_tension.yaml, b: scenes/paper/fig07_tension.yaml, expect: greater}

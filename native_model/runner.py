@@ -487,6 +487,9 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             if kind == "consolidation":
                 sim.settings[kernel.S_FORM] = 0.0      # the block settles before links form
             if kind == "cutting":
+                # the packing the blade meets (also for a run resumed at the cut, which has no
+                # earlier stage of its own)
+                info["packing_before"] = packing_state(sim, block_height())
                 try:
                     blade["x0"], blade["y"] = place_blade(sim)
                 except BlockGone as exc:
@@ -559,9 +562,8 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     meta = sim.meta(status, wall, message)
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
-    before_cut = [st for st in stage_info if st["kind"] != "cutting" and "packing" in st]
-    cut = before_cut and any(st["kind"] == "cutting" for st in stage_info)
-    meta["packing"] = dict(before_cut[-1]["packing"] if cut else packing_state(sim, block_height()),
+    cut = [st for st in stage_info if st["kind"] == "cutting" and "packing_before" in st]
+    meta["packing"] = dict(cut[0].pop("packing_before") if cut else packing_state(sim, block_height()),
                            at="before the cut" if cut else "end")
     meta["max_pair_overlap_ratio"] = overlap["peak"]
     meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness,

@@ -1,8 +1,9 @@
 """The paper's qualitative findings (sec. 4.2) on small scenes, over three poured packings.
 
 Each check runs the small twin of a paper scene (scenes/make_scenes.py, 40 x 30 mm block,
-disk mass 1 m thick, Table 3 parameters) for seeds 1-3 and asserts the finding for every
-seed, with the margin printed.  A finding the engine does not reproduce is marked xfail
+Table 3's parameters and element mass, the 42 mm disk) for seeds 1-3 and asserts the finding for
+every seed, with the margin printed.  The paper-size verdicts over 4 packings are the pipeline's
+findings study (README).  A finding the engine does not reproduce is marked xfail
 (strict) with the measured numbers, and the README says so.
 """
 import sys
@@ -65,18 +66,23 @@ def test_fig7_without_tension_the_block_flows(results):
     assert all(x > 10 * max(y, 1) for x, y in zip(a, b))
 
 
-@pytest.mark.xfail(strict=True, reason="with Table 3's k_t and the per-metre disk mass the linked block "
-                   "still slumps by about a third of its height once the container sides go (README)")
 def test_fig7_with_tension_the_block_keeps_its_shape(results):
+    """With Table 3's element mass the linked poured block holds (with the 1 m disk it slumped by a
+    third: this was a strict xfail until the paper scenes took Table 3's mass)."""
     b = per_seed(results, "tension", "slump")
     print("slump with tension: " + ", ".join(f"seed {s}: {x:.3f}" for s, x in zip(SEEDS, b)))
     assert all(x < 0.10 for x in b)
 
 
-def test_fig8_larger_cd_fewer_detached_elements_larger_groups(results):
+@pytest.mark.xfail(strict=True, reason="with Table 3's element mass the small linked blocks shed no single "
+                   "element at c_d 0.04 or 0.16 (0 vs 0-1 on seeds 1-3): nothing to compare (README)")
+def test_fig8_larger_cd_fewer_detached_elements(results):
     a, b = per_seed(results, "cd04", "detached_elements"), per_seed(results, "cd16", "detached_elements")
     report("detached elements cd 0.04 / 0.16", a, b)
     assert all(x > y for x, y in zip(a, b))
+
+
+def test_fig8_larger_cd_larger_groups(results):
     a, b = per_seed(results, "cd16", "largest_group"), per_seed(results, "cd04", "largest_group")
     report("largest linked group cd 0.16 / 0.04", a, b)
     assert all(x > y for x, y in zip(a, b))
@@ -100,15 +106,21 @@ def test_fig14_closer_roots_raise_it_further(results):
     assert all(x > y for x, y in zip(a, b))
 
 
+@pytest.mark.xfail(strict=True, reason="with Table 3's element mass doubling the speed raises the small cut's "
+                   "draft and loosening on seeds 2 and 3 but not on seed 1 (draft 2.78 vs 2.85 N, porosity after "
+                   "0.380 vs 0.407); at paper size loosening is reproduced over 4 packings, the draft is "
+                   "inconclusive (README)")
 def test_fig13_higher_speed_more_force_and_loosening(results):
     a, b = per_seed(results, "root12_v08", "mean_draft"), per_seed(results, "root12_v04", "mean_draft")
     report("mean draft 0.8 / 0.4 m/s", a, b)
-    assert all(x > y for x, y in zip(a, b))
-    a, b = per_seed(results, "root12_v08", "porosity_after"), per_seed(results, "root12_v04", "porosity_after")
-    report("porosity of the cut zone after, 0.8 / 0.4 m/s", a, b)
-    assert all(x > y for x, y in zip(a, b))
+    c, d = per_seed(results, "root12_v08", "porosity_after"), per_seed(results, "root12_v04", "porosity_after")
+    report("porosity of the cut zone after, 0.8 / 0.4 m/s", c, d)
+    assert all(x > y for x, y in zip(a, b)) and all(x > y for x, y in zip(c, d))
 
 
+@pytest.mark.xfail(strict=True, reason="on the small poured blocks rolling resistance curbs the rotation at the "
+                   "blade on seeds 2 and 3, not on seed 1 (2.82 vs 2.18 rad); at paper size it is reproduced "
+                   "over 4 packings (README)")
 def test_sec42_rolling_resistance_curbs_rotation_at_the_blade(results):
     a = per_seed(results, "rolling", "mean_rotation_touching")
     b = per_seed(results, "root12_v04", "mean_rotation_touching")

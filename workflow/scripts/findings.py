@@ -87,7 +87,8 @@ SCENE_COLUMNS = [("n_particles", "elements"), ("packing_consolidated_height", "c
                  ("link_breaks", "link breaks in cut"), ("cracks_open", "cracks open after"),
                  ("links_reformed", "re-formed"), ("clods", "clods"),
                  ("detached_elements", "detached"), ("porosity_before", "porosity before"),
-                 ("porosity_after", "porosity after"), ("slump", "slump"), ("wall_seconds", "run time (s)")]
+                 ("porosity_after", "porosity after"), ("slump", "slump"), ("spread", "spread (m)"),
+                 ("wall_seconds", "run time (s)")]
 
 
 def scenes_markdown(runs):
