@@ -66,9 +66,14 @@ def compare(runs, c):
 
 
 def pm(m, h):
+    """mean ± half-width, the mean rounded to the interval's second significant digit."""
     if not np.isfinite(m):
         return "-"
-    return f"{m:.3g}" if not np.isfinite(h) else f"{m:.3g} ± {h:.2g}"
+    if not np.isfinite(h) or h <= 0:
+        return f"{m:.4g}" + ("" if not np.isfinite(h) else " ± 0")
+    digits = 1 - int(np.floor(np.log10(h)))
+    dec = max(digits, 0)
+    return f"{round(m, digits):.{dec}f} ± {round(h, digits):.{dec}f}"
 
 
 def findings_markdown(table):
