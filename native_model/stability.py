@@ -118,6 +118,11 @@ def maxwell_bound(kt, eta_t, m, tol=1e-9):
         lo = h
     if hi is None:
         return math.inf
+    return bisect_stable(unstable, lo, hi, tol)
+
+
+def bisect_stable(unstable, lo, hi, tol):
+    """The largest stable h in [lo, hi] (lo stable, hi unstable) to tol relative."""
     while hi - lo > tol * hi:
         mid = 0.5 * (lo + hi)
         if unstable(mid):
@@ -253,14 +258,7 @@ def lattice_bound(kn, ks, cn, cs, m, I_over_r2, tol=1e-4):
     hi = spring_dashpot_bound(kn, cn, m)            # the lattice is never less strict than one contact
     if not math.isfinite(hi):
         return math.inf
-    lo = 0.0
-    while hi - lo > tol * hi:
-        mid = 0.5 * (lo + hi)
-        if unstable(mid):
-            hi = mid
-        else:
-            lo = mid
-    return lo
+    return bisect_stable(unstable, 0.0, hi, tol)
 
 
 def lattice_bounds(scene, P, mass, inertia):
