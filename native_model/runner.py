@@ -234,9 +234,8 @@ def signature(scene):
     """Hash of everything that shapes the state before cutting."""
     raw = json.loads(json.dumps(scene.raw, default=str))
     raw.pop("name", None)
-    if "blade" in raw:
-        for k in ("speed", "ramp"):
-            raw["blade"].pop(k, None)
+    if "blade" in raw:       # placed when the cut starts: only what shapes its walls' list counts
+        raw["blade"] = {k: raw["blade"][k] for k in ("bevel", "contacts", "material") if k in raw["blade"]}
     stages = raw.get("stages", [])
     cut = next((k for k, st in enumerate(stages) if st.get("kind") == "cutting"), len(stages))
     raw["stages"] = stages[:cut]
@@ -383,7 +382,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     steps_at_start = sim.steps_done
     last_print = [t_start]
     status, message = "ok", ""
-    blade = {"x0": 0.0, "y": 0.0, "impulse": np.zeros(2), "t": 0.0}
+    blade = {"impulse": np.zeros(2), "t": 0.0}       # x0, y once the blade is placed
     snap_index = [0]
     stage_info = []
     overlap = {"peak": 0.0, "warned": False}
@@ -405,13 +404,16 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
         if not has_blade:
             return
         idx = blade_walls(sim)
-        x = float(sim.walls.a[idx[0], 0])
+        if "x0" not in blade:        # not placed yet: no position (a resumed run's early rows agree)
+            row.update(blade_x=float("nan"), blade_y=float("nan"), blade_fx=0.0, blade_fy=0.0)
+            return
         imp = sim.walls.impulse[idx].sum(axis=0)
         dt_row = row["t"] - blade["t"]
         f = (imp - blade["impulse"]) / dt_row if dt_row > 0 else np.zeros(2)
         blade["impulse"], blade["t"] = imp.copy(), row["t"]
-        row.update(blade_x=x, blade_y=float(sim.walls.a[idx[0], 1]), blade_fx=float(f[0]),
-                   blade_fy=float(f[1]))
+        # the front face and the tip, whichever side carries the bevel
+        row.update(blade_x=float(sim.walls.a[idx, 0].max()), blade_y=float(sim.walls.a[idx, 1].min()),
+                   blade_fx=float(f[0]), blade_fy=float(f[1]))
 
     def emit(stage, snap, t):
         nonlocal status, message

@@ -221,6 +221,8 @@ def summary(run):
     if run.has_blade:
         out.update(draft(run))
         out.update(loosening(run))
+        # links broken by the cut: every break (the native engine counts them), else the counter's rise
+        out["links_broken"] = out.get("link_breaks", out.get("links_broken_in_cut", out["n_links_broken"]))
         rot = blade_rotation(run)
         rot.pop("touched", None)
         out.update(rot)

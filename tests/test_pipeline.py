@@ -167,3 +167,38 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     assert {p: p.stat().st_mtime_ns for p in done} == stamps           # finished runs were not redone
     assert (wd / "results/compare/summary.csv").exists() and (wd / "results/compare/runs_ok.txt").exists()
     assert not smk(wd, "--configfile", "config/stop.yaml", "-n").stdout.count("job count")  # nothing left
+
+
+def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path):
+    """config/study_example.yaml as shipped: 3 tip angles x 2 depths x 3 packings on the small root-matted
+    scene.  Its summary has one column per varied key, n_seeds and <measure>_mean / _ci95 (the interval
+    recomputed here from its table); the variants of one packing share one consolidation (3 states);
+    the studies the config does not name (the default's bench, convergence) do not run; and two scene
+    files that would share one id are refused with one line naming both."""
+    import pandas as pd
+    from postprocess.stats import mean_ci
+    wd = workdir(tmp_path)
+    smk(wd, "--configfile", "config/study_example.yaml", "-q")
+    out = wd / "results/studies/tip-depth"
+    table, summ = pd.read_csv(out / "table.csv"), pd.read_csv(out / "summary.csv")
+    assert len(table) == 18 and set(table["packing"]) == {0, 1, 2}
+    for col in ("blade.tip_angle", "blade.depth", "n_seeds", "mean_draft_mean", "mean_draft_ci95",
+                "peak_draft_mean", "links_broken_mean", "links_broken_ci95"):
+        assert col in summ.columns
+    assert len(summ) == 6 and (summ["n_seeds"] == 3).all()
+    row = summ.iloc[0]
+    sel = table[(table["blade.tip_angle"] == row["blade.tip_angle"]) & (table["blade.depth"] == row["blade.depth"])]
+    m, h, _ = mean_ci(sel["mean_draft"].tolist())
+    assert row["mean_draft_mean"] == pytest.approx(m, rel=1e-12) and row["mean_draft_ci95"] == pytest.approx(h, rel=1e-9)
+    assert len(list((wd / "results/states").glob("*.npz"))) == 3
+    assert all((out / f"{m}.png").stat().st_size > 10_000 for m in ("mean_draft", "peak_draft", "links_broken"))
+    assert not (wd / "results/bench").exists() and not (wd / "results/studies/convergence").exists()
+    # a scene id two files share is refused, naming both
+    (wd / "mine/small").mkdir(parents=True)
+    shutil.copy(wd / "scenes/small/fig09_root12_v04.yaml", wd / "mine/small/fig09_root12_v04.yaml")
+    cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
+    cfg["scenes"] = ["scenes/small/fig09_root12_v04.yaml", "mine/small/fig09_root12_v04.yaml"]
+    (wd / "config/twice.yaml").write_text(yaml.safe_dump(cfg))
+    p = smk(wd, "--configfile", "config/twice.yaml", "-n", check=False)
+    assert p.returncode != 0
+    assert "scenes/small/fig09_root12_v04.yaml and mine/small/fig09_root12_v04.yaml are both scene" in p.stdout + p.stderr

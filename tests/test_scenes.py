@@ -153,6 +153,18 @@ def test_resume_from_the_consolidated_state_is_bit_identical(tmp_path):
     assert cuts[0]["link_breaks"] == cuts[0]["cracks_open"] + cuts[0]["links_reformed"] > 0
     with pytest.raises(SceneError, match="consolidated from a different scene"):
         Simulation(load_scene(SMALL / "fig14_root08.yaml")).run(tmp_path / "d", resume=state)
+    # a blade of another tip angle and depth (a sweep's variants) resumes from the same state, bit-identical
+    import yaml
+    d = yaml.safe_load((SMALL / "fig09_root12_v04.yaml").read_text())
+    d["blade"].update(tip_angle=30.0, depth=0.010)
+    e, f = tmp_path / "e", tmp_path / "f"
+    Simulation(scene_from_dict(d, "<tip 30>")).run(e, resume=state)
+    Simulation(scene_from_dict(d, "<tip 30>")).run(f)
+    for name in ("timeseries.csv", "final.csv", "links.csv"):
+        assert (e / name).read_bytes() == (f / name).read_bytes()
+    d["blade"]["bevel"] = "both"                     # five walls instead of four: another scene
+    with pytest.raises(SceneError, match="consolidated from a different scene"):
+        Simulation(scene_from_dict(d, "<both>")).run(tmp_path / "g", resume=state)
 
 
 def test_poured_block_is_reproducible_and_polydisperse():

@@ -66,7 +66,8 @@ def test_switching_contact_is_less_stable_than_either_side():
 
 @pytest.mark.parametrize("tau_over_h0", [math.inf, 1.0, 0.01])
 def test_maxwell_link_blow_up_threshold(tau_over_h0):
-    """An element hanging from a fixed one by a Maxwell link, under gravity."""
+    """An element hanging from a fixed one by a Maxwell link, under gravity: the predicted bound is
+    the spectral-radius limit, and the blow-up does not come before it."""
     kt = 12000.0
     h0 = 2 * math.sqrt(M / kt)
     eta = kt * tau_over_h0 * h0
@@ -81,7 +82,11 @@ def test_maxwell_link_blow_up_threshold(tau_over_h0):
     assert spectral_radius(amplification_maxwell(kt, eta, M, 1.001 * b)) > 1
     lim = [x for x in make(1e-9).bounds if x.contact == "soil-soil(fixed)" and x.kind == "tension"][0]
     assert lim.dt_bound == pytest.approx(b, rel=1e-9)
-    assert probes.observed_threshold(make, b) == pytest.approx(1.0, abs=0.1)
+    # a link only pulls: once the growing oscillation swings a damped link's force to zero it goes
+    # slack, which clips the growth, so the blow-up comes later than the linear bound (measured 1.14
+    # of it at tau = h0, 1.39 at tau = 0.01 h0; 1.0 for the plain spring); the bound stays on the safe side
+    observed = probes.observed_threshold(make, b)
+    assert 0.9 <= observed <= (1.1 if math.isinf(eta) else 1.5)
 
 
 # ------------------------------------------------------------ the paper's Table 3

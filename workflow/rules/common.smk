@@ -7,7 +7,9 @@ from pathlib import Path
 
 import yaml
 
-from native_model import Simulation, load_scene
+from snakemake.exceptions import WorkflowError
+
+from native_model import SceneError, Simulation, load_scene, scene_from_dict
 from native_model.resolve import resolved_scene
 from native_model.runner import signature
 
@@ -36,7 +38,20 @@ def scene_id(path):
     return f"{p.parent.name}_{p.stem}"
 
 
-SCENE_FILES = {scene_id(p): p for p in config["scenes"]}
+def unique_ids(paths, where):
+    """scene id -> path; two different files with one id (same folder and file name in two places)
+    are an error, not one job."""
+    ids = {}
+    for p in paths:
+        sid = scene_id(p)
+        if sid in ids and Path(ids[sid]).resolve() != Path(p).resolve():
+            raise WorkflowError(f"config: {where}: {ids[sid]} and {p} are both scene {sid!r} (its id is "
+                                "folder_file): rename one of them")
+        ids[sid] = p
+    return ids
+
+
+SCENE_FILES = unique_ids(config["scenes"], "scenes")
 SCENES = {sid: load_scene(p) for sid, p in SCENE_FILES.items()}
 _CONV = STUDIES.get("convergence") or {}
 # the findings study (config/paper.yaml): each comparison's scenes over several packings
@@ -47,6 +62,53 @@ FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) f
 BASE_FILES = {**SCENE_FILES, **{scene_id(p): p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")]
                                 + FINDING_FILES if p}}
 _LOADED = dict(SCENES)
+unique_ids(list(BASE_FILES.values()), "studies")
+SWEEPS = STUDIES.get("sweeps") or {}
+SWEEP_MEASURES = ("mean_draft", "peak_draft", "links_broken")
+
+
+def _set_key(d, dotted, value, where):
+    """Set a dotted scene key (blade.tip_angle) in a scene dict."""
+    *path, last = dotted.split(".")
+    node = d
+    for k in path:
+        if not isinstance(node.get(k), dict):
+            raise WorkflowError(f"config: {where}: {dotted}: the base scene has no section {k!r}; vary a key "
+                                "of a section it has (e.g. blade.tip_angle)")
+        node = node[k]
+    node[last] = value
+
+
+def sweep_variants(name, study):
+    """sid -> {"values": {key: value}, "packing": k, "yaml": text} of one sweep: every combination of
+    the varied keys on every packing (0: the base's own, k: jittered or poured with seed k)."""
+    import itertools
+    base = yaml.safe_load(Path(study["base"]).read_text())
+    keys = list(study["vary"])
+    out = {}
+    for i, combo in enumerate(itertools.product(*(study["vary"][k] for k in keys))):
+        for k in range(int(study.get("packings", 1))):
+            d = json.loads(json.dumps(base))
+            for key, value in zip(keys, combo):
+                _set_key(d, key, value, f"studies.sweeps.{name}.vary")
+            if k and d["block"].get("packing") == "hex":
+                d["block"].update(jitter=float(study.get("jitter", 0.05)), seed=k)
+            elif k:
+                d["block"]["seed"] = k
+            sid = f"sweep_{name}__v{i:02d}_p{k}"
+            d["name"] = sid
+            text = (f"# {study['base']} with {dict(zip(keys, combo))}, packing {k} (studies.sweeps.{name})\n"
+                    + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
+            try:
+                _LOADED[sid] = scene_from_dict(d, f"studies.sweeps.{name} ({dict(zip(keys, combo))}, packing {k})")
+            except SceneError as exc:
+                raise WorkflowError(str(exc)) from None
+            out[sid] = {"values": dict(zip(keys, combo)), "packing": k, "yaml": text}
+    return out
+
+
+SWEEP_VARIANTS = {name: sweep_variants(name, st) for name, st in SWEEPS.items()}
+SWEEP_OF = {sid: name for name, v in SWEEP_VARIANTS.items() for sid in v}
 
 
 def scene_yaml(sid):
@@ -55,6 +117,8 @@ def scene_yaml(sid):
 
 
 def base_scene(sid):
+    if sid in _LOADED:
+        return _LOADED[sid]
     base = sid.split("__")[0]
     if base not in _LOADED:
         _LOADED[base] = load_scene(BASE_FILES[base])
@@ -107,7 +171,7 @@ def result(sid, engine, name="meta.json"):
 
 # scenes that share everything before cutting share one consolidation (results/states/)
 _GROUPS = {}
-for _sid, _sc in SCENES.items():
+for _sid, _sc in {**SCENES, **{sid: _LOADED[sid] for sid in SWEEP_OF}}.items():
     if any(st["kind"] == "cutting" for st in _sc.stages) and len(_sc.stages) > 1:
         _GROUPS.setdefault(signature(_sc)[:16], []).append(_sid)
 STATE_OF = {sid: sig for sig, members in _GROUPS.items() if len(members) > 1 for sid in members}
@@ -131,6 +195,8 @@ def study_targets():
         t.append("results/studies/extreme_cases.html")
     if FINDINGS:
         t.append("results/studies/findings/table.csv")
+    for name in SWEEPS:
+        t += [f"results/studies/{name}/summary.csv"] + [f"results/studies/{name}/{m}.png" for m in sweep_measures(name)]
     if STUDIES.get("paper_figures"):
         t.append("docs/figures/index.txt")
     if STUDIES.get("bench"):
@@ -148,6 +214,10 @@ def packing_runs(path):
 def findings_inputs(wc):
     sids = {sid for f in FINDING_FILES for sid in packing_runs(f)}
     return sorted(result(sid, "native") for sid in sids)
+
+
+def sweep_measures(name):
+    return list(SWEEPS[name].get("measures", SWEEP_MEASURES))
 
 
 def all_targets():

@@ -163,3 +163,65 @@ rule bench:
         "{params.py} -m benchmarks bench --out {output.bench} --ceiling-out {output.ceiling} --engines {params.engines} "
         "> {log} 2>&1 "
         "|| (tail -5 {log} >&2; exit 1)"
+
+
+rule sweep_variant:
+    """One variant of a sweep (studies.sweeps): the base scene with the varied keys set, on one packing."""
+    output:
+        "results/scenes/sweep_{study}__v{i}_p{k}.yaml",
+    log:
+        "results/logs/sweep_variant_{study}__v{i}_p{k}.log",
+    wildcard_constraints:
+        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+        i=r"[0-9]+",
+        k=r"[0-9]+",
+    params:
+        text=lambda wc: SWEEP_VARIANTS[wc.study][f"sweep_{wc.study}__v{wc.i}_p{wc.k}"]["yaml"],
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/write_text.py"
+
+
+rule sweep_summary:
+    """A sweep's own table (a row per variant and packing), summary (mean and 95 % interval over the
+    packings) and plots (each measure against each varied key)."""
+    input:
+        lambda wc: [result(sid, "native") for sid in SWEEP_VARIANTS[wc.study]],
+    output:
+        table="results/studies/{study}/table.csv",
+        summary=report("results/studies/{study}/summary.csv", caption="../report/sweep.rst",
+                       category="Studies", subcategory="{study}", labels={"study": "{study}", "table": "summary"}),
+    log:
+        "results/logs/sweep_summary_{study}.log",
+    wildcard_constraints:
+        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+    params:
+        variants=lambda wc: {sid: {k: v for k, v in spec.items() if k != "yaml"}
+                             for sid, spec in SWEEP_VARIANTS[wc.study].items()},
+        measures=lambda wc: sweep_measures(wc.study),
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/sweep_summary.py"
+
+
+rule sweep_plot:
+    """One measure of a sweep against each varied key: mean and 95 % interval over the packings."""
+    input:
+        table="results/studies/{study}/table.csv",
+        summary="results/studies/{study}/summary.csv",
+    output:
+        report("results/studies/{study}/{measure}.png", caption="../report/sweep.rst", category="Studies",
+               subcategory="{study}", labels={"study": "{study}", "figure": "{measure}"}),
+    log:
+        "results/logs/sweep_plot_{study}_{measure}.log",
+    wildcard_constraints:
+        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+        measure=r"[a-z_0-9]+",
+    params:
+        varied=lambda wc: list(SWEEPS[wc.study]["vary"]),
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/sweep_plot.py"

@@ -56,6 +56,23 @@ properties:
                     below: {type: number}
                     expect: {enum: [greater, less]}
       paper_figures: {type: boolean}
+      sweeps:
+        type: ["object", "null"]
+        propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9-]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [base, vary]
+          properties:
+            base: {type: string, pattern: "\\.ya?ml$"}
+            vary:
+              type: object
+              minProperties: 1
+              propertyNames: {pattern: "^[a-z_]+(\\.[a-z_0-9]+)+$"}
+              additionalProperties: {type: array, minItems: 1}
+            packings: {type: integer, minimum: 1}
+            jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+            measures: {type: array, items: {type: string, pattern: "^[a-z_0-9]+$"}, minItems: 1}
       stability: {type: boolean}
       extreme_cases: {type: boolean}
       bench: {type: boolean}

@@ -1,0 +1,16 @@
+# A study of your own, the example: the draft of the small root-matted cut against the blade's tip
+# angle and depth, over 3 packings (the scene's hex lattice and two jittered ones).
+#   snakemake --cores 2 --configfile config/study_example.yaml
+# writes results/studies/tip-depth/{table,summary}.csv and one plot per measure. The variants differ
+# only in the blade, so each packing is consolidated once and shared by its six variants.
+engines: [native]
+scenes: [scenes/small/fig09_root12_v04.yaml]
+studies:
+  sweeps:
+    tip-depth:
+      base: scenes/small/fig09_root12_v04.yaml
+      vary:
+        blade.tip_angle: [11.3, 20.0, 30.0]
+        blade.depth: [0.010, 0.012]
+      packings: 3
+      measures: [mean_draft, peak_draft, links_broken]
