@@ -356,6 +356,21 @@ def _wall_d2(pos, i, walls, w):
 
 
 @njit
+def _inside_body(walls, body, x, y):
+    """Is (x, y) inside the closed counter-clockwise polygon of a body's active segments (the blade:
+    left of every segment, and at least three of them)?"""
+    n = 0
+    for q in range(walls.a.shape[0]):
+        if walls.body[q] == body and walls.active[q]:
+            ax = walls.a[q, 0]
+            ay = walls.a[q, 1]
+            if (walls.b[q, 0] - ax) * (y - ay) - (walls.b[q, 1] - ay) * (x - ax) <= 0.0:
+                return False
+            n += 1
+    return n >= 3
+
+
+@njit
 def _body_contact(wp, walls, pos, k, d2, lo, hi, PW, mat):
     """Is wall pair k its body's contact with the element (the closest of the body's segments in the
     element's run [lo, hi) of pairs; ties: the first)?  If so, it takes over the spring of a sibling
@@ -422,7 +437,9 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
             if dq < 0.0:
                 continue
             diss += dq
-        if d2 >= r * r or d2 == 0.0:
+        # a centre pushed inside the blade goes back out through the nearest face, not on through it
+        inside = walls.group[w] == 1 and _inside_body(walls, walls.body[w], pos[i, 0], pos[i, 1])
+        if (d2 >= r * r and not inside) or d2 == 0.0:
             if wp.flags[k] & TOUCHING:
                 diss += _open(wp, k, PW[mat[i], walls.material[w], KS], PW[mat[i], walls.material[w], KR])
             continue
@@ -430,13 +447,17 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
         inv_dist = 1.0 / dist
         nx = dx * inv_dist
         ny = dy * inv_dist
+        if inside:                   # the normal points from the wall into the element's side
+            nx = -nx
+            ny = -ny
+            dist = -dist             # overlap r + distance
         mi = mat[i]
         mw = walls.material[w]
         dvx = vel[i, 0] - walls.vel[w, 0]
         dvy = vel[i, 1] - walls.vel[w, 1]
         v_n = dvx * nx + dvy * ny
         overlap = r - dist
-        arm = r - 0.5 * overlap if contact_arm else r
+        arm = max(r - 0.5 * overlap, 0.0) if contact_arm else r
         v_s = -dvx * ny + dvy * nx + arm * om[i]
         if (wp.flags[k] & TOUCHING) == 0:
             wp.flags[k] |= TOUCHING

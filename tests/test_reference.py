@@ -245,7 +245,8 @@ def test_results_do_not_depend_on_the_skin(scene):
     assert np.array_equal(a.particles.vel, b.particles.vel)
     assert np.array_equal(a.walls.impulse, b.walls.impulse)
     for key in ra.timeseries:
-        assert np.array_equal(ra.timeseries[key], rb.timeseries[key]), key
+        a, b = np.asarray(ra.timeseries[key]), np.asarray(rb.timeseries[key])
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f"), key       # blade_x: nan before the cut
 
 
 def test_bench_reports_the_median_run():

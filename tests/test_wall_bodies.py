@@ -106,3 +106,31 @@ def test_the_blade_is_one_body_and_the_container_sides_are_their_own():
     sc2 = scene_from_dict(d)
     body2 = Simulation(sc2).walls.body
     assert len(set(body2[np.array(sc2.wall_tag) == "blade"])) == 4
+
+
+@pytest.mark.parametrize("contacts", ["body", "segments"])
+def test_an_element_pushed_inside_the_blade_leaves_through_the_nearest_face(contacts):
+    """An element whose centre has been pushed 0.3 r inside the blade's front face (no gravity, at rest,
+    the blade still) is pushed back out in front, through the nearest face.  Before, the contact
+    normal pointed from the element to the nearest point of the face, now behind it: the face pushed
+    the element on through the blade and out of its back.  With the blade as separate segments (YADE's
+    facets) that is still what happens: the check is the closed body's."""
+    from native_model import Simulation, scene_from_dict
+    from native_model.runner import place_blade
+    d = {"name": "inside", "mass": {"model": "disk", "thickness": 0.042}, "gravity": [0.0, 0.0],
+         "time": {"dt": 1e-6, "duration": 1e-3}, "output": {"every": 1e-4},
+         "materials": {"soil": dict(SOIL), "wall": dict(WALL)},
+         "block": {"packing": "hex", "size": [0.008, 0.004], "radius": R, "material": "soil"},
+         "blade": {"material": "wall", "depth": 0.002, "speed": 0.4, "start_gap": 3e-3, "contacts": contacts}}
+    sim = Simulation(scene_from_dict(d, "<inside>"))
+    front, tip = place_blade(sim)
+    p = sim.particles
+    p.pos[1:, 0] += 0.05                                    # the rest of the block out of the way
+    p.pos[0] = (front - 0.3 * R, tip + 10 * R)              # centre 0.3 r behind the front face
+    sim._rebuild_now()
+    sim.step_rows(1000)
+    x = p.pos[0, 0]
+    if contacts == "body":
+        assert x > front + 0.5 * R                          # out in front, and moving away
+    else:
+        assert x < front - 0.35 * R                         # segments: pushed deeper in
