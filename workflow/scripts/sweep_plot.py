@@ -20,6 +20,7 @@ for ax, key in zip(axes[0], keys):
         grp = grp.sort_values(key)
         ax.errorbar(grp[key], grp[f"{m}_mean"], yerr=grp[f"{m}_ci95"].fillna(0), marker="o", capsize=4, label=name)
     ax.plot(table[key], table[m], ".", color="0.6", ms=4, zorder=0, label="each packing")
+    ax.set_xticks(sorted(summ[key].unique()))           # the swept values, not a crowded auto scale
     ax.set_xlabel(key)
     ax.set_ylabel(m)
     ax.grid(alpha=0.3)
