@@ -10,8 +10,11 @@ def cmd_bench(args):
     rows, bounds = run_bench(args.out, ceiling_out, steps=args.steps, full=args.full,
                              engines=tuple(args.engines.split(",")), repeat=args.repeat,
                              repeat_external=args.repeat_external)
-    print(report(rows, bounds))
-    print(f"-> {args.out}, {ceiling_out}", file=sys.stderr)
+    text = report(rows, bounds)
+    print(text)
+    md = Path(args.out).with_name("bench.md")     # the README copies this (tools/readme_tables.py)
+    md.write_text("```\n" + text + "\n```\n")
+    print(f"-> {args.out}, {ceiling_out}, {md}", file=sys.stderr)
     return 0
 
 

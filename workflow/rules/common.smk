@@ -220,6 +220,14 @@ def sweep_measures(name):
     return list(SWEEPS[name].get("measures", SWEEP_MEASURES))
 
 
+def bench_options():
+    """studies.bench: true (the quick bench) or {full: true, repeat_external: 3} (config/bench.yaml)."""
+    b = STUDIES.get("bench")
+    if not isinstance(b, dict):
+        return ""
+    return (" --full" if b.get("full") else "") + f" --repeat-external {int(b.get('repeat_external', 1))}"
+
+
 def all_targets():
     return ([f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
             + ["results/compare/summary.html", "results/compare/runs_ok.txt"] + study_targets())

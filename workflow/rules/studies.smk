@@ -148,6 +148,7 @@ rule bench:
                      subcategory="speed"),
         ceiling=report("results/bench/ceiling.csv", caption="../report/ceiling.rst", category="Studies",
                        subcategory="speed"),
+        markdown="results/bench/bench.md",
     log:
         "results/logs/bench.log",
     # the two cores its 2-thread runs use, so that no job runs beside it there (a pipeline run had
@@ -157,10 +158,12 @@ rule bench:
     params:
         py=PY,
         engines=",".join(ENGINES),
+        options=lambda wc: bench_options(),
     conda:
         "../envs/python.yaml"
     shell:
         "{params.py} -m benchmarks bench --out {output.bench} --ceiling-out {output.ceiling} --engines {params.engines} "
+        "{params.options} "
         "> {log} 2>&1 "
         "|| (tail -5 {log} >&2; exit 1)"
 

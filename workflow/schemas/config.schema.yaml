@@ -75,4 +75,11 @@ properties:
             measures: {type: array, items: {type: string, pattern: "^[a-z_0-9]+$"}, minItems: 1}
       stability: {type: boolean}
       extreme_cases: {type: boolean}
-      bench: {type: boolean}
+      bench:
+        oneOf:
+          - type: boolean
+          - type: object
+            additionalProperties: false
+            properties:
+              full: {type: boolean}
+              repeat_external: {type: integer, minimum: 1}
