@@ -59,10 +59,9 @@ FINDINGS = STUDIES.get("findings") or {}
 FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) for f in (c["a"], c.get("b")) if f]
                                    + FINDINGS.get("scenes", [])))
 # scenes the studies vary (they need not be among the configured scenes)
-BASE_FILES = {**SCENE_FILES, **{scene_id(p): p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")]
-                                + FINDING_FILES if p}}
+_STUDY_FILES = [p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")] + FINDING_FILES if p]
+BASE_FILES = unique_ids(list(config["scenes"]) + _STUDY_FILES, "scenes and studies")
 _LOADED = dict(SCENES)
-unique_ids(list(BASE_FILES.values()), "studies")
 SWEEPS = STUDIES.get("sweeps") or {}
 SWEEP_MEASURES = ("mean_draft", "peak_draft", "links_broken")
 
