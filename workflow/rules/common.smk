@@ -78,6 +78,29 @@ def _set_key(d, dotted, value, where):
     node[last] = value
 
 
+def with_packing(d, k, jitter):
+    """Scene dict d on packing k: 0 as it is; k >= 1 a hex block jittered with seed k (no overlap
+    added, the count kept: native_model.builders.jitter_block), a poured block poured with seed k."""
+    if k and d["block"].get("packing") == "hex":
+        d["block"].update(jitter=float(jitter), seed=k)
+    elif k:
+        d["block"]["seed"] = k
+    return d
+
+
+def packing_yaml(base, k):
+    """The YAML of the findings study's variant {base}__p{k}."""
+    src = BASE_FILES[base]
+    d = yaml.safe_load(Path(src).read_text())
+    if not isinstance(d.get("block"), dict):
+        raise WorkflowError(f"{src}: block: a packing study needs a block section; add one or drop the scene "
+                            "from studies.findings")
+    d = with_packing(d, int(k), FINDINGS.get("jitter", 0.05))
+    d["name"] = f"{d['name']}__p{k}"
+    body = yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
+    return f"# {src}, packing {k} (studies.findings)\n{body}"
+
+
 def sweep_variants(name, study):
     """sid -> {"values": {key: value}, "packing": k, "yaml": text} of one sweep: every combination of
     the varied keys on every packing (0: the base's own, k: jittered or poured with seed k)."""
@@ -90,10 +113,7 @@ def sweep_variants(name, study):
             d = json.loads(json.dumps(base))
             for key, value in zip(keys, combo):
                 _set_key(d, key, value, f"studies.sweeps.{name}.vary")
-            if k and d["block"].get("packing") == "hex":
-                d["block"].update(jitter=float(study.get("jitter", 0.05)), seed=k)
-            elif k:
-                d["block"]["seed"] = k
+            d = with_packing(d, k, study.get("jitter", 0.05))
             sid = f"sweep_{name}__v{i:02d}_p{k}"
             d["name"] = sid
             text = (f"# {study['base']} with {dict(zip(keys, combo))}, packing {k} (studies.sweeps.{name})\n"
@@ -205,7 +225,7 @@ def study_targets():
 
 def packing_runs(path):
     """The runs of one findings scene: the scene itself (packing 0: as configured, the hex lattice)
-    and its seeded variants {scene}__p{k} (results/scenes/, workflow/scripts/make_packing.py)."""
+    and its seeded variants {scene}__p{k} (results/scenes/, common.smk: packing_yaml)."""
     sid = scene_id(path)
     return [sid] + [f"{sid}__p{k}" for k in range(1, int(FINDINGS["packings"]))]
 

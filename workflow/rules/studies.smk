@@ -31,11 +31,11 @@ rule packing_variant:
         base=r"[A-Za-z0-9_\-]+",
         k=r"[0-9]+",
     params:
-        jitter=lambda wc: FINDINGS.get("jitter", 0.05),
+        text=lambda wc: packing_yaml(wc.base, wc.k),
     conda:
         "../envs/python.yaml"
     script:
-        "../scripts/make_packing.py"
+        "../scripts/write_text.py"
 
 
 rule findings:
