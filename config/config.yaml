@@ -21,12 +21,23 @@ scenes:
   - scenes/small/rolling_root12_v04.yaml
 expected: scenes/verification/expected.yaml
 studies:
-  convergence:
-    scenes: [scenes/verification/oblique_sliding.yaml, scenes/verification/normal_damped.yaml]
-    dt_factors: [1.0, 0.5, 0.25, 0.125]
-    cut_scene: scenes/small/cut_no_tension.yaml   # force-curve error against a fine-dt native reference
-    cut_dt_factors: [1.0, 0.5]
-    cut_reference_factor: 0.25
+  work_precision:       # error against stepping time (docs/pipeline.md); the fuller sweep: config/work_precision.yaml
+    fractions: [0.8, 0.4, 0.2, 0.1, 0.05, 0.025]   # dt as fractions of each scene's stable bound
+    replicas: 16          # phase copies per run: the error is their median
+    repeats: 1            # runs per point for the timing (median)
+    scenes:               # the first measure is the headline's
+      - {file: scenes/verification/normal_damped.yaml, measures: [vy]}
+      - {file: scenes/verification/oblique_sliding.yaml, measures: [vy, vx, omega]}
+      - {file: scenes/verification/oblique_sticking.yaml, measures: [vy, vx, omega]}
+      - {file: scenes/verification/rolling.yaml, measures: [dx, vx, omega]}
+      # no analytic answer: native at 1/4 and 1/8 of the finest dt; stopped 1 ms into the contact
+      # (by 20 ms the link has brought the pair to rest, and a resting state has no dt error left)
+      - {file: scenes/verification/two_disks.yaml, measures: [vx, dx], reference: native, duration: 0.006}
+    plateaus:             # why a measure stops falling with dt (a model difference, not an error of dt)
+      omega: "contact-point arm r - overlap/2 against the analytic answer's r"
+      oblique_sticking.vx: "contact-point arm r - overlap/2 against the analytic answer's r"
+      rolling.vx: "contact-point arm: the final rolling state is set by momentum about the contact point at any dt"
+    cut: {scene: scenes/small/cut_no_tension_sphere.yaml, factors: [2, 1], reference_factor: 0.25, packings: 4}
   stability: true
   extreme_cases: true
   bench: true

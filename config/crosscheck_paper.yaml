@@ -6,7 +6,7 @@ scenes:
   - scenes/paper/cut_bonded_yade.yaml
 expected: scenes/verification/expected.yaml
 studies:
-  convergence: null
+  work_precision: null
   stability: false
   extreme_cases: false
   bench: false

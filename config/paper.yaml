@@ -51,7 +51,7 @@ studies:
       - {finding: "Sec. 4.2: rolling resistance curbs rotation at the blade", measure: mean_rotation_touching,
          a: scenes/paper/rolling_root12_v04.yaml, b: scenes/paper/fig09_root12_v04.yaml, expect: less}
   paper_figures: true      # docs/figures/ from the hex runs (workflow/scripts/paper_figures.py)
-  convergence: null
+  work_precision: null
   stability: false
   extreme_cases: false
   bench: false

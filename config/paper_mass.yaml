@@ -11,7 +11,7 @@ scenes:
   - scenes/paper_mass/sphere_fig09_root12_v04.yaml
 expected: scenes/verification/expected.yaml
 studies:
-  convergence: null
+  work_precision: null
   stability: false
   extreme_cases: false
   bench: false

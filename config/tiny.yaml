@@ -7,10 +7,12 @@ scenes:
   - scenes/small/fig13_root12_v08.yaml
 expected: scenes/verification/expected.yaml
 studies:
-  convergence:
-    scenes: [scenes/verification/oblique_sliding.yaml]
-    dt_factors: [1.0, 0.5]
-    cut_scene: null
+  work_precision:
+    fractions: [0.8, 0.4, 0.2, 0.1, 0.05, 0.025]
+    replicas: 4
+    scenes:
+      - {file: scenes/verification/oblique_sliding.yaml, measures: [vy, omega]}
+    plateaus: {omega: "contact-point arm r - overlap/2 against the analytic answer's r"}
   stability: true
   extreme_cases: false
   bench: false

@@ -73,6 +73,15 @@ def parse_thermo(log):
     return blocks
 
 
+def loop_seconds(log):
+    """LIGGGHTS' own timer: the sum of its "Loop time of T on N procs for S steps" lines, one per run."""
+    total = 0.0
+    for line in Path(log).read_text().splitlines():
+        if line.startswith("Loop time of "):
+            total += float(line.split()[3])
+    return total
+
+
 def read_dump(path):
     """[(id, type, x, z, vx, vz, omegay, radius)] sorted by id, from a write_dump of the deck."""
     lines = Path(path).read_text().splitlines()
@@ -240,7 +249,7 @@ def run(args):
             aid, typ, x, z, vx, vz, wy, rad = a
             fh.write(",".join([str(int(aid) - 1), names[int(typ)], x, z, rad, vx, vz, fmt(-float(wy)), "nan",
                                str(int(p["fixed"] or k in base))]) + "\n")
-    meta.update(status="ok", steps=steps, wall_seconds=wall)
+    meta.update(status="ok", steps=steps, wall_seconds=wall, step_seconds=loop_seconds(work / "log.liggghts"))
     if stages:
         meta.update(stages=infos, block=scene.get("block"), blade=scene.get("blade"))
     (out / "meta.json").write_text(json.dumps(meta, indent=2))

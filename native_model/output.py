@@ -8,7 +8,8 @@ DIR/timeseries.csv  one row per output interval (SI units):
     interval that ends at the row; 0 at the first row of the cut)
 DIR/final.csv       id, material, x, y, r, vx, vy, omega, theta, fixed
 DIR/meta.json       engine, engine_version, scene, dt, steps, wall_seconds,
-                    n_particles, status ("running" while it runs, "ok" only
+                    step_seconds (the engine's own step loop: no start-up,
+                    scene building, output or rows), n_particles, status ("running" while it runs, "ok" only
                     for a finished run, else "unstable" / "error"), ...
 
 Floats are written with 17 significant digits, so files of two runs compare

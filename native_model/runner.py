@@ -379,6 +379,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     if sim.progress and sim.compile_seconds > 2.0:
         print(f"[native] {scene.name}: compiled in {sim.compile_seconds:.1f} s", file=sys.stderr, flush=True)
     t_start = time.perf_counter()
+    step_clock = {"seconds": 0.0}          # inside the step loop, without the rows and the output
     steps_at_start = sim.steps_done
     last_print = [t_start]
     status, message = "ok", ""
@@ -530,9 +531,13 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                 emitted = []
 
                 def on_measure(st=st, snap=snap, t_row=t_row):
+                    t_emit = time.perf_counter()
                     emitted.append(emit(st, snap, t_row))
+                    step_clock["seconds"] -= time.perf_counter() - t_emit
                     return emitted[-1]
+                t_loop = time.perf_counter()
                 finite = sim.step_rows(n, on_measure)     # the row is taken at the interval's start
+                step_clock["seconds"] += time.perf_counter() - t_loop
                 if emitted and not emitted[-1]:
                     ok = False
                     break
@@ -562,6 +567,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             writer.close()
     wall = time.perf_counter() - t_start
     meta = sim.meta(status, wall, message)
+    meta["step_seconds"] = step_clock["seconds"]
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
     cut = [st for st in stage_info if st["kind"] == "cutting" and "packing_before" in st]

@@ -52,7 +52,11 @@ def scenes(resolution=200):
                    gravity=(0.0, -9.81), duration=0.03, y0=R - M * 9.81 / kn, dt=2e-6)
     for m in d["materials"].values():
         m["eta_s"] = 2 * 0.5 * math.sqrt(kn / 4 * M / 3.5)
-    out["rolling"] = (d, {"vx": 0.2 * 5 / 7, "vy": 0.0, "omega": -0.2 * 5 / 7 / R})
+    # dx: the distance it travels, sliding until v = omega r at t_r = 2 v0 / (7 mu g), then rolling
+    v0, g, T = 0.2, 9.81, 0.03
+    t_r = 2 * v0 / (7 * mu * g)
+    dx = v0 * t_r - 0.5 * mu * g * t_r ** 2 + v0 * 5 / 7 * (T - t_r)
+    out["rolling"] = (d, {"vx": v0 * 5 / 7, "vy": 0.0, "omega": -v0 * 5 / 7 / R, "dx": dx})
     return out
 
 
@@ -62,7 +66,8 @@ def files():
         out[HERE / f"{name}.yaml"] = ("# Written by scenes/make_verification.py; analytic answer in expected.yaml\n"
                                       + yaml.safe_dump(d, sort_keys=False, default_flow_style=None))
         expected[name] = {k: float(v) for k, v in exp.items()}
-    out[HERE / "expected.yaml"] = ("# Analytic final velocities (vx, vy m/s; omega rad/s) of element 0\n"
+    out[HERE / "expected.yaml"] = ("# Analytic final velocities (vx, vy m/s; omega rad/s) of element 0; dx (m): the\n"
+                                   "# distance it travels (rolling)\n"
                                    + yaml.safe_dump(expected, sort_keys=True))
     return out
 

@@ -59,9 +59,20 @@ def test_pipeline_end_to_end_and_report(tiny):
     assert len(list((tiny / "results/states").glob("*.npz"))) == 1
     m = pd.read_csv(tiny / "results/compare/verification_oblique_sliding/metrics.csv")
     assert (m["error_vx"] < 5e-3).all() and (m["final_omega_vs_native"].abs() < 1e-2).all()
+    # the work-precision table: every engine's sweep, the engines' own stepping time and the process's,
+    # first order or better on vy, the spin's plateau named
+    fractions = yaml.safe_load((tiny / "config/tiny.yaml").read_text())["studies"]["work_precision"]["fractions"]
+    wp = pd.read_csv(tiny / "results/studies/work_precision/table.csv")
+    need = {"scene", "engine", "dt", "step_seconds", "process_seconds", "error", "regime", "observed_order"}
+    assert need <= set(wp.columns) and set(wp["engine"]) == {"native", "yade", "liggghts"}
+    assert (wp["step_seconds"] > 0).all() and (wp["step_seconds"] < wp["process_seconds"]).all()
+    vy = wp[wp["measure"] == "vy"]
+    assert (vy["observed_order"] > 1.0).all() and len(vy) == 3 * len(fractions)
+    omega = wp[(wp["measure"] == "omega") & (wp["regime"] == "plateau")]
+    assert len(omega) and omega["plateau_cause"].str.contains("contact-point arm").all()
     smk(tiny, "--configfile", "config/tiny.yaml", "--report", "report.zip")
     names = zipfile.ZipFile(tiny / "report.zip").namelist()
-    for f in ("overview.png", "metrics.csv", "summary.html", "error_vs_time.png", "map.png"):
+    for f in ("overview.png", "metrics.csv", "summary.html", "work_precision.png", "map.png"):
         assert any(n.endswith(f) for n in names), f
 
 
@@ -82,9 +93,10 @@ def jobs_of(dry_run_stdout):
 def test_rerun_one_engine_reruns_exactly_its_jobs_and_what_depends_on_them(tiny):
     dry = smk(tiny, "--configfile", "config/tiny.yaml", "-n", "--forcerun", "run_yade")
     jobs = jobs_of(dry.stdout)
-    assert jobs.get("run_yade") == 3
+    fractions = yaml.safe_load((tiny / "config/tiny.yaml").read_text())["studies"]["work_precision"]["fractions"]
+    assert jobs.get("run_yade") == 1 + len(fractions)       # the scene and its work-precision sweep
     assert "run_native" not in jobs and "run_liggghts" not in jobs and "native_consolidate" not in jobs
-    assert {"compare_scene", "convergence", "summary_table"} <= set(jobs)
+    assert {"compare_scene", "work_precision", "summary_table"} <= set(jobs)
     native = tiny / "results/verification_oblique_sliding/native/final.csv"
     yade = tiny / "results/verification_oblique_sliding/yade/final.csv"
     t_native, t_yade = native.stat().st_mtime_ns, yade.stat().st_mtime_ns
@@ -102,7 +114,7 @@ def test_a_failing_engine_job_fails_alone(tmp_path):
     (wd / "scenes/verification/unstable_dt.yaml").write_text(yaml.safe_dump(bad))
     cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
     cfg["scenes"] = ["scenes/verification/oblique_sliding.yaml", "scenes/verification/unstable_dt.yaml"]
-    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False, "bench": False}
+    cfg["studies"] = {"work_precision": None, "stability": False, "extreme_cases": False, "bench": False}
     (wd / "config/bad.yaml").write_text(yaml.safe_dump(cfg))
     # without --keep-going the job fails as any snakemake job does, and leaves no result
     p = smk(wd, "--configfile", "config/bad.yaml", check=False)
@@ -131,7 +143,7 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     import time
     wd = workdir(tmp_path)
     cfg = yaml.safe_load((wd / "config/tiny.yaml").read_text())
-    cfg["studies"] = {"convergence": None, "stability": False, "extreme_cases": False, "bench": False}
+    cfg["studies"] = {"work_precision": None, "stability": False, "extreme_cases": False, "bench": False}
     (wd / "config/stop.yaml").write_text(yaml.safe_dump(cfg))
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.Popen([SNAKEMAKE, "--cores", "2", "--configfile", "config/stop.yaml"], cwd=wd, env=env,
@@ -173,7 +185,7 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
     """config/study_example.yaml as shipped: 3 tip angles x 2 depths x 3 packings on the small root-matted
     scene.  Its summary has one column per varied key, n_seeds and <measure>_mean / _ci95 (the interval
     recomputed here from its table); the variants of one packing share one consolidation (3 states);
-    the studies the config does not name (the default's bench, convergence) do not run; and two scene
+    the studies the config does not name (the default's bench, work precision) do not run; and two scene
     files that would share one id are refused with one line naming both."""
     import pandas as pd
     from postprocess.stats import mean_ci
@@ -192,7 +204,7 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
     assert row["mean_draft_mean"] == pytest.approx(m, rel=1e-12) and row["mean_draft_ci95"] == pytest.approx(h, rel=1e-9)
     assert len(list((wd / "results/states").glob("*.npz"))) == 3
     assert all((out / f"{m}.png").stat().st_size > 10_000 for m in ("mean_draft", "peak_draft", "links_broken"))
-    assert not (wd / "results/bench").exists() and not (wd / "results/studies/convergence").exists()
+    assert not (wd / "results/bench").exists() and not (wd / "results/studies/work_precision").exists()
     # a scene id two files share is refused, naming both
     (wd / "mine/small").mkdir(parents=True)
     shutil.copy(wd / "scenes/small/fig09_root12_v04.yaml", wd / "mine/small/fig09_root12_v04.yaml")
@@ -273,7 +285,7 @@ def test_the_report_and_the_summary_in_a_browser(tiny, tmp_path):
         z.extractall(tmp_path / "report")
     page = next((tmp_path / "report").rglob("report.html"))
     dom, log = browse(page, tmp_path / "report.png")
-    for text in ("summary.html", "overview.png", "Agreement metrics", "error_vs_time.png"):
+    for text in ("summary.html", "overview.png", "Agreement metrics", "work_precision.png"):
         assert text in dom, text
     assert not any(e in log for e in LOAD_ERRORS), [line for line in log.splitlines() if any(e in line for e in LOAD_ERRORS)]
     assert (tmp_path / "report.png").stat().st_size > 10_000

@@ -284,6 +284,7 @@ def main():
                                       "output_every": scene["output"]["every"]}]
     block = scene.get("block")
     t0 = time.time()
+    step_seconds = 0.0
     status, message = "ok", ""
     for k, st in enumerate(stages):
         info = {"kind": st["kind"], "t_start": O.iter * dt}
@@ -346,7 +347,9 @@ def main():
                 status, message = "unstable", f"non-finite energy at t = {O.iter * dt:.6g} s"
                 break
             n = min(every, n_steps - done)
-            O.run(n, True)
+            t_loop = time.perf_counter()
+            run_steps(n)
+            step_seconds += time.perf_counter() - t_loop      # YADE's loop alone, no rows
             done += n
         info["t_end"] = O.iter * dt
         meta["stages"].append(info)
@@ -365,11 +368,21 @@ def main():
             fh.write(",".join([str(k), p["material"], fmt(b.state.pos[0]), fmt(b.state.pos[1]), fmt(p["r"]),
                                fmt(b.state.vel[0]), fmt(b.state.vel[1]), fmt(b.state.angVel[2]),
                                fmt(b.state.rot()[2]), str(int(b.state.blockedDOFs == "xyzXYZ"))]) + "\n")
-    meta.update(steps=O.iter, wall_seconds=time.time() - t0, status=status, message=message)
+    meta.update(steps=O.iter, wall_seconds=time.time() - t0, step_seconds=step_seconds, status=status,
+                message=message)
     write_meta()
     if status != "ok":
         sys.stderr.write(f"unstable: {scene_path}: {message}\n")
         sys.exit(3)
+
+
+def run_steps(n):
+    """O.run(n) and wait for it. Not O.run(n, True): its wait polls every 40 ms (measured: 40 calls of
+    8 steps of one sphere take 1.61 s that way, 0.005 s polling every 20 us), so with a row every few
+    steps YADE's time was its wait."""
+    O.run(n)
+    while O.running:
+        time.sleep(2e-5)
 
 
 main()

@@ -3,5 +3,5 @@
 # exactly the jobs that did not finish, instead of refusing with IncompleteFilesException.
 rerun-incomplete: true
 # A config given with --configfile is the whole configuration: it replaces config/config.yaml instead of
-# extending it, so studies it does not ask for (the default's convergence, stability, bench) do not run.
+# extending it, so studies it does not ask for (the default's work precision, stability, bench) do not run.
 replace-workflow-config: true

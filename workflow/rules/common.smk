@@ -54,13 +54,17 @@ def unique_ids(paths, where):
 
 SCENE_FILES = unique_ids(config["scenes"], "scenes")
 SCENES = {sid: load_scene(p) for sid, p in SCENE_FILES.items()}
-_CONV = STUDIES.get("convergence") or {}
+# the work-precision study: verification scenes over a dt sweep from the stable bound down, the cut
+# over packings (studies/work_precision.py)
+WP = STUDIES.get("work_precision") or {}
+WP_SCENES = {scene_id(s["file"]): s for s in WP.get("scenes", [])}
+WP_CUT = WP.get("cut") or {}
 # the findings study (config/paper.yaml): each comparison's scenes over several packings
 FINDINGS = STUDIES.get("findings") or {}
 FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) for f in (c["a"], c.get("b")) if f]
                                    + FINDINGS.get("scenes", [])))
 # scenes the studies vary (they need not be among the configured scenes)
-_STUDY_FILES = [p for p in _CONV.get("scenes", []) + [_CONV.get("cut_scene")] + FINDING_FILES if p]
+_STUDY_FILES = [p for p in [s["file"] for s in WP.get("scenes", [])] + [WP_CUT.get("scene")] + FINDING_FILES if p]
 BASE_FILES = unique_ids(list(config["scenes"]) + _STUDY_FILES, "scenes and studies")
 _LOADED = dict(SCENES)
 SWEEPS = STUDIES.get("sweeps") or {}
@@ -249,11 +253,8 @@ def has_blade(sid):
 
 def study_targets():
     t = []
-    conv = STUDIES.get("convergence")
-    if conv:
-        t.append("results/studies/convergence/error_vs_time.png")
-        if conv.get("cut_scene"):
-            t.append("results/studies/convergence/cut_error_vs_time.png")
+    if WP:
+        t += ["results/studies/work_precision/table.csv", "results/studies/work_precision/cost.md"]
     if STUDIES.get("stability"):
         t.append("results/studies/stability/map.png")
     if STUDIES.get("extreme_cases"):
@@ -300,17 +301,70 @@ def all_targets():
             + ["results/compare/summary.html", "results/compare/runs_ok.txt"] + study_targets())
 
 
-def conv_inputs(wc):
-    conv = STUDIES["convergence"]
-    bases = [scene_id(p) for p in conv["scenes"]]
-    return [result(f"{b}__dt{f:g}", e) for b in bases for f in conv["dt_factors"] for e in engines_for(b)]
+@functools.lru_cache(maxsize=None)
+def wp_bound(base):
+    """The scene's stable step (native's bound over its contacts, s): the sweep's dt are fractions of it."""
+    return float(Simulation(base_scene(base), allow_unstable_dt=True).dt_bound)
 
 
-def cut_inputs(wc):
-    conv = STUDIES["convergence"]
-    base = scene_id(conv["cut_scene"])
-    runs = [result(f"{base}__dt{f:g}", e, "timeseries.csv") for f in conv["cut_dt_factors"] for e in engines_for(base)]
-    return runs + [result(f"{base}__dt{conv['cut_reference_factor']:g}", "native", "timeseries.csv")]
+def wp_fractions(base):
+    """(fractions of the bound the engines run, the native reference's two finer fractions or ())."""
+    f = sorted((float(x) for x in WP["fractions"]), reverse=True)
+    ref = (f[-1] / 4, f[-1] / 8) if WP_SCENES[base].get("reference") == "native" else ()
+    return f, ref
+
+
+def wp_runs():
+    """{sid: (base, engine, fraction, repeat)} of the verification sweep (repeat 0: the run the
+    errors come from; 1 ...: timing repeats), the native reference included."""
+    out = {}
+    for base in WP_SCENES:
+        f, ref = wp_fractions(base)
+        for fr in f:
+            for k in range(int(WP.get("repeats", 1))):
+                sid = f"{base}__wp{fr:g}" + (f"_r{k}" if k else "")
+                for e in engines_for(base):
+                    out[(sid, e)] = (base, e, fr, k)
+        for fr in ref:
+            out[(f"{base}__wp{fr:g}", "native")] = (base, "native", fr, 0)
+    return out
+
+
+def wp_cut_runs():
+    """{(sid, engine): (factor, packing)} of the cut ensembles: every engine at each dt factor, native
+    also at the reference factor."""
+    base = scene_id(WP_CUT["scene"])
+    out = {}
+    for fac in [float(x) for x in WP_CUT["factors"]] + [float(WP_CUT["reference_factor"])]:
+        engines = engines_for(base) if fac != float(WP_CUT["reference_factor"]) else ["native"]
+        for k in range(int(WP_CUT["packings"])):
+            for e in engines:
+                out[(f"{base}__wc{fac:g}_p{k}", e)] = (fac, k)
+    return out
+
+
+def wp_yaml(base, spec):
+    """The YAML of a work-precision variant {base}__{spec}: wp{fraction}[_r{k}] (phase copies at dt =
+    fraction x bound), wc{factor}_p{k} (the cut on packing k at dt x factor)."""
+    from studies import work_precision as wp
+    src = BASE_FILES[base]
+    d = yaml.safe_load(Path(src).read_text())
+    kind, rest = spec[:2], spec[2:]
+    number, _, tail = rest.partition("_")
+    if kind == "wp":
+        f, _ = wp_fractions(base)
+        d = wp.variant(d, float(number), wp_bound(base), int(WP.get("replicas", 16)), max(f) * wp_bound(base),
+                       f"{d['name']}__{spec}", WP_SCENES[base].get("duration"))
+        what = f"{WP.get('replicas', 16)} phase copies at dt = {float(number):g} x the stable bound"
+    else:
+        if d["time"]["dt"] == "auto":
+            raise WorkflowError(f"{src}: time.dt: the cut's dt sweep needs a numeric dt; give time.dt in s")
+        d = with_packing(d, int(tail[1:]), WP_CUT.get("jitter", 0.05))
+        d["time"]["dt"] = float(d["time"]["dt"]) * float(number)
+        d["name"] = f"{d['name']}__{spec}"
+        what = f"packing {tail[1:]}, dt x {float(number):g}"
+    body = yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
+    return f"# {src}, {what} (studies.work_precision)\n{body}"
 
 
 wildcard_constraints:

@@ -10,6 +10,8 @@ rule run_liggghts:
         meta="results/{scene}/liggghts/meta.json",
     log:
         "results/logs/liggghts_{scene}.log",
+    benchmark:                 # the whole process (start-up, scene, output): process_seconds
+        "results/benchmarks/{scene}/liggghts.tsv"
     params:
         py=PY,
     conda:

@@ -28,6 +28,8 @@ rule run_native:
         meta="results/{scene}/native/meta.json",
     log:
         "results/logs/native_{scene}.log",
+    benchmark:                 # the whole process (start-up, scene, output): process_seconds
+        "results/benchmarks/{scene}/native.tsv"
     params:
         py=PY,
         resume=lambda wc, input: f"--resume {input.state[0]}" if input.state else "",

@@ -1,21 +1,23 @@
 # Studies: error against run time over a dt sweep, stability map, extreme cases.
 
 
-rule dt_variant:
-    """A copy of a scene with dt scaled by a factor (the study variant {base}__dt{factor})."""
-    input:
-        lambda wc: BASE_FILES[wc.base],
+rule wp_variant:
+    """A work-precision variant {base}__{spec}: wp{fraction} (phase copies of a verification scene at
+    dt = fraction x its stable bound; _r{k}: a timing repeat) or wc{factor}_p{k} (the cut on packing k
+    at dt x factor)."""
     output:
-        "results/scenes/{base}__dt{factor}.yaml",
+        "results/scenes/{base}__{spec}.yaml",
     log:
-        "results/logs/dt_variant_{base}__dt{factor}.log",
+        "results/logs/wp_variant_{base}__{spec}.log",
     wildcard_constraints:
         base=r"[A-Za-z0-9_\-]+",
-        factor=r"[0-9.e\-]+",
+        spec=r"w[pc][0-9.e\-]+(_[rp][0-9]+)?",
+    params:
+        text=lambda wc: wp_yaml(wc.base, wc.spec),
     conda:
         "../envs/python.yaml"
     script:
-        "../scripts/make_variant.py"
+        "../scripts/write_text.py"
 
 
 rule packing_variant:
@@ -78,39 +80,69 @@ rule paper_figures:
         "../scripts/paper_figures.py"
 
 
-rule convergence:
+rule work_precision:
+    """Error against the engine's own stepping time over a dt sweep from the stable bound down, every
+    verification scene on every engine that runs it: regimes, observed order with its interval."""
     input:
-        conv_inputs,
+        runs=lambda wc: sorted({result(sid, e) for sid, e in wp_runs()} | {result(sid, e, "final.csv") for sid, e in wp_runs()}),
+        scenes=lambda wc: sorted({f"results/scenes/{sid}.yaml" for sid, e in wp_runs()}),
     output:
-        plot=report("results/studies/convergence/error_vs_time.png", caption="../report/convergence.rst",
-                    category="Studies", subcategory="error against run time"),
-        table="results/studies/convergence/table.csv",
+        table="results/studies/work_precision/table.csv",
+        plot=report("results/studies/work_precision/work_precision.png", caption="../report/work_precision.rst",
+                    category="Studies", subcategory="work precision"),
+        dt_plot=report("results/studies/work_precision/error_vs_dt.png", caption="../report/work_precision.rst",
+                       category="Studies", subcategory="work precision"),
     log:
-        "results/logs/convergence.log",
+        "results/logs/work_precision.log",
     params:
-        conv=lambda wc: STUDIES["convergence"],
+        runs=lambda wc: {f"{sid}/{e}": list(v) for (sid, e), v in wp_runs().items()},
+        scenes=lambda wc: {b: dict(s, bound=wp_bound(b)) for b, s in WP_SCENES.items()},
         expected=config.get("expected"),
+        plateaus=lambda wc: WP.get("plateaus", {}),
     conda:
         "../envs/python.yaml"
     script:
-        "../scripts/convergence.py"
+        "../scripts/work_precision.py"
 
 
-rule cut_convergence:
+rule work_precision_cut:
+    """The cut as an ensemble: the error of the mean draft over packings against native's fine-dt
+    ensemble on the same packings, with its 95 % interval, against the stepping time."""
     input:
-        cut_inputs,
+        lambda wc: sorted({result(sid, e, n) for sid, e in wp_cut_runs() for n in ("meta.json", "timeseries.csv")}),
     output:
-        plot=report("results/studies/convergence/cut_error_vs_time.png", caption="../report/cut_convergence.rst",
-                    category="Studies", subcategory="error against run time"),
-        table="results/studies/convergence/cut_table.csv",
+        table="results/studies/work_precision/cut_table.csv",
+        plot=report("results/studies/work_precision/cut.png", caption="../report/work_precision_cut.rst",
+                    category="Studies", subcategory="work precision"),
     log:
-        "results/logs/cut_convergence.log",
+        "results/logs/work_precision_cut.log",
     params:
-        conv=lambda wc: STUDIES["convergence"],
+        runs=lambda wc: {f"{sid}/{e}": list(v) for (sid, e), v in wp_cut_runs().items()},
+        cut=WP_CUT,
     conda:
         "../envs/python.yaml"
     script:
-        "../scripts/cut_convergence.py"
+        "../scripts/work_precision_cut.py"
+
+
+rule work_precision_cost:
+    """The headline: each engine's stepping time to reach 1 % (or the finest error every engine
+    reaches) on each scene."""
+    input:
+        table="results/studies/work_precision/table.csv",
+        cut=lambda wc: ["results/studies/work_precision/cut_table.csv"] if WP_CUT else [],
+    output:
+        csv=report("results/studies/work_precision/cost.csv", caption="../report/work_precision_cost.rst",
+                   category="Studies", subcategory="work precision"),
+        markdown="results/studies/work_precision/cost.md",
+    log:
+        "results/logs/work_precision_cost.log",
+    params:
+        target=WP.get("target", 0.01),
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/work_precision_cost.py"
 
 
 rule stability_map:

@@ -10,6 +10,8 @@ rule run_yade:
         meta="results/{scene}/yade/meta.json",
     log:
         "results/logs/yade_{scene}.log",
+    benchmark:                 # the whole process (start-up, scene, output): process_seconds
+        "results/benchmarks/{scene}/yade.tsv"
     params:
         py=PY,
     conda:

@@ -18,18 +18,44 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      convergence:
+      work_precision:
         oneOf:
           - type: "null"
           - type: object
             additionalProperties: false
-            required: [scenes, dt_factors]
+            required: [fractions, scenes]
             properties:
-              scenes: {type: array, items: {type: string}}
-              dt_factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 2}
-              cut_scene: {type: ["string", "null"]}
-              cut_dt_factors: {type: array, items: {type: number, exclusiveMinimum: 0}}
-              cut_reference_factor: {type: number, exclusiveMinimum: 0}
+              fractions:
+                description: dt as fractions of each scene's stable bound, at least 6 over 1.5 decades
+                type: array
+                items: {type: number, exclusiveMinimum: 0, maximum: 1}
+                minItems: 6
+              replicas: {type: integer, minimum: 1}
+              repeats: {type: integer, minimum: 1}
+              target: {type: number, exclusiveMinimum: 0}
+              scenes:
+                type: array
+                minItems: 1
+                items:
+                  type: object
+                  additionalProperties: false
+                  required: [file, measures]
+                  properties:
+                    file: {type: string, pattern: "\\.ya?ml$"}
+                    measures: {type: array, minItems: 1, items: {enum: [vx, vy, omega, dx]}}
+                    reference: {enum: [native]}
+                    duration: {type: number, exclusiveMinimum: 0, description: "end the variant here (s)"}
+              plateaus: {type: object, additionalProperties: {type: string}}
+              cut:
+                type: ["object", "null"]
+                additionalProperties: false
+                required: [scene, factors, reference_factor, packings]
+                properties:
+                  scene: {type: string, pattern: "\\.ya?ml$"}
+                  factors: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1}
+                  reference_factor: {type: number, exclusiveMinimum: 0}
+                  packings: {type: integer, minimum: 2}
+                  jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
       findings:
         oneOf:
           - type: "null"
