@@ -51,7 +51,7 @@ def native(scene, out, threads):
     if rc != 0:
         raise RuntimeError(err)
     m = json.loads((out / "meta.json").read_text())
-    loop = m["wall_seconds"] - (m["compile_seconds"] or 0.0)
+    loop = m["step_seconds"]     # the step loop (the compile, rows and output left out)
     return {"steps": m["steps"] - 1, "n": m["n_particles"], "loop_seconds": loop, "peak_rss_mb": rss,
             "compile_seconds": m["compile_seconds"], "process_seconds": wall}
 
@@ -62,7 +62,8 @@ def yade(scene_json, out):
     if rc != 0:
         raise RuntimeError(err[-500:])
     m = json.loads((out / "meta.json").read_text())
-    return {"steps": m["steps"], "n": m["n_particles"], "loop_seconds": m["wall_seconds"], "peak_rss_mb": rss,
+    # YADE's O.run alone (the adapter's rows between runs left out, as native's and LIGGGHTS' are)
+    return {"steps": m["steps"], "n": m["n_particles"], "loop_seconds": m["step_seconds"], "peak_rss_mb": rss,
             "compile_seconds": 0.0, "process_seconds": wall}
 
 

@@ -35,6 +35,7 @@ def resolved_scene(sim):
                  "duration": s.duration},
         "stages": s.stages, "block": s.block, "roots": s.roots, "blade": s.blade,
         "initial_links": [list(p) for p in s.initial_links],
+        "initial_link_pairs": [list(p) for p in s.initial_link_pairs],
         "output": {"every": s.output_every},
         "laws": s.laws, "links": {"relink": s.relink, "form_on_contact": s.form_on_contact},
         "integrator": {"local_damping": s.local_damping},

@@ -21,6 +21,7 @@ from .errors import SceneError, UnstableRun
 from .output import TIMESERIES_COLUMNS, ResultDir, TimeseriesWriter, write_final, write_meta
 from .sanity import OVERLAP_LIMIT, max_pair_overlap, packing_state
 from .snapshots import write_links, write_snapshot
+from .params import CD
 from .state import BONDED, BROKEN
 
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
@@ -224,6 +225,24 @@ def link_material_pairs(sim, pairs, tolerance=1e-6):
     d = np.hypot(*(p.pos[j] - p.pos[i]).T)
     sr = p.radius[i] + p.radius[j]
     sel = ok & (d <= (1.0 + tolerance) * sr) & (sim.P[mi, mj, 5] > 0)
+    pr.flags[:n][sel] |= BONDED
+    pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
+    return int(np.count_nonzero(sel))
+
+
+def link_element_pairs(sim, wanted, reach):
+    """Initial links along grown roots: the given element pairs (i, j), each linked at its present
+    gap when it is a pair of the neighbour list within reach(i, j) (centre distance). Returns the
+    number linked."""
+    p, pr = sim.particles, sim.pairs
+    n = pr.n[0]
+    i, j = pr.i[:n].astype(np.int64), pr.j[:n].astype(np.int64)
+    key = np.minimum(i, j) * p.radius.size + np.maximum(i, j)
+    w = np.asarray(wanted, np.int64).reshape(-1, 2)
+    want = np.minimum(w[:, 0], w[:, 1]) * p.radius.size + np.maximum(w[:, 0], w[:, 1])
+    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+    sr = p.radius[i] + p.radius[j]
+    sel = np.isin(key, want) & (d <= reach(i, j)) & (sim.P[p.material[i], p.material[j], 5] > 0)
     pr.flags[:n][sel] |= BONDED
     pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
     return int(np.count_nonzero(sel))
@@ -465,6 +484,13 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension and scene.form_on_contact else 0.0
             if scene.initial_links:
                 link_material_pairs(sim, scene.initial_links)
+            if scene.initial_link_pairs:
+                pm, rad = sim.particles.material, sim.particles.radius
+                made = link_element_pairs(sim, scene.initial_link_pairs, lambda i, j: (
+                    1.0 + sim.P[pm[i], pm[j], CD]) * (rad[i] + rad[j]) * (1.0 + 1e-9))
+                if made < len(scene.initial_link_pairs):
+                    warn_during_run(sim, f"{len(scene.initial_link_pairs) - made} of {len(scene.initial_link_pairs)} "
+                                    "root links could not be made (the pair is not within the link's reach)")
         for k in range(first_stage, len(stages)):
             st = stages[k]
             last = k == len(stages) - 1

@@ -70,6 +70,19 @@ def _frame(ax, run):
     ax.set_ylabel("y (m)")
 
 
+def snapshot_panel(ax, run, index, colour_by="material", vmax=None, frame=None):
+    """One snapshot on ax: the elements (soil and roots in two colours, or coloured by a column), the
+    blade where it was, the block's frame; returns the elements' PatchCollection."""
+    row = run.snapshots[run.snapshots["index"] == index].iloc[0]
+    pc = draw_elements(ax, run.snapshot(index) if frame is None else frame, colour_by, vmax)
+    patch = _blade_patch(run, row["blade_x"]) if row["stage"] == "cutting" else None
+    if patch is not None:
+        ax.add_patch(patch)
+    _frame(ax, run)
+    ax.set_title(f"t = {row['t']:.3f} s ({row['stage']})", fontsize=9)
+    return pc
+
+
 def snapshots(run, out, indices=None, colour_by="material", ncols=3):
     """Several snapshots of the block side by side (Fig. 9: soil and roots in two colours;
     colour_by='fcontact': the contact force each element carries, Figs. 10, 12-14)."""
@@ -84,13 +97,7 @@ def snapshots(run, out, indices=None, colour_by="material", ncols=3):
     fig, axes = plt.subplots(nrows, ncols, figsize=(4.2 * ncols, 3.2 * nrows), squeeze=False)
     pc = None
     for ax, df, i in zip(axes.flat, frames, indices):
-        row = snaps[snaps["index"] == i].iloc[0]
-        pc = draw_elements(ax, df, colour_by, vmax)
-        patch = _blade_patch(run, row["blade_x"]) if row["stage"] == "cutting" else None
-        if patch is not None:
-            ax.add_patch(patch)
-        _frame(ax, run)
-        ax.set_title(f"t = {row['t']:.3f} s ({row['stage']})", fontsize=9)
+        pc = snapshot_panel(ax, run, i, colour_by, vmax, frame=df)
     for ax in list(axes.flat)[len(frames):]:
         ax.axis("off")
     if colour_by != "material" and pc is not None:

@@ -12,7 +12,7 @@ def bond_problem(scene):
     by form_links, never re-formed, between elements of one radius per material."""
     if scene["links"].get("relink", True) or scene["links"].get("form_on_contact", True):
         return "links re-form on contact (set links: {relink: false, form_on_contact: false})"
-    if scene.get("initial_links"):
+    if scene.get("initial_links") or scene.get("initial_link_pairs"):
         return "links exist from t = 0 (roots)"
     radii = {}
     for p in scene["particles"]:

@@ -63,8 +63,13 @@ WP_CUT = WP.get("cut") or {}
 FINDINGS = STUDIES.get("findings") or {}
 FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) for f in (c["a"], c.get("b")) if f]
                                    + FINDINGS.get("scenes", [])))
+# the root-density study (config/real_roots.yaml): straight and grown roots over packings, against
+# root length density
+ROOT_STUDY = STUDIES.get("root_density") or {}
+ROOT_FILES = list(dict.fromkeys(ROOT_STUDY.get("straight", []) + ROOT_STUDY.get("grown", [])))
 # scenes the studies vary (they need not be among the configured scenes)
-_STUDY_FILES = [p for p in [s["file"] for s in WP.get("scenes", [])] + [WP_CUT.get("scene")] + FINDING_FILES if p]
+_STUDY_FILES = [p for p in [s["file"] for s in WP.get("scenes", [])] + [WP_CUT.get("scene")] + FINDING_FILES
+                + ROOT_FILES if p]
 BASE_FILES = unique_ids(list(config["scenes"]) + _STUDY_FILES, "scenes and studies")
 _LOADED = dict(SCENES)
 SWEEPS = STUDIES.get("sweeps") or {}
@@ -85,7 +90,11 @@ def _set_key(d, dotted, value, where):
 
 def with_packing(d, k, jitter):
     """Scene dict d on packing k: 0 as it is; k >= 1 a hex block jittered with seed k (no overlap
-    added, the count kept: native_model.builders.jitter_block), a poured block poured with seed k."""
+    added, the count kept: native_model.builders.jitter_block), a poured block poured with seed k;
+    a grown root mat is grown anew (its seed + 1000 k: plant j of it takes seed + 1000 k + j)."""
+    roots = d.get("roots")
+    if k and isinstance(roots, dict) and roots.get("architecture") == "cplantbox":
+        roots["seed"] = int(roots.get("seed", 1)) + 1000 * int(k)
     if k and d["block"].get("packing") == "hex":
         d["block"].update(jitter=float(jitter), seed=k)
     elif k:
@@ -100,10 +109,11 @@ def packing_yaml(base, k):
     if not isinstance(d.get("block"), dict):
         raise WorkflowError(f"{src}: block: a packing study needs a block section; add one or drop the scene "
                             "from studies.findings")
-    d = with_packing(d, int(k), FINDINGS.get("jitter", 0.05))
+    study = FINDINGS if base in {scene_id(f) for f in FINDING_FILES} else ROOT_STUDY
+    d = with_packing(d, int(k), study.get("jitter", 0.05))
     d["name"] = f"{d['name']}__p{k}"
     body = yaml.safe_dump(d, sort_keys=False, default_flow_style=None)
-    return f"# {src}, packing {k} (studies.findings)\n{body}"
+    return f"# {src}, packing {k} ({'studies.findings' if study is FINDINGS else 'studies.root_density'})\n{body}"
 
 
 def sweep_variants(name, study):
@@ -261,6 +271,9 @@ def study_targets():
         t.append("results/studies/extreme_cases.html")
     if FINDINGS:
         t.append("results/studies/findings/table.csv")
+    if ROOT_STUDY:
+        t += ["results/studies/root_density/summary.csv", "results/studies/root_density/measures_vs_rld.png",
+              "results/studies/root_density/snapshots.png"]
     for name in SWEEPS:
         t += [f"results/studies/{name}/summary.csv"] + [f"results/studies/{name}/{m}.png" for m in sweep_measures(name)]
     for name in THEORY:
@@ -272,11 +285,15 @@ def study_targets():
     return t
 
 
-def packing_runs(path):
-    """The runs of one findings scene: the scene itself (packing 0: as configured, the hex lattice)
-    and its seeded variants {scene}__p{k} (results/scenes/, common.smk: packing_yaml)."""
+def packing_runs(path, study=None):
+    """The runs of one findings (or root-density) scene: the scene itself (packing 0: as configured,
+    the hex lattice) and its seeded variants {scene}__p{k} (results/scenes/, common.smk: packing_yaml)."""
     sid = scene_id(path)
-    return [sid] + [f"{sid}__p{k}" for k in range(1, int(FINDINGS["packings"]))]
+    return [sid] + [f"{sid}__p{k}" for k in range(1, int((study or FINDINGS)["packings"]))]
+
+
+def root_density_inputs(wc):
+    return sorted({result(sid, "native") for f in ROOT_FILES for sid in packing_runs(f, ROOT_STUDY)})
 
 
 def findings_inputs(wc):

@@ -64,6 +64,31 @@ rule findings:
         "../scripts/findings.py"
 
 
+rule root_density:
+    """Straight roots (the paper's spacings) and grown root mats (CPlantBox) over packings: draft, links
+    broken and loosening against root length density, one axis for both kinds."""
+    input:
+        root_density_inputs,
+    output:
+        table="results/studies/root_density/table.csv",
+        summary=report("results/studies/root_density/summary.csv", caption="../report/root_density.rst",
+                       category="Real roots", labels={"table": "root density"}),
+        plot=report("results/studies/root_density/measures_vs_rld.png", caption="../report/root_density.rst",
+                    category="Real roots", labels={"figure": "measures against root length density"}),
+        snapshots=report("results/studies/root_density/snapshots.png", caption="../report/root_snapshots.rst",
+                         category="Real roots", labels={"figure": "grown root mats cut"}),
+        markdown="results/studies/root_density/summary.md",
+    log:
+        "results/logs/root_density.log",
+    params:
+        study=ROOT_STUDY,
+        scene_ids={f: scene_id(f) for f in ROOT_FILES},
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/root_density.py"
+
+
 rule paper_figures:
     """The README's figures (docs/figures/) from the paper-size runs on the hex lattice."""
     input:

@@ -81,6 +81,17 @@ properties:
                     b: {type: string, pattern: "\\.ya?ml$"}
                     below: {type: number}
                     expect: {enum: [greater, less]}
+      root_density:
+        oneOf:
+          - type: "null"
+          - type: object
+            additionalProperties: false
+            required: [packings, grown]
+            properties:
+              packings: {type: integer, minimum: 2}
+              jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
+              straight: {type: array, items: {type: string, pattern: "\\.ya?ml$"}}
+              grown: {type: array, minItems: 1, items: {type: string, pattern: "\\.ya?ml$"}}
       paper_figures: {type: boolean}
       sweeps:
         type: ["object", "null"]
