@@ -1,5 +1,5 @@
 # The fuller work-precision study (docs/pipeline.md): 9 steps over 2.4 decades of dt, 32 phase copies,
-# timing as the median of 3 runs, the cut over 8 packings at 4 dt. About 25 minutes on 2 cores.
+# timing as the median of 3 runs, the cut over 8 packings at 4 dt. 15 min on 2 cores (measured at 0b074e3).
 #   snakemake --cores 2 --configfile config/work_precision.yaml
 engines: [native, yade, liggghts]
 scenes: [scenes/verification/normal_damped.yaml]

@@ -6,7 +6,8 @@ private cold cache gives.
 Before the fix (jit.py: the parallel runtime started before any kernel loads, index writes under
 a lock) the killed-compile round reproduced the issue's segmentation fault (exit 139) on the
 second run after the kill, and staggered starts aborted with ``Symbol not found: allocate_sched``.
-Two rounds, each on a cold cache of its own: ~2 min each on 2 cores (cold compiles).  The second
+Two rounds, each on a cold cache of its own: ~2 min each on 2 cores (cold compiles); the default run
+holds the staggered one.  The second
 also truncates a cache entry and its index: the next run recompiles it with one warning line."""
 import os
 import subprocess
@@ -71,7 +72,9 @@ def run_alone(scenes, tmp, cache, tag):
     return outs
 
 
-@pytest.mark.parametrize("round_", ["together", "staggered_with_a_kill"])
+# "together" (every process starting at once) is the milder round: the staggered round with a kill is the
+# one that reproduced both failures, so only it is in the default run (the other: pytest -m slow)
+@pytest.mark.parametrize("round_", [pytest.param("together", marks=pytest.mark.slow), "staggered_with_a_kill"])
 def test_concurrent_cold_compiles_leave_a_correct_cache(tmp_path, scenes, round_):
     cache = tmp_path / "cache"
     procs = {}
