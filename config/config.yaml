@@ -37,7 +37,7 @@ studies:
       omega: "contact-point arm r - overlap/2 against the analytic answer's r"
       oblique_sticking.vx: "contact-point arm r - overlap/2 against the analytic answer's r"
       rolling.vx: "contact-point arm: the final rolling state is set by momentum about the contact point at any dt"
-    cut: {scene: scenes/small/cut_no_tension_sphere.yaml, factors: [2, 1], reference_factor: 0.25, packings: 4}
+    cut: {scene: scenes/small/cut_no_tension_sphere.yaml, factors: [2, 1], reference_factor: 0.25, packings: 8}
   stability: true
   extreme_cases: true
   bench: true
