@@ -112,3 +112,7 @@ def test_tiny_config_through_the_slurm_profile_equals_a_local_run(tmp_path):
     finally:
         subprocess.run(["pkill", "-x", "slurmd"], check=False)
         subprocess.run(["pkill", "-x", "slurmctld"], check=False)
+        # the test's slurm.conf goes with its cluster: left behind, it points every later `scontrol`
+        # (Snakemake's SLURM plugin asks it at import) at a controller that is gone, ~9 s a snakemake start
+        if CONF.exists() and MARK in CONF.read_text():
+            CONF.unlink()

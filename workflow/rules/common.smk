@@ -28,6 +28,7 @@ os.environ.setdefault("RMS_RECORD_FAILURES", "0")
 
 envvars:
     "RMS_RECORD_FAILURES",
+    "RMS_CONFIG",
 
 ENGINES = list(config["engines"])
 STUDIES = config.get("studies") or {}
