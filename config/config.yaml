@@ -24,7 +24,7 @@ studies:
   work_precision:       # error against stepping time (docs/pipeline.md); the fuller sweep: config/work_precision.yaml
     fractions: [0.8, 0.4, 0.2, 0.1, 0.05, 0.025]   # dt as fractions of each scene's stable bound
     replicas: 16          # phase copies per run: the error is their median
-    repeats: 1            # runs per point for the timing (median)
+    repeats: 3            # runs per point for the timing (the median: every verification run is short)
     scenes:               # the first measure is the headline's
       - {file: scenes/verification/normal_damped.yaml, measures: [vy]}
       - {file: scenes/verification/oblique_sliding.yaml, measures: [vy, vx, omega]}
