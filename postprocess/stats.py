@@ -22,6 +22,20 @@ def t975(df):
     return 1.959964 + 2.37 / df          # within 1e-3 of the exact quantile beyond df = 30
 
 
+def line(x, y):
+    """Least squares y = a x + b: (a, b, covariance of (a, b), residual degrees of freedom).  With two
+    points the line is exact and the covariance unknown (nan)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    n = len(x)
+    X = np.column_stack([x, np.ones(n)])
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    dof = n - 2
+    if dof < 1:
+        return float(coef[0]), float(coef[1]), np.full((2, 2), math.nan), dof
+    s2 = float(np.sum((y - X @ coef) ** 2) / dof)
+    return float(coef[0]), float(coef[1]), s2 * np.linalg.inv(X.T @ X), dof
+
+
 def mean_ci(values):
     """(mean, half-width of the 95 % interval, n) of the finite values; half-width nan below 2."""
     v = np.asarray([x for x in values if x is not None and math.isfinite(x)], float)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from postprocess.analysis import smooth  # noqa: F401  (also fit.smooth for the lab)
-from postprocess.stats import t975
+from postprocess.stats import line, t975  # noqa: F401  (line: also fit.line for the lab)
 
 
 def value(v, se, dof, source, n):
@@ -24,20 +24,6 @@ def mean_value(xs, source):
     n = len(x)
     se = float(x.std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
     return value(float(x.mean()), se, n - 1, source, n)
-
-
-def line(x, y):
-    """Least squares y = a x + b: (a, b, covariance of (a, b), residual degrees of freedom).  With two
-    points the line is exact and the covariance unknown (nan)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    n = len(x)
-    X = np.column_stack([x, np.ones(n)])
-    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
-    dof = n - 2
-    if dof < 1:
-        return float(coef[0]), float(coef[1]), np.full((2, 2), math.nan), dof
-    s2 = float(np.sum((y - X @ coef) ** 2) / dof)
-    return float(coef[0]), float(coef[1]), s2 * np.linalg.inv(X.T @ X), dof
 
 
 def mohr_coulomb(sigma3, sigma1, source):

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from postprocess.stats import t975
+from postprocess.stats import line, t975
 
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 MEASURES = ("vx", "vy", "omega", "dx")
@@ -108,18 +108,10 @@ def errors(value, exact, scale):
 
 def line_fit(x, y):
     """Least-squares slope of y on x with the half-width of its 95 % interval (nan below 3 points)."""
-    x, y = np.asarray(x, float), np.asarray(y, float)
-    n = len(x)
-    if n < 2:
+    if len(x) < 2:
         return float("nan"), float("nan")
-    A = np.vstack([x, np.ones(n)]).T
-    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-    if n < 3:
-        return float(coef[0]), float("nan")
-    res = y - A @ coef
-    s2 = float(res @ res) / (n - 2)
-    se = math.sqrt(s2 / float(((x - x.mean()) ** 2).sum()))
-    return float(coef[0]), float(t975(n - 2) * se)
+    slope, _, cov, dof = line(x, y)
+    return slope, (float(t975(dof) * math.sqrt(cov[0, 0])) if dof >= 1 else float("nan"))
 
 
 def classify(dt, error, ok, floor=0.0, exact_level=1e-12, flat=0.75, plateau_margin=3.0):
