@@ -43,19 +43,21 @@ class RootSystem3D:
     roots: List[Root3D] = field(default_factory=list)
     source: dict = field(default_factory=dict)
 
-    def length(self):
-        return float(sum(np.linalg.norm(np.diff(r.points, axis=0), axis=1).sum() for r in self.roots))
-
 
 def cplantbox_version():
     from importlib.metadata import version
     return version("cplantbox")
 
 
-def shipped_file(name):
-    """A file CPlantBox ships in its root-system parameter folder (RSML examples too), else the name."""
+def _shipped():
+    """CPlantBox's root-system parameter folder (its RSML examples are there too)."""
     import plantbox
-    f = Path(plantbox.__file__).parent / "modelparameter" / "structural" / "rootsystem" / name
+    return Path(plantbox.__file__).parent / "modelparameter" / "structural" / "rootsystem"
+
+
+def shipped_file(name):
+    """A file CPlantBox ships in its root-system parameter folder, else the name."""
+    f = _shipped() / name
     return f if f.is_file() else Path(name)
 
 
@@ -65,13 +67,19 @@ def parameter_file(name):
     p = Path(name)
     if p.is_file():
         return p
-    import plantbox
-    shipped = Path(plantbox.__file__).parent / "modelparameter" / "structural" / "rootsystem"
+    shipped = _shipped()
     if (shipped / name).is_file():
         return shipped / name
     near = sorted(f.name for f in shipped.glob("*.xml") if name.split(".")[0].lower()[:4] in f.name.lower())
     raise RootError(f"unknown parameter file {name!r}: neither a file nor one CPlantBox ships; "
                     f"give a path or a shipped name ({', '.join(near[:4]) or 'wheat.xml, spring_barley_CF12.xml'}, ...)")
+
+
+def _branch_nodes(roots):
+    """Each lateral's parent_node: the parent's point nearest the lateral's first point."""
+    for r in roots:
+        if r.parent >= 0:
+            r.parent_node = int(np.argmin(np.linalg.norm(roots[r.parent].points - r.points[0], axis=1)))
 
 
 @contextlib.contextmanager
@@ -113,11 +121,8 @@ def grow_cplantbox(parameters, age, seed, positions):
             ids = list(o.getNodeIds())
             parent = o.getParent()
             pi = index.get(parent.getId(), -1) if parent is not None else -1
-            root = Root3D(points=nodes[ids], radius=float(o.param().a) * 1e-2, parent=pi)
-            out.roots.append(root)
-        for r in out.roots[first:]:
-            if r.parent >= 0:
-                r.parent_node = int(np.argmin(np.linalg.norm(out.roots[r.parent].points - r.points[0], axis=1)))
+            out.roots.append(Root3D(points=nodes[ids], radius=float(o.param().a) * 1e-2, parent=pi))
+    _branch_nodes(out.roots)
     return out
 
 
@@ -154,23 +159,18 @@ def read_rsml(path, unit=None):
         q[:, 2] *= down
         r = 0.5 * float(np.mean(diam[k])) * scale if diam and k < len(diam) and len(diam[k]) else 0.0
         out.roots.append(Root3D(points=q, radius=r, parent=int(parents[k]) if k < len(parents) else -1))
-    for r in out.roots:
-        if r.parent >= 0:
-            r.parent_node = int(np.argmin(np.linalg.norm(out.roots[r.parent].points - r.points[0], axis=1)))
+    _branch_nodes(out.roots)
     return out
 
 
 def resample(points, step):
-    """The polyline at points no more than ``step`` apart (its own nodes kept), with the index of the
-    original node each sample follows."""
-    pts, src = [points[0]], [0]
+    """The polyline at points no more than ``step`` apart (its own nodes kept)."""
+    pts = [points[0]]
     for k in range(1, len(points)):
         a, b = points[k - 1], points[k]
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
-        for j in range(1, n + 1):
-            pts.append(a + (b - a) * j / n)
-            src.append(k - 1 if j < n else k)
-    return np.array(pts), np.array(src)
+        pts.extend(a + (b - a) * j / n for j in range(1, n + 1))
+    return np.array(pts)
 
 
 def placed(system, dx, dz):
@@ -185,18 +185,18 @@ def placed(system, dx, dz):
 
 def section(system, y0, thickness, step):
     """The 2D cut: per root, the runs of its resampled path that lie in the slab |y - y0| <= t / 2,
-    as chains {root, xz (m: the model's plane), xyz, src (the root's node each sample follows),
-    radius, starts_at_base (the run begins at the root's first point)}."""
+    as chains {root, xz (m: the model's plane), xyz, radius, starts_at_base (the run begins at the
+    root's first point)}."""
     chains = []
     for k, r in enumerate(system.roots):
-        pts, src = resample(r.points, step)
+        pts = resample(r.points, step)
         inside = np.abs(pts[:, 1] - y0) <= 0.5 * thickness
         if not inside.any():
             continue
         edges = np.flatnonzero(np.diff(np.r_[0, inside.astype(int), 0]))
         for a, b in zip(edges[::2], edges[1::2]):
             seg = pts[a:b]
-            chains.append({"root": k, "xz": seg[:, [0, 2]], "xyz": seg, "src": src[a:b], "radius": r.radius,
+            chains.append({"root": k, "xz": seg[:, [0, 2]], "xyz": seg, "radius": r.radius,
                            "starts_at_base": a == 0})
     return chains
 
@@ -211,7 +211,7 @@ def root_elements(chains, x, y, r, system, link_range):
     already holds breaks the chain there (two roots cannot both pass through one 2D element: they
     only cross in projection, and get no link). A lateral whose start lies in the slab is linked to
     its parent's element nearest the branching point. Returns (root index per element, -1 soil;
-    link pairs (i, j) into x; 3D length of root in the slab over elements, m)."""
+    the link pairs (i, j), i < j, into x)."""
     x, y, r = (np.asarray(a, float) for a in (x, y, r))
     owner = np.full(len(x), -1, int)
     pairs, first_of, near_of = [], {}, {}          # near_of: root -> the elements it holds
@@ -226,11 +226,9 @@ def root_elements(chains, x, y, r, system, link_range):
         d = np.hypot(x[cand, None] - P[None, :, 0], y[cand, None] - P[None, :, 1])
         s = d.argmin(1)
         hit = d[np.arange(len(cand)), s] <= np.maximum(ch["radius"], r[cand])
-        elems, s = cand[hit], s[hit]
-        seq = elems[np.argsort(s, kind="stable")]
-        s_sorted = np.sort(s, kind="stable")
+        seq = cand[hit][np.argsort(s[hit], kind="stable")]      # ordered along the path
         prev = -1
-        for e, sk in zip(seq, s_sorted):
+        for e in seq:
             if owner[e] >= 0 and owner[e] != ch["root"]:
                 prev = -1                   # another root's element: the chain breaks here
                 continue
