@@ -21,7 +21,7 @@ from .errors import SceneError, UnstableRun
 from .output import TIMESERIES_COLUMNS, ResultDir, TimeseriesWriter, write_final, write_meta
 from .sanity import OVERLAP_LIMIT, max_pair_overlap, packing_state
 from .snapshots import write_links, write_snapshot
-from .params import CD
+from .params import CD, KT
 from .state import BONDED, BROKEN
 
 BLADE_COLUMNS = ("blade_x", "blade_y", "blade_fx", "blade_fy")
@@ -213,39 +213,42 @@ def fix_base(sim):
     return int(sel.sum())
 
 
-def link_material_pairs(sim, pairs, tolerance=1e-6):
-    """Initial links (roots): touching pairs of the given material pairs."""
-    names = sim.scene.material_names
-    wanted = {tuple(sorted((names.index(a), names.index(b)))) for a, b in pairs}
-    p, pr = sim.particles, sim.pairs
-    n = pr.n[0]
-    i, j = pr.i[:n], pr.j[:n]
-    mi, mj = p.material[i], p.material[j]
-    ok = np.array([tuple(sorted((a, b))) in wanted for a, b in zip(mi.tolist(), mj.tolist())], bool)
-    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
-    sr = p.radius[i] + p.radius[j]
-    sel = ok & (d <= (1.0 + tolerance) * sr) & (sim.P[mi, mj, 5] > 0)
-    pr.flags[:n][sel] |= BONDED
-    pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
-    return int(np.count_nonzero(sel))
-
-
-def link_element_pairs(sim, wanted, reach):
-    """Initial links along grown roots: the given element pairs (i, j), each linked at its present
-    gap when it is a pair of the neighbour list within reach(i, j) (centre distance). Returns the
-    number linked."""
+def _link_at_start(sim, chosen, reach):
+    """Link the neighbour-list pairs that ``chosen(i, j, mi, mj)`` picks, are within reach(i, j, sum of
+    radii) (centre distance) and whose materials have a link (k_t > 0), each at its present gap.
+    Returns the number linked."""
     p, pr = sim.particles, sim.pairs
     n = pr.n[0]
     i, j = pr.i[:n].astype(np.int64), pr.j[:n].astype(np.int64)
-    key = np.minimum(i, j) * p.radius.size + np.maximum(i, j)
-    w = np.asarray(wanted, np.int64).reshape(-1, 2)
-    want = np.minimum(w[:, 0], w[:, 1]) * p.radius.size + np.maximum(w[:, 0], w[:, 1])
+    mi, mj = p.material[i], p.material[j]
     d = np.hypot(*(p.pos[j] - p.pos[i]).T)
     sr = p.radius[i] + p.radius[j]
-    sel = np.isin(key, want) & (d <= reach(i, j)) & (sim.P[p.material[i], p.material[j], 5] > 0)
+    sel = chosen(i, j, mi, mj) & (d <= reach(mi, mj, sr)) & (sim.P[mi, mj, KT] > 0)
     pr.flags[:n][sel] |= BONDED
     pr.sep[:n][sel] = np.maximum(d[sel] - sr[sel], 0.0)
     return int(np.count_nonzero(sel))
+
+
+def link_material_pairs(sim, pairs, tolerance=1e-6):
+    """Initial links (straight roots): touching pairs of the given material pairs."""
+    names = sim.scene.material_names
+    wanted = {tuple(sorted((names.index(a), names.index(b)))) for a, b in pairs}
+
+    def chosen(i, j, mi, mj):
+        return np.array([tuple(sorted((a, b))) in wanted for a, b in zip(mi.tolist(), mj.tolist())], bool)
+    return _link_at_start(sim, chosen, lambda mi, mj, sr: (1.0 + tolerance) * sr)
+
+
+def link_element_pairs(sim, wanted):
+    """Initial links along grown roots: the given element pairs (i, j), each linked at its present gap
+    when it is a pair of the neighbour list within the link's reach (1 + c_d)(r_i + r_j)."""
+    size = sim.particles.radius.size
+    w = np.asarray(wanted, np.int64).reshape(-1, 2)
+    want = np.minimum(w[:, 0], w[:, 1]) * size + np.maximum(w[:, 0], w[:, 1])
+
+    def chosen(i, j, mi, mj):
+        return np.isin(np.minimum(i, j) * size + np.maximum(i, j), want)
+    return _link_at_start(sim, chosen, lambda mi, mj, sr: (1.0 + sim.P[mi, mj, CD]) * sr * (1.0 + 1e-9))
 
 
 # ------------------------------------------------------------------ state
@@ -485,9 +488,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
             if scene.initial_links:
                 link_material_pairs(sim, scene.initial_links)
             if scene.initial_link_pairs:
-                pm, rad = sim.particles.material, sim.particles.radius
-                made = link_element_pairs(sim, scene.initial_link_pairs, lambda i, j: (
-                    1.0 + sim.P[pm[i], pm[j], CD]) * (rad[i] + rad[j]) * (1.0 + 1e-9))
+                made = link_element_pairs(sim, scene.initial_link_pairs)
                 if made < len(scene.initial_link_pairs):
                     warn_during_run(sim, f"{len(scene.initial_link_pairs) - made} of {len(scene.initial_link_pairs)} "
                                     "root links could not be made (the pair is not within the link's reach)")
