@@ -19,7 +19,6 @@ to its own CSV (by default ceiling.csv beside the main one).
 import csv
 import json
 import os
-import re
 import shutil
 import statistics
 import subprocess
@@ -72,13 +71,10 @@ def liggghts(scene_json, out):
                                            "--out", str(out)])
     if rc != 0:
         raise RuntimeError(err[-500:])
-    log = (out / "liggghts" / "log.liggghts").read_text()
-    loops = [(float(a), int(b), int(c)) for a, b, c in
-             re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", log)]
-    loop = sum(a for a, _, _ in loops)
-    steps = sum(b for _, b, _ in loops)
-    return {"steps": steps, "n": loops[0][2], "loop_seconds": loop, "peak_rss_mb": rss, "compile_seconds": 0.0,
-            "process_seconds": wall}
+    m = json.loads((out / "meta.json").read_text())
+    # LIGGGHTS' own "Loop time" lines, summed by the adapter (liggghts_scripts: loop_seconds)
+    return {"steps": m["steps"], "n": m["n_particles"], "loop_seconds": m["step_seconds"], "peak_rss_mb": rss,
+            "compile_seconds": 0.0, "process_seconds": wall}
 
 
 def ceiling(scene_file):
