@@ -24,25 +24,28 @@ plateaus = snakemake.params.plateaus        # "scene.measure" or "measure" -> wh
 expected = yaml.safe_load(open(snakemake.params.expected)) if snakemake.params.expected else {}
 
 
-def load(key):
+BASES = {b: yaml.safe_load(Path(spec["file"]).read_text()) for b, spec in scenes.items()}
+
+
+def load(key, repeat):
+    """meta.json, the process's time and, for the run the errors come from (repeat 0), the final state
+    and the variant scene (the timing repeats are the same run: their states are not read)."""
     sid, engine = key.split("/")
     d = Path("results") / sid / engine
     meta = json.loads((d / "meta.json").read_text())
     bench = Path("results/benchmarks") / sid / f"{engine}.tsv"      # the run rule's benchmark: the whole process
     process = float(pd.read_csv(bench, sep="\t")["s"].iloc[0]) if bench.exists() else float("nan")
-    final = pd.read_csv(d / "final.csv") if (d / "final.csv").exists() and meta.get("status") == "ok" else None
-    variant = yaml.safe_load(Path(f"results/scenes/{sid}.yaml").read_text())
-    return meta, process, final, variant
+    if repeat or meta.get("status") != "ok" or not (d / "final.csv").exists():
+        return meta, process, None, None
+    return meta, process, pd.read_csv(d / "final.csv"), yaml.safe_load(Path(f"results/scenes/{sid}.yaml").read_text())
 
 
 rows, values = [], {}
 for key, (base, engine, fraction, repeat) in runs.items():
-    meta, process, final, variant = load(key)
-    n = len(variant["particles"]) // len(yaml.safe_load(Path(scenes[base]["file"]).read_text())["particles"])
-    ok = meta.get("status") == "ok" and final is not None
-    v = wp.values(final, variant, n) if ok else None
+    meta, process, final, variant = load(key, repeat)
+    n = len(variant["particles"]) // len(BASES[base]["particles"]) if variant else float("nan")
     if repeat == 0:
-        values[(base, engine, fraction)] = v
+        values[(base, engine, fraction)] = wp.values(final, variant, n) if final is not None else None
     rows.append({"scene": base.split("_", 1)[1], "base": base, "engine": engine, "fraction": fraction,
                  "repeat": repeat, "dt": meta["dt"], "step_seconds": meta.get("step_seconds", float("nan")),
                  "process_seconds": process, "status": meta.get("status", "missing"), "n_replicas": n})
@@ -50,13 +53,14 @@ runs_df = pd.DataFrame(rows)
 # timing: median over repeats; errors from repeat 0 (the repeats are the same run)
 timed = (runs_df.groupby(["scene", "base", "engine", "fraction"], as_index=False)
          .agg(dt=("dt", "first"), step_seconds=("step_seconds", "median"), process_seconds=("process_seconds", "median"),
-              n_repeats=("repeat", "count"), n_replicas=("n_replicas", "first"),
+              n_repeats=("repeat", "count"), n_replicas=("n_replicas", "max"),
               status=("status", lambda s: "ok" if (s == "ok").all() else s[s != "ok"].iloc[0])))
+timed["n_replicas"] = timed["n_replicas"].astype("Int64")     # from repeat 0 (the repeats' states are not read)
 
 out = []
 for base, spec in scenes.items():
     name = base.split("_", 1)[1]
-    scale = wp.scales(yaml.safe_load(Path(spec["file"]).read_text()))
+    scale = wp.scales(BASES[base])
     f_ref, ref = [], None
     if spec.get("reference") == "native":
         f_ref = sorted(fr for (b, e, fr) in values if b == base and e == "native")[:2]   # the two finest
