@@ -332,9 +332,11 @@ def wp_fractions(base):
     return f, ref
 
 
+@functools.lru_cache(maxsize=None)
 def wp_runs():
-    """{sid: (base, engine, fraction, repeat)} of the verification sweep (repeat 0: the run the
-    errors come from; 1 ...: timing repeats), the native reference included."""
+    """{(sid, engine): (base, engine, fraction, repeat)} of the verification sweep (repeat 0: the run
+    the errors come from; 1 ...: timing repeats), the native reference included (built once: the rules'
+    inputs and params all ask for it)."""
     out = {}
     for base in WP_SCENES:
         f, ref = wp_fractions(base)
@@ -348,6 +350,7 @@ def wp_runs():
     return out
 
 
+@functools.lru_cache(maxsize=None)
 def wp_cut_runs():
     """{(sid, engine): (factor, packing)} of the cut ensembles: every engine at each dt factor, native
     also at the reference factor."""
