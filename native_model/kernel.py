@@ -320,20 +320,63 @@ def plan_split(pairs, work):
         work.side[c, 1] = jmax             # empty (lo > hi) when no j reaches the next block
         if hi > lo:
             nxt = pairs.i[lo]
+    # the elements each block kicks: its own, from the last block's next first i up to its own
+    # (work.side[c, 0]); those an earlier block's buffers reach (up to the highest side[., 1]
+    # before it) wait for every block, the rest it kicks as soon as its pairs are done
+    start = 0
+    reached = -1
+    for c in range(nb):
+        end = work.side[c, 0]
+        work.kick[c, 0] = start
+        work.kick[c, 1] = min(max(start, reached + 1), end)
+        work.kick[c, 2] = end
+        reached = max(reached, work.side[c, 1])
+        start = end
 
 
 @njit_parallel
-def pair_forces_split(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-                      measure, acc, meas, work):
-    """The pair loop on the threads, one block each (plan_split), in one parallel region; the
-    per-block sums are added in block order (reproducible)."""
-    nb = work.F.shape[0]
+def pair_kick_split(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                    acc, meas, vhalf, tw, gx, gy, do_drift, lim, lam):
+    """The threaded step in one parallel region: each thread computes its block's pair forces
+    (plan_split), then kicks and drifts its elements that no other block touches (no other
+    thread reads or writes them: an element of block b is met only by block b's pairs and by
+    the earlier blocks whose buffers reach it, work.kick); the elements the buffers reach are
+    kicked after the region.  Per-block sums are added in block order (reproducible).  The wall
+    forces must be in p.force before (_advance).  Returns kick_drift_range's sums."""
+    nb = tw.F.shape[0]
     for b in prange(nb):
-        _zero_chunk(work.acc[b], work.meas[b])
+        _zero_chunk(tw.acc[b], tw.meas[b])
         pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-                    measure, work.acc[b], work.meas[b], p.force, p.torque, p.fcontact,
-                    work.F[b], work.T[b], work.FC[b], work.side[b, 0], work.bounds[b], work.bounds[b + 1])
-    _reduce_blocks(work, nb, measure, acc, meas)
+                    measure, tw.acc[b], tw.meas[b], p.force, p.torque, p.fcontact,
+                    tw.F[b], tw.T[b], tw.FC[b], tw.side[b, 0], tw.bounds[b], tw.bounds[b + 1])
+        w, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, tw.side, nb,
+                                                     do_drift, lim, tw.kick[b, 1], tw.kick[b, 2], lam)
+        _store(tw.red[b], w, ke, pe, fin + 2 * reb, lost)
+    _reduce_blocks(tw, nb, measure, acc, meas)
+    work = 0.0
+    ke = 0.0
+    pe = 0.0
+    lost = 0.0
+    finite = 1
+    rebuild = 0
+    for b in range(nb):
+        work += tw.red[b, 0]
+        ke += tw.red[b, 1]
+        pe += tw.red[b, 2]
+        flag = int(tw.red[b, 3])
+        finite &= flag & 1
+        rebuild |= (flag & 2) >> 1
+        lost += tw.red[b, 4]
+    for b in range(nb):         # the elements the blocks' buffers reach, every block done
+        w, k, e, fin, reb, l_ = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, tw.side, nb,
+                                                 do_drift, lim, tw.kick[b, 0], tw.kick[b, 1], lam)
+        work += w
+        ke += k
+        pe += e
+        finite &= fin
+        rebuild |= reb
+        lost += l_
+    return work, ke, pe, finite, rebuild, lost
 
 
 @njit
@@ -509,8 +552,9 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
 def _damping(f, v_est, lam):
     """Cundall's local damping force on one component: f (1 - lam sign(f v)) - f = -lam |f| sign(v),
     written without branches (sign(0) = 0 as before; the branchy form kept the kick's loop from
-    vectorising: 42 of the bonded cut's 175 us a step, measured)."""
-    return -lam * abs(f) * np.sign(v_est)
+    vectorising: 42 of the bonded cut's 175 us a step, measured; copysign and a select instead of
+    np.sign: the bonded cut's kick 19.7 -> 16.7 us)."""
+    return -lam * math.copysign(abs(f), v_est) if v_est != 0.0 else 0.0
 
 
 @njit
@@ -595,16 +639,6 @@ def kick_drift_range(p, dt, gx, gy, measure, vhalf, WF, WT, WFC, side, nc, do_dr
     return work, ke, pe, finite, rebuild, lost
 
 
-@njit_parallel
-def kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam):
-    nc = tw.red.shape[0]
-    n = p.pos.shape[0]
-    for c in prange(nc):
-        w, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, tw.side, nc,
-                                                     do_drift, lim, (n * c) // nc, (n * (c + 1)) // nc, lam)
-        _store(tw.red[c], w, ke, pe, fin + 2 * reb, lost)
-
-
 @njit
 def _store(row, a, b, c, d, e):
     row[0] = a
@@ -615,34 +649,21 @@ def _store(row, a, b, c, d, e):
 
 
 @njit
-def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_skin, lam, acc):
-    """Kick (and drift, unless do_drift is False) every element; measures kinetic and
+def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, lim, lam, acc):
+    """Kick (and drift, unless do_drift is False) every element, one thread; measures kinetic and
     potential energy at t_n.  ``vhalf`` receives the synchronous velocity
     (v_{n-1/2} + v_{n+1/2}) / 2 when measuring (what final.csv reports).
     Returns (work of the kinematic bodies, all finite, rebuild needed)."""
-    lim = half_skin * half_skin
-    if tw.F.shape[0] > 1:
-        kick_drift_chunked(p, dt, gx, gy, measure, vhalf, tw, do_drift, lim, lam)
-        work = 0.0
-        ke = 0.0
-        pe = 0.0
-        lost = 0.0
-        finite = True
-        rebuild = False
-        for c in range(tw.red.shape[0]):        # chunk order: reproducible
-            work += tw.red[c, 0]
-            ke += tw.red[c, 1]
-            pe += tw.red[c, 2]
-            flag = int(tw.red[c, 3])
-            finite = finite and (flag & 1) == 1
-            rebuild = rebuild or (flag & 2) == 2
-            lost += tw.red[c, 4]
-    else:
-        work, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, tw.side, 0,
-                                                        do_drift, lim, 0, p.pos.shape[0], lam)
-        finite = fin == 1
-        rebuild = reb == 1
+    work, ke, pe, fin, reb, lost = kick_drift_range(p, dt, gx, gy, measure, vhalf, tw.F, tw.T, tw.FC, tw.side, 0,
+                                                    do_drift, lim, 0, p.pos.shape[0], lam)
+    return _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, reb, lost)
+
+
+@njit
+def _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, reb, lost):
+    """After the elements' kick: the damping loss, the walls' work and drift, the energies."""
     acc[DISS] += lost
+    rebuild = reb == 1
     for w_ in range(walls.a.shape[0]):
         work += (walls.force[w_, 0] * walls.vel[w_, 0] + walls.force[w_, 1] * walls.vel[w_, 1]) * dt * -1.0
     if do_drift and drift_walls(walls, dt, lim):
@@ -650,7 +671,7 @@ def kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, half_sk
     if measure:
         meas[KE] = ke
         meas[PE] = pe
-    return work, finite, rebuild
+    return work, fin == 1, rebuild
 
 
 @njit
@@ -736,16 +757,40 @@ def rebuild(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl):
 
 
 @njit
-def _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
-               acc, meas, tw):
-    """One pass over the pair list: the threads' blocks, or the serial loop."""
+def _wall_step(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas):
+    """The elements' wall contacts: forces on both, the walls' impulse (and measured force)."""
+    wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
+    for w in range(walls.a.shape[0]):
+        walls.impulse[w, 0] += walls.force[w, 0] * dt
+        walls.impulse[w, 1] += walls.force[w, 1] * dt
+        if measure:
+            walls.fmeas[w, 0] = walls.force[w, 0]
+            walls.fmeas[w, 1] = walls.force[w, 1]
+
+
+@njit
+def _forces_and_kick(p, walls, pairs, wp, P, PW, dt, gx, gy, use_tension, relink, use_rolling, form, cap_dashpot,
+                     contact_arm, measure, acc, meas, vhalf, tw, do_drift, lim, lam):
+    """One step's forces and kick.  One thread: the pair pass, the walls, the kick.  Threads: the
+    walls first, then pairs and kick in one parallel region (pair_kick_split).  measure is a
+    literal (the steps that measure nothing run loops without the measuring code).
+    Returns (work of the kinematic bodies, all finite, rebuild needed)."""
+    has_walls = walls.a.shape[0] > 0
+    if has_walls:
+        walls.force[:, :] = 0.0
     if tw.F.shape[0] > 1:
-        pair_forces_split(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-                          measure, acc, meas, tw)
-    else:
-        pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
-                    acc, meas, p.force, p.torque, p.fcontact, p.force, p.torque, p.fcontact, p.pos.shape[0],
-                    0, pairs.n[0])
+        if has_walls:
+            _wall_step(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
+        work, ke, pe, fin, reb, lost = pair_kick_split(p, pairs, P, dt, use_tension, relink, use_rolling, form,
+                                                       cap_dashpot, contact_arm, measure, acc, meas, vhalf, tw,
+                                                       gx, gy, do_drift, lim, lam)
+        return _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, reb, lost)
+    pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                acc, meas, p.force, p.torque, p.fcontact, p.force, p.torque, p.fcontact, p.pos.shape[0],
+                0, pairs.n[0])
+    if has_walls:
+        _wall_step(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
+    return kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, lim, lam, acc)
 
 
 @njit
@@ -770,7 +815,7 @@ def _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ct
     lam = settings[S_DAMP]
     cap_dashpot = settings[S_CAP_DASHPOT] != 0.0
     contact_arm = settings[S_CONTACT_ARM] != 0.0
-    has_walls = walls.a.shape[0] > 0
+    lim = 0.25 * skin * skin          # (half the skin)^2: an element moved further needs a rebuild
     if ctrl[C_PENDING_DRIFT]:          # the last call stopped between kick and drift
         acc[WORK] += acc[PENDING_WORK]
         acc[PENDING_WORK] = 0.0
@@ -791,26 +836,15 @@ def _advance(p, walls, pairs, scratch, wp, wscratch, broken, P, PW, settings, ct
             meas[:] = 0.0
             p.fcontact[:] = 0.0
         # (p.force, p.torque and the blocks' buffers are zero here: the last kick zeroed them)
-        if has_walls:
-            walls.force[:, :] = 0.0
-        # measure as a literal too: the steps that measure nothing run a loop without the measuring code
-        if measure:
-            _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, True,
-                       acc, meas, tw)
-        else:
-            _pair_pass(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, False,
-                       acc, meas, tw)
-        if has_walls:
-            wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
-            for w in range(walls.a.shape[0]):
-                walls.impulse[w, 0] += walls.force[w, 0] * dt
-                walls.impulse[w, 1] += walls.force[w, 1] * dt
-                if measure:
-                    walls.fmeas[w, 0] = walls.force[w, 0]
-                    walls.fmeas[w, 1] = walls.force[w, 1]
         do_drift = not (step == nsteps - 1 and not drift_last)
-        work, finite, reb = kick_drift(p, walls, dt, gx, gy, measure, meas, vhalf, tw, do_drift, 0.5 * skin,
-                                       lam, acc)
+        if measure:
+            work, finite, reb = _forces_and_kick(p, walls, pairs, wp, P, PW, dt, gx, gy, use_tension, relink,
+                                                 use_rolling, form, cap_dashpot, contact_arm, True, acc, meas,
+                                                 vhalf, tw, do_drift, lim, lam)
+        else:
+            work, finite, reb = _forces_and_kick(p, walls, pairs, wp, P, PW, dt, gx, gy, use_tension, relink,
+                                                 use_rolling, form, cap_dashpot, contact_arm, False, acc, meas,
+                                                 vhalf, tw, do_drift, lim, lam)
         if measure:
             meas[M_DISS] = acc[DISS]
             # the kinematic bodies' work up to t_n: the steps before, plus half of this one's

@@ -74,8 +74,10 @@ class ThreadWork(NamedTuple):
     into one block per thread where i changes (kernel.plan_split); block b writes straight into
     the particle arrays for its elements below ``side[b, 0]`` (the next block's first i: no other
     block writes those) and into its own buffers F, T, FC for the elements from there on, up to
-    ``side[b, 1]``, which the kick adds in block order (reproducible).  One parallel region for
-    the pair loop, one for the kick."""
+    ``side[b, 1]``, which the kick adds in block order (reproducible).  One parallel region a
+    step: a block's thread kicks its elements ``kick[b, 1]:kick[b, 2]`` (no other block meets
+    them) as soon as its pairs are done; ``kick[b, 0]:kick[b, 1]``, which earlier blocks'
+    buffers reach, are kicked after the region."""
     F: np.ndarray            # (chunks, N, 2)
     T: np.ndarray            # (chunks, N)
     FC: np.ndarray           # (chunks, N)
@@ -84,17 +86,20 @@ class ThreadWork(NamedTuple):
     red: np.ndarray          # (chunks, 5) per-chunk sums of the kick and drift loops
     bounds: np.ndarray       # (chunks + 1,) int64 block boundaries in the pair list
     side: np.ndarray         # (chunks, 2) int64 the elements a block's buffers hold [lo, hi]
+    kick: np.ndarray         # (chunks, 3) int64 a block's elements: [lo, first kicked in the region, hi)
 
 
 def thread_work(chunks, n, nmeas):
     c = max(int(chunks), 1)
     if c == 1:               # the serial loop writes straight into the particle arrays
         return ThreadWork(np.zeros((1, 1, 2)), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 4)),
-                          np.zeros((1, nmeas)), np.zeros((1, 5)), np.zeros(2, np.int64), np.array([[1, 0]], np.int64))
+                          np.zeros((1, nmeas)), np.zeros((1, 5)), np.zeros(2, np.int64), np.array([[1, 0]], np.int64),
+                          np.zeros((1, 3), np.int64))
     side = np.zeros((c, 2), np.int64)
     side[:, 0] = 1               # empty until plan_split has run
     return ThreadWork(np.zeros((c, n, 2)), np.zeros((c, n)), np.zeros((c, n)), np.zeros((c, 4)),
-                      np.zeros((c, nmeas)), np.zeros((c, 5)), np.zeros(c + 1, np.int64), side)
+                      np.zeros((c, nmeas)), np.zeros((c, 5)), np.zeros(c + 1, np.int64), side,
+                      np.zeros((c, 3), np.int64))
 
 
 class BrokenSet(NamedTuple):
