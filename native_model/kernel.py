@@ -45,8 +45,10 @@ NMEAS = 9
 NSETTINGS = 12
 # ctrl
 C_REBUILD, C_NREBUILDS, C_NEEDED, C_PENDING_DRIFT = 0, 1, 2, 3
-# plan_split: the cost of a pair in contact (or linked) in units of one out of reach
+# plan_split: the cost of a pair in contact (or linked), and of an element's kick, in units of a
+# pair out of reach (settle_2856's end state: 3.7 ns a pair out of reach, 6 ns a kick)
 BLOCK_WEIGHT = 4
+KICK_WEIGHT = 2
 # status codes returned by the step loop (ADVANCE)
 OK, PAIR_OVERFLOW, WALL_OVERFLOW, BROKEN_OVERFLOW, NONFINITE = 0, 1, 2, 3, 4
 
@@ -274,40 +276,44 @@ def _zero_chunk(acc, meas):
 
 
 @njit
-def _block_weight(flags):
-    """The work of a pair in the pair loop, in units of a pair out of reach."""
-    return BLOCK_WEIGHT if flags & (TOUCHING | BONDED) else 1
+def _block_weight(pairs, k):
+    """The work of pair k in the pair loop, in units of a pair out of reach, with the kicks of
+    the elements from the last pair's i up to its own (a block kicks its range of elements)."""
+    before = pairs.i[k - 1] if k > 0 else 0
+    w = BLOCK_WEIGHT if pairs.flags[k] & (TOUCHING | BONDED) else 1
+    return w + KICK_WEIGHT * (np.int64(pairs.i[k]) - np.int64(before))
 
 
 @njit
 def plan_split(pairs, work):
     """Cut the pair list (sorted by i) into one block per thread (ThreadWork.bounds), of equal
     work rather than equal pairs (a pair in contact or linked counts BLOCK_WEIGHT pairs out of
-    reach, which stop at the distance test), each cut where i changes.  Block b then writes
+    reach, which stop at the distance test; an element's kick KICK_WEIGHT), each cut where i
+    changes.  Block b then writes
     straight into the particle arrays for its elements below the next block's first i
     (work.side[b, 0], its ``split``), which no other block writes, and into its own buffers for
     the elements from there on, up to work.side[b, 1] (the kick adds them)."""
     nb = work.F.shape[0]
     n = pairs.n[0]
-    total = 0
+    nel = work.F.shape[1]
+    total = KICK_WEIGHT * (nel - np.int64(pairs.i[n - 1])) if n > 0 else 0
     for k in range(n):
-        total += _block_weight(pairs.flags[k])
+        total += _block_weight(pairs, k)
     work.bounds[0] = 0
     b = 1
     run = 0
     k = 0
     while k < n and b < nb:
-        run += _block_weight(pairs.flags[k])
+        run += _block_weight(pairs, k)
         k += 1
         if run * nb >= total * b:
             while k < n and pairs.i[k] == pairs.i[k - 1]:     # a block ends where i changes
-                run += _block_weight(pairs.flags[k])
+                run += _block_weight(pairs, k)
                 k += 1
             work.bounds[b] = k
             b += 1
     for c in range(b, nb + 1):
         work.bounds[c] = n
-    nel = work.F.shape[1]
     nxt = nel                              # the first i of the next non-empty block
     for c in range(nb - 1, -1, -1):
         lo = work.bounds[c]
