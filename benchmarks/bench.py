@@ -18,8 +18,8 @@ those ratios stands beside the engine's (columns machine_*_2_over_1 of its 2-thr
 
 How close the native step is to this machine's limit on each 2856-element scene: a bare linear
 kernel on the contacts of the scene's end state (benchmarks/ceiling.py, its own process), written
-to its own CSV (by default ceiling.csv beside the main one).
-"""
+to its own CSV (by default ceiling.csv beside the main one), with what each piece of the native
+contact law costs added to the bare kernel alone (benchmarks/ablation.py: columns over_bare_<piece>)."""
 import csv
 import json
 import os
@@ -98,10 +98,18 @@ def ceiling(scene_file):
     return _json_tool("benchmarks.ceiling", str(scene_file))
 
 
+def ablation(scene_file):
+    """The bare kernel plus one piece of the native law at a time (benchmarks/ablation.py): each
+    variant's time over the bare kernel's, as columns over_bare_<piece>."""
+    r = _json_tool("benchmarks.ablation", str(scene_file))
+    return {f"over_bare_{k}": v for k, v in r["over_bare"].items() if k not in ("bare", "native")}
+
+
 # the scenes timed against the bare kernel (no rolling resistance: the bare kernel has none)
 CEILING_CASES = ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856")
+ABLATION_PIECES = ("arm", "materials", "new_contact", "dashpot", "energy", "dashpot+energy", "all")
 CEILING_COLUMNS = ["scene", "n", "pairs", "touching", "native_us_per_step", "bare_us_per_step", "native_over_bare",
-                   "bare_element_steps_per_s"]
+                   "bare_element_steps_per_s"] + [f"over_bare_{k}" for k in ABLATION_PIECES]
 
 
 def shorten_stages(d, steps):
@@ -138,22 +146,25 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
     bounds = []
     work = Path(tempfile.mkdtemp(prefix="bench-"))
     paper = ROOT / "scenes" / "paper"
-    cases = [("settle_2856", BENCH / "settle_2856.yaml", ("native1", "native2", "yade", "liggghts")),
+    # (name, scene, engines, steps: 5 x steps at 2856 elements, as long as the cuts' runs: 2000 steps
+    # of settle_2856 were 0.16 s on two threads, too short a run to time two threads on)
+    cases = [("settle_2856", BENCH / "settle_2856.yaml", ("native1", "native2", "yade", "liggghts"), 5 * steps),
              # the paper-size cuts, stages shortened (the bench times a loop, not a result):
              # YADE-compatible bonds on YADE, the cohesionless sphere-mass cut on LIGGGHTS
-             ("cut_bonded_2856", paper / "cut_bonded_yade.yaml", ("native1", "native2", "yade")),
+             ("cut_bonded_2856", paper / "cut_bonded_yade.yaml", ("native1", "native2", "yade"), 5 * steps),
              ("cut_cohesionless_2856", paper / "cut_no_tension_sphere.yaml",
-              ("native1", "native2", "yade", "liggghts")),
-             ("settle_45984", BENCH / "settle_45984.yaml", ("native1", "native2"))]
+              ("native1", "native2", "yade", "liggghts"), 5 * steps),
+             ("settle_45984", BENCH / "settle_45984.yaml", ("native1", "native2"), steps)]
     if full:
-        cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2")))
-    for name, path, which in cases:
+        cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2"),
+                      None))
+    for name, path, which, nsteps in cases:
         d = yaml.safe_load(path.read_text())
         if "stages" not in d:
-            d["time"]["duration"] = steps * d["time"]["dt"]
+            d["time"]["duration"] = nsteps * d["time"]["dt"]
             d["output"]["every"] = d["time"]["duration"] / 4
-        elif name != "paper_fig09_full":
-            shorten_stages(d, 5 * steps)
+        elif nsteps is not None:
+            shorten_stages(d, nsteps)
         scene_file = work / f"{name}.yaml"
         scene_file.write_text(yaml.safe_dump(d))
         scene_json = work / f"{name}.json"
@@ -182,6 +193,8 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
         if name in CEILING_CASES and "native" in engines:
             print(f"[bench] {name}: native step against a bare kernel ...", file=sys.stderr, flush=True)
             bounds.append(dict(ceiling(scene_file), scene=name))
+            print(f"[bench] {name}: the bare kernel plus one piece at a time ...", file=sys.stderr, flush=True)
+            bounds[-1].update(ablation(scene_file))
         for eng in which:
             if eng not in runs:
                 continue
@@ -239,4 +252,7 @@ def report(rows, bounds=()):
                      f"{c['native_us_per_step']:.0f} us a step, a bare linear kernel {c['bare_us_per_step']:.0f} us "
                      f"({c['native_over_bare']:.2f}x); the bare kernel's bound {c['bare_element_steps_per_s']:.3g} "
                      f"element-steps/s a thread")
+        if c.get("over_bare_all"):
+            lines.append(f"{c['scene']}: the bare kernel plus " + ", ".join(
+                f"{k} {c['over_bare_' + k]:.2f}x" for k in ABLATION_PIECES) + f"; native {c['native_over_bare']:.2f}x")
     return "\n".join(lines)

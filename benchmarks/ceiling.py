@@ -65,20 +65,26 @@ def bare_pair_forces(pos, vel, om, rad, pi, pj, es, n, F, T, kn, ks, eta_n, mu, 
 
 
 @njit
+def bare_kick(pos, vel, om, inv_m, inv_i, fixed, F, T, dt, gx, gy):
+    """The bare leapfrog kick and drift; the forces zeroed for the next step."""
+    for i in range(pos.shape[0]):
+        if not fixed[i]:
+            vel[i, 0] += dt * (F[i, 0] * inv_m[i] + gx)
+            vel[i, 1] += dt * (F[i, 1] * inv_m[i] + gy)
+            om[i] += dt * T[i] * inv_i[i]
+        pos[i, 0] += dt * vel[i, 0]
+        pos[i, 1] += dt * vel[i, 1]
+        F[i, 0] = 0.0
+        F[i, 1] = 0.0
+        T[i] = 0.0
+
+
+@njit
 def _bare_steps(pos, vel, om, rad, inv_m, inv_i, fixed, pi, pj, es, n, F, T, kn, ks, eta_n, mu, dt, gx, gy,
                 nsteps):
     for _ in range(nsteps):
         bare_pair_forces(pos, vel, om, rad, pi, pj, es, n, F, T, kn, ks, eta_n, mu, dt)
-        for i in range(pos.shape[0]):
-            if not fixed[i]:
-                vel[i, 0] += dt * (F[i, 0] * inv_m[i] + gx)
-                vel[i, 1] += dt * (F[i, 1] * inv_m[i] + gy)
-                om[i] += dt * T[i] * inv_i[i]
-            pos[i, 0] += dt * vel[i, 0]
-            pos[i, 1] += dt * vel[i, 1]
-            F[i, 0] = 0.0
-            F[i, 1] = 0.0
-            T[i] = 0.0
+        bare_kick(pos, vel, om, inv_m, inv_i, fixed, F, T, dt, gx, gy)
 
 
 @njit
@@ -115,6 +121,16 @@ def _check(sim):
     if sim.use_rolling:
         raise ValueError(f"{sim.scene.source}: laws: rolling_resistance is not compared (the bare kernel has none); "
                          "time a scene without it")
+
+
+def scene_end_state(path):
+    """The scene of ``path`` checked for the comparison, then run to its end."""
+    from native_model.scene import load_scene
+    from native_model.simulation import Simulation
+    sim = Simulation(load_scene(path), allow_unstable_dt=True)
+    _check(sim)             # before the run, not after it
+    sim.run()
+    return sim
 
 
 def measure(sim, steps=50, reps=15):
@@ -165,13 +181,8 @@ def main(argv=None):
     ap.add_argument("--steps", type=int, default=50, help="steps per timing (default 50)")
     ap.add_argument("--reps", type=int, default=15, help="timings per kernel (default 15; the median is kept)")
     a = ap.parse_args(argv)
-    from native_model.scene import load_scene
-    from native_model.simulation import Simulation
     try:
-        sim = Simulation(load_scene(a.scene), allow_unstable_dt=True)
-        _check(sim)             # before the run, not after it
-        sim.run()
-        print(json.dumps(measure(sim, a.steps, a.reps)))
+        print(json.dumps(measure(scene_end_state(a.scene), a.steps, a.reps)))
     except ValueError as exc:          # SceneError included: one line naming the file and the key
         print(f"error: {exc}", file=sys.stderr)
         return 2

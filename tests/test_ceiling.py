@@ -5,8 +5,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
-from benchmarks import ceiling
+from benchmarks import ablation, ceiling
 from native_model import Simulation, kernel
 from native_model.params import ETA_N, KN, KS, MU
 from native_model.state import TOUCHING
@@ -14,18 +15,20 @@ from native_model.state import TOUCHING
 from helpers import SOIL, scene
 
 
-def _cluster(n=40, seed=3):
+def _cluster(n=40, seed=3, materials=None):
     """Disks of mixed radii in a loose grid, pushed together so that about half the pairs in the list
-    touch, with random velocities and spins."""
+    touch, with random velocities and spins; the materials (all but "wall") taken in turn."""
     rng = np.random.default_rng(seed)
+    soil = dict(SOIL, eta_n=0.02)           # a normal dashpot; no tangential one (the bare kernel has none)
+    materials = materials or {"soil": soil, "wall": dict(SOIL)}
+    names = [m for m in materials if m != "wall"]
     parts = []
     for k in range(n):
         r = 1e-3 * (1.0 + 0.3 * rng.random())
         parts.append({"x": 2.1e-3 * (k % 8) + 2e-4 * rng.random(), "y": 2.1e-3 * (k // 8) + 2e-4 * rng.random(),
-                      "r": r, "material": "soil", "vx": 0.05 * rng.standard_normal(),
+                      "r": r, "material": names[k % len(names)], "vx": 0.05 * rng.standard_normal(),
                       "vy": 0.05 * rng.standard_normal(), "omega": 20.0 * rng.standard_normal()})
-    soil = dict(SOIL, eta_n=0.02)           # a normal dashpot; no tangential one (the bare kernel has none)
-    return scene(parts, materials={"soil": soil, "wall": dict(SOIL)}, checks={"initial_overlap_tolerance": 1.0})
+    return scene(parts, materials=materials, checks={"initial_overlap_tolerance": 1.0})
 
 
 def test_bare_kernel_gives_the_engines_forces():
@@ -55,6 +58,49 @@ def test_bare_kernel_gives_the_engines_forces():
     np.testing.assert_allclose(es_bare[:n], pairs.es[:n], rtol=1e-12, atol=1e-15)
 
 
+def test_ablation_with_every_piece_gives_the_engines_forces():
+    """The bare kernel with every piece (benchmarks/ablation.py's "all") computes what the engine does
+    with the same conventions (contact arms, two materials, a tangential dashpot, new contacts and
+    opening ones, the dissipation), and with none of them what the bare kernel does: its pieces time
+    the engine's physics, not another one."""
+    rng = np.random.default_rng(7)
+    sim = Simulation(_cluster(materials={"soil": dict(SOIL, eta_n=0.02, eta_s=0.01), "wall": dict(SOIL),
+                                         "clay": dict(SOIL, kn=2000.0, ks=700.0, eta_n=0.03, eta_s=0.02, mu=0.4)}))
+    p, pairs, P = sim.particles, sim.pairs, sim.P
+    n = int(pairs.n[0])
+    dist = np.hypot(*(p.pos[pairs.j[:n]] - p.pos[pairs.i[:n]]).T)
+    touching = dist < p.radius[pairs.i[:n]] + p.radius[pairs.j[:n]]
+    old = rng.random(n) < 0.5                   # touching at the last step or not: new and opening contacts
+    assert (touching & old).sum() > 5 and (touching & ~old).sum() > 5 and (~touching & old).sum() > 2
+    pairs.es[:n] = np.where(touching & old, 0.05 * rng.standard_normal(n), 0.0)
+    pairs.flags[:n] = np.where(old, TOUCHING, 0)
+    es_a, flags_a = pairs.es.copy(), pairs.flags.copy()
+    dt = 1e-6
+    Fn, Tn, FCn, acc_n = np.zeros_like(p.force), np.zeros_like(p.torque), np.zeros_like(p.fcontact), np.zeros(4)
+    kernel.pair_forces(p, pairs, P, dt, False, False, False, False, False, True, False, acc_n,
+                       np.zeros(kernel.NMEAS), Fn, Tn, FCn, Fn, Tn, FCn, p.pos.shape[0], 0, n)
+    Fa, Ta, acc_a = np.zeros_like(p.force), np.zeros_like(p.torque), np.zeros(1)
+    ablation._pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_a, flags_a, n, Fa, Ta,
+                          P, dt, acc_a, True, True, True, True, True)
+    scale = np.abs(Fn).max()
+    np.testing.assert_allclose(Fa, Fn, rtol=1e-12, atol=1e-12 * scale)
+    np.testing.assert_allclose(Ta, Tn, rtol=1e-12, atol=1e-12 * scale * 1e-3)
+    np.testing.assert_allclose(es_a[:n], pairs.es[:n], rtol=1e-12, atol=1e-15)
+    assert np.array_equal(flags_a[:n], pairs.flags[:n])
+    assert acc_n[kernel.DISS] > 0.0
+    np.testing.assert_allclose(acc_a[0], acc_n[kernel.DISS], rtol=1e-10)
+    # no piece: the bare kernel
+    es_b, es_0 = pairs.es.copy(), pairs.es.copy()
+    Fb, Tb, F0, T0 = (np.zeros_like(p.force), np.zeros_like(p.torque), np.zeros_like(p.force), np.zeros_like(p.torque))
+    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, pairs.i, pairs.j, es_b, n, Fb, Tb,
+                             P[0, 0, KN], P[0, 0, KS], P[0, 0, ETA_N], P[0, 0, MU], dt)
+    ablation._pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_0, pairs.flags.copy(), n,
+                          F0, T0, P, dt, np.zeros(1), False, False, False, False, False)
+    np.testing.assert_allclose(F0, Fb, rtol=1e-12, atol=1e-12 * scale)     # (ks dt v_s rounds apart from ks (v_s dt))
+    np.testing.assert_allclose(T0, Tb, rtol=1e-12, atol=1e-12 * scale * 1e-3)
+    np.testing.assert_allclose(es_0[:n], es_b[:n], rtol=1e-12, atol=1e-15)
+
+
 def test_ceiling_times_the_scenes_own_contacts():
     """measure() times the pair list of the state it is given and counts its touching pairs right."""
     sim = Simulation(_cluster())
@@ -69,12 +115,13 @@ def test_ceiling_times_the_scenes_own_contacts():
     assert np.array_equal(p.pos, pos0) and np.array_equal(p.vel, vel0) and np.array_equal(sim.pairs.es, es0)
 
 
-def test_ceiling_command_refuses_what_it_cannot_compare(tmp_path):
+@pytest.mark.parametrize("tool", ["benchmarks.ceiling", "benchmarks.ablation"])
+def test_ceiling_command_refuses_what_it_cannot_compare(tmp_path, tool):
     """One line naming the file, exit 2, before any run: a missing file, a scene with rolling resistance."""
     root = Path(__file__).resolve().parents[1]
     for scene, expected in ((tmp_path / "missing.yaml", "no such scene file"),
                             (root / "scenes" / "small" / "rolling_root12_v04.yaml", "laws: rolling_resistance")):
-        p = subprocess.run([sys.executable, "-m", "benchmarks.ceiling", str(scene)], capture_output=True,
+        p = subprocess.run([sys.executable, "-m", tool, str(scene)], capture_output=True,
                            text=True, cwd=root)
         assert p.returncode == 2, p.stderr
         lines = p.stderr.strip().splitlines()
