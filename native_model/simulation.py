@@ -133,7 +133,9 @@ class Simulation:
         self.use_rolling = "rolling_resistance" in scene.laws
         tol = max([st["tolerance"] for st in scene.stages if st["kind"] == "form_links"], default=0.0)
         self.reach = 1.0 + (link_extension(self.P, float(scene.r.min()), tol) if self.use_tension else 0.0)
-        self.skin = scene.skin if scene.skin is not None else 0.25 * float(scene.r.min())
+        # r_min / 2: on the cuts half the rebuilds of r_min / 4 for 4 % more pairs (a dense packing has no
+        # neighbours between the first shell and the skin), measured faster on 1 and 2 threads (docs/speed.md)
+        self.skin = scene.skin if scene.skin is not None else 0.5 * float(scene.r.min())
         cap = 8 * n + 16
         self.pairs, self.scratch = empty_pairs(cap), empty_pairs(cap)
         wcap = 2 * n + 16 if len(scene.wall_a) else 16
