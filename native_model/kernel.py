@@ -289,10 +289,10 @@ def plan_split(pairs, work):
     """Cut the pair list (sorted by i) into one block per thread (ThreadWork.bounds), of equal
     work rather than equal pairs (a pair in contact or linked counts BLOCK_WEIGHT pairs out of
     reach, which stop at the distance test; an element's kick KICK_WEIGHT), each cut where i
-    changes.  Block b then writes
-    straight into the particle arrays for its elements below the next block's first i
-    (work.side[b, 0], its ``split``), which no other block writes, and into its own buffers for
-    the elements from there on, up to work.side[b, 1] (the kick adds them)."""
+    changes.  Block b then writes straight into the particle arrays for its elements below the
+    next block's first i (work.side[b, 0], its ``split``), which no other block writes, and into
+    its own buffers for the elements from there on, up to work.side[b, 1] (the kick adds them);
+    work.kick says which of its elements it kicks inside the parallel region (pair_kick_split)."""
     nb = work.F.shape[0]
     n = pairs.n[0]
     nel = work.F.shape[1]
