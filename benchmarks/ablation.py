@@ -4,7 +4,7 @@ the native contact law added, on the same contacts.
     python -m benchmarks.ablation scene.yaml [--steps 50] [--reps 11]   (prints one JSON line)
 
 The bare kernel is benchmarks/ceiling.py's (one material, radii as arms, a tangential spring capped
-by the slider, no energy accounting).  The pieces, each added alone and then all together:
+by the slider, no energy accounting; ``bare_pair_forces``, whose flags add the pieces).  The pieces, each added alone and then all together:
 
 * ``arm``: moment arms to the contact point, r - overlap / 2 (the bench's cuts and settle use them);
 * ``materials``: the parameters read per pair from the material table (soil, roots, blade);
@@ -19,163 +19,53 @@ the native step carries beyond these pieces (links, bonds, local damping, the en
 """
 import argparse
 import json
-import math
 import sys
 import time
 
 import numpy as np
 
-from native_model.jit import njit, njit_inline
-from native_model.params import ETA_N, ETA_S, KN, KS, MU
+from native_model.jit import njit
 
-from .ceiling import _check, _copy, _native_contact, _native_tension, bare_kick, scene_end_state
+from .ceiling import _bare, _check, _copy, _native_contact, _native_tension, bare_steps, scene_end_state
 
 PIECES = ("arm", "materials", "new_contact", "dashpot", "energy")
-TOUCHING = np.uint8(4)
-
-
-@njit_inline
-def _pair_forces(pos, vel, om, rad, mat, pi, pj, es, flags, n, F, T, P, dt, acc,
-                 arm, materials, new_contact, dashpot, energy):
-    """The bare kernel with the pieces whose flags are set (literal constants: see the variants)."""
-    diss = 0.0
-    kn = P[0, 0, KN]
-    ks = P[0, 0, KS]
-    eta_n = P[0, 0, ETA_N]
-    eta_s = P[0, 0, ETA_S]
-    mu = P[0, 0, MU]
-    for k_ in range(n):
-        k = np.uint64(k_)
-        i = pi[k]
-        j = pj[k]
-        dx = pos[j, 0] - pos[i, 0]
-        dy = pos[j, 1] - pos[i, 1]
-        sum_r = rad[i] + rad[j]
-        d2 = dx * dx + dy * dy
-        fl = flags[k] if new_contact else np.uint8(0)
-        if d2 >= sum_r * sum_r:
-            if new_contact:
-                if fl & TOUCHING:
-                    es[k] = 0.0
-                    flags[k] = fl & ~TOUCHING
-            else:
-                es[k] = 0.0
-            continue
-        dist = math.sqrt(d2)
-        inv = 1.0 / dist
-        nx = dx * inv
-        ny = dy * inv
-        if materials:
-            mi = mat[i]
-            mj = mat[j]
-            kn = P[mi, mj, KN]
-            ks = P[mi, mj, KS]
-            eta_n = P[mi, mj, ETA_N]
-            eta_s = P[mi, mj, ETA_S]
-            mu = P[mi, mj, MU]
-        dvx = vel[i, 0] - vel[j, 0]
-        dvy = vel[i, 1] - vel[j, 1]
-        v_n = dvx * nx + dvy * ny
-        ai = rad[i]
-        aj = rad[j]
-        if arm:
-            h = 0.5 * (sum_r - dist)
-            ai = max(ai - h, 0.0)
-            aj = max(aj - h, 0.0)
-        v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]
-        overlap = sum_r - dist
-        if new_contact:
-            if (fl & TOUCHING) == 0:
-                fl |= TOUCHING
-                if v_n * dt > overlap:
-                    v_s *= overlap / (v_n * dt)
-            flags[k] = fl
-        spring = kn * overlap
-        fn = spring + eta_n * v_n
-        if fn < 0.0:
-            fn = 0.0
-        if energy:
-            diss += (fn - spring) * v_n * dt
-        du = v_s * dt
-        e = es[k] + ks * du
-        cap = mu * fn
-        if dashpot:
-            if e > cap or e < -cap:
-                e_new = cap if e > 0.0 else -cap
-                if energy:
-                    diss += 0.5 * (es[k] + e_new) * (du - (e_new - es[k]) / ks)
-                e = e_new
-                fs = e
-            else:
-                fs = e + eta_s * v_s
-                if energy:
-                    diss += (fs - e) * du
-        else:
-            if e > cap:
-                e = cap
-            elif e < -cap:
-                e = -cap
-            fs = e
-        es[k] = e
-        fx = -fn * nx + fs * ny
-        fy = -fn * ny - fs * nx
-        F[i, 0] += fx
-        F[i, 1] += fy
-        F[j, 0] -= fx
-        F[j, 1] -= fy
-        T[i] -= ai * fs
-        T[j] -= aj * fs
-    acc[0] += diss
-
-
-@njit_inline
-def _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, arm, materials, new_contact, dashpot, energy):
-    for _ in range(nsteps):
-        _pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es, flags, pairs.n[0],
-                     p.force, p.torque, P, dt, acc, arm, materials, new_contact, dashpot, energy)
-        bare_kick(p.pos, p.vel, p.omega, p.inv_mass, p.inv_inertia, p.fixed, p.force, p.torque, dt, gx, gy)
 
 
 # One entry point per variant, the pieces as literal constants (as kernel.ADVANCE does for the physics):
 # the pieces left out are not in the loop at all.
 @njit
-def _bare(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, False, False)
-
-
-@njit
 def _arm(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, True, False, False, False, False)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, True, False, False, False, False)
 
 
 @njit
 def _materials(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, True, False, False, False)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, True, False, False, False)
 
 
 @njit
 def _new_contact(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, True, False, False)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, True, False, False)
 
 
 @njit
 def _dashpot(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, True, False)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, True, False)
 
 
 @njit
 def _energy(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, False, True)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, False, True)
 
 
 @njit
 def _dashpot_energy(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, True, True)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, True, True)
 
 
 @njit
 def _all(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
-    _steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, True, True, True, True, True)
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, True, True, True, True, True)
 
 
 VARIANTS = {"bare": _bare, "arm": _arm, "materials": _materials, "new_contact": _new_contact, "dashpot": _dashpot,

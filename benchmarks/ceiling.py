@@ -10,6 +10,7 @@ each advance ``steps`` steps from copies of the same end state with the same pai
 rebuild (the wall contacts and the rebuilds are left out of both: the bound is for the contact
 loop).  The medians of ``reps`` such timings, interleaved, are reported.  The bare kernel gives the
 same forces as the native one when the scene's conventions match it (tests/test_ceiling.py).
+Its flags add the native law's pieces one at a time (benchmarks/ablation.py times them).
 """
 import argparse
 import json
@@ -20,48 +21,9 @@ import time
 import numpy as np
 
 from native_model import kernel
-from native_model.jit import njit
-from native_model.params import ETA_N, KN, KS, MU
-
-
-@njit
-def bare_pair_forces(pos, vel, om, rad, pi, pj, es, n, F, T, kn, ks, eta_n, mu, dt):
-    """Linear spring-dashpot + tangential history with a Coulomb slider, radii as arms."""
-    for k_ in range(n):
-        k = np.uint64(k_)
-        i = pi[k]
-        j = pj[k]
-        dx = pos[j, 0] - pos[i, 0]
-        dy = pos[j, 1] - pos[i, 1]
-        sum_r = rad[i] + rad[j]
-        d2 = dx * dx + dy * dy
-        if d2 >= sum_r * sum_r:
-            es[k] = 0.0
-            continue
-        dist = math.sqrt(d2)
-        inv = 1.0 / dist
-        nx = dx * inv
-        ny = dy * inv
-        dvx = vel[i, 0] - vel[j, 0]
-        dvy = vel[i, 1] - vel[j, 1]
-        fn = kn * (sum_r - dist) + eta_n * (dvx * nx + dvy * ny)
-        if fn < 0.0:
-            fn = 0.0
-        e = es[k] + ks * dt * (-dvx * ny + dvy * nx + rad[i] * om[i] + rad[j] * om[j])
-        cap = mu * fn
-        if e > cap:
-            e = cap
-        elif e < -cap:
-            e = -cap
-        es[k] = e
-        fx = -fn * nx + e * ny
-        fy = -fn * ny - e * nx
-        F[i, 0] += fx
-        F[i, 1] += fy
-        F[j, 0] -= fx
-        F[j, 1] -= fy
-        T[i] -= rad[i] * e
-        T[j] -= rad[j] * e
+from native_model.jit import njit, njit_inline
+from native_model.params import ETA_N, ETA_S, KN, KS, MU
+from native_model.state import TOUCHING
 
 
 @njit
@@ -79,12 +41,115 @@ def bare_kick(pos, vel, om, inv_m, inv_i, fixed, F, T, dt, gx, gy):
         T[i] = 0.0
 
 
-@njit
-def _bare_steps(pos, vel, om, rad, inv_m, inv_i, fixed, pi, pj, es, n, F, T, kn, ks, eta_n, mu, dt, gx, gy,
-                nsteps):
+@njit_inline
+def bare_pair_forces(pos, vel, om, rad, mat, pi, pj, es, flags, n, F, T, P, dt, acc,
+                     arm=False, materials=False, new_contact=False, dashpot=False, energy=False):
+    """Linear spring-dashpot + tangential history with a Coulomb slider, radii as arms, material pair
+    (0, 0)'s parameters; each flag adds one piece of the native law (benchmarks/ablation.py), a
+    constant where it is called (left out, or inlined with a literal): a piece left out is not in
+    the loop.  ``acc[0]`` gains the dissipation when ``energy``."""
+    diss = 0.0
+    kn = P[0, 0, KN]
+    ks = P[0, 0, KS]
+    eta_n = P[0, 0, ETA_N]
+    eta_s = P[0, 0, ETA_S]
+    mu = P[0, 0, MU]
+    for k_ in range(n):
+        k = np.uint64(k_)
+        i = pi[k]
+        j = pj[k]
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        sum_r = rad[i] + rad[j]
+        d2 = dx * dx + dy * dy
+        fl = flags[k] if new_contact else np.uint8(0)
+        if d2 >= sum_r * sum_r:
+            if new_contact:
+                if fl & TOUCHING:
+                    es[k] = 0.0
+                    flags[k] = fl & ~TOUCHING
+            else:
+                es[k] = 0.0
+            continue
+        dist = math.sqrt(d2)
+        inv = 1.0 / dist
+        nx = dx * inv
+        ny = dy * inv
+        if materials:
+            mi = mat[i]
+            mj = mat[j]
+            kn = P[mi, mj, KN]
+            ks = P[mi, mj, KS]
+            eta_n = P[mi, mj, ETA_N]
+            eta_s = P[mi, mj, ETA_S]
+            mu = P[mi, mj, MU]
+        dvx = vel[i, 0] - vel[j, 0]
+        dvy = vel[i, 1] - vel[j, 1]
+        v_n = dvx * nx + dvy * ny
+        ai = rad[i]
+        aj = rad[j]
+        if arm:
+            h = 0.5 * (sum_r - dist)
+            ai = max(ai - h, 0.0)
+            aj = max(aj - h, 0.0)
+        v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]
+        overlap = sum_r - dist
+        if new_contact:
+            if (fl & TOUCHING) == 0:
+                fl |= TOUCHING
+                if v_n * dt > overlap:
+                    v_s *= overlap / (v_n * dt)
+            flags[k] = fl
+        spring = kn * overlap
+        fn = spring + eta_n * v_n
+        if fn < 0.0:
+            fn = 0.0
+        if energy:
+            diss += (fn - spring) * v_n * dt
+        du = v_s * dt
+        e = es[k] + ks * du
+        cap = mu * fn
+        if dashpot:
+            if e > cap or e < -cap:
+                e_new = cap if e > 0.0 else -cap
+                if energy:
+                    diss += 0.5 * (es[k] + e_new) * (du - (e_new - es[k]) / ks)
+                e = e_new
+                fs = e
+            else:
+                fs = e + eta_s * v_s
+                if energy:
+                    diss += (fs - e) * du
+        else:
+            if e > cap:
+                e = cap
+            elif e < -cap:
+                e = -cap
+            fs = e
+        es[k] = e
+        fx = -fn * nx + fs * ny
+        fy = -fn * ny - fs * nx
+        F[i, 0] += fx
+        F[i, 1] += fy
+        F[j, 0] -= fx
+        F[j, 1] -= fy
+        T[i] -= ai * fs
+        T[j] -= aj * fs
+    acc[0] += diss
+
+
+@njit_inline
+def bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, arm, materials, new_contact, dashpot, energy):
+    """``nsteps`` steps of the bare kernel (with the pieces flagged) and the bare kick."""
     for _ in range(nsteps):
-        bare_pair_forces(pos, vel, om, rad, pi, pj, es, n, F, T, kn, ks, eta_n, mu, dt)
-        bare_kick(pos, vel, om, inv_m, inv_i, fixed, F, T, dt, gx, gy)
+        bare_pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es, flags, pairs.n[0],
+                     p.force, p.torque, P, dt, acc, arm, materials, new_contact, dashpot, energy)
+        bare_kick(p.pos, p.vel, p.omega, p.inv_mass, p.inv_inertia, p.fixed, p.force, p.torque, dt, gx, gy)
+
+
+@njit
+def _bare(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
+    bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, False, False, False, False, False)
 
 
 @njit
@@ -142,7 +207,6 @@ def measure(sim, steps=50, reps=15):
     n = int(pairs0.n[0])
     args = (s[kernel.S_DT], s[kernel.S_GX], s[kernel.S_GY], s[kernel.S_RELINK] != 0.0, s[kernel.S_FORM] != 0.0,
             s[kernel.S_CAP_DASHPOT] != 0.0, s[kernel.S_CONTACT_ARM] != 0.0, s[kernel.S_DAMP])
-    bare_par = (P[0, 0, KN], P[0, 0, KS], P[0, 0, ETA_N], P[0, 0, MU])
 
     def run_native(k):
         p, pairs = _copy(p0), _copy(pairs0)
@@ -153,10 +217,9 @@ def measure(sim, steps=50, reps=15):
 
     def run_bare(k):
         p = _copy(p0)
-        es = pairs0.es.copy()
+        es, flags = pairs0.es.copy(), pairs0.flags.copy()
         t0 = time.perf_counter()
-        _bare_steps(p.pos, p.vel, p.omega, p.radius, p.inv_mass, p.inv_inertia, p.fixed, pairs0.i, pairs0.j, es,
-                    n, p.force, p.torque, *bare_par, args[0], args[1], args[2], k)
+        _bare(p, pairs0, es, flags, P, args[0], args[1], args[2], np.zeros(1), k)
         return time.perf_counter() - t0
 
     run_native(1)          # compile (or load the cache) outside the timing

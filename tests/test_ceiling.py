@@ -7,9 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchmarks import ablation, ceiling
+from benchmarks import ceiling
 from native_model import Simulation, kernel
-from native_model.params import ETA_N, KN, KS, MU
 from native_model.state import TOUCHING
 
 from helpers import SOIL, scene
@@ -49,8 +48,8 @@ def test_bare_kernel_gives_the_engines_forces():
     kernel.pair_forces(p, pairs, P, dt, False, False, False, False, False, False, False, np.zeros(4),
                        np.zeros(kernel.NMEAS), Fn, Tn, FCn, Fn, Tn, FCn, p.pos.shape[0], 0, n)
     Fb, Tb = np.zeros_like(p.force), np.zeros_like(p.torque)
-    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, pairs.i, pairs.j, es_bare, n, Fb, Tb,
-                             P[0, 0, KN], P[0, 0, KS], P[0, 0, ETA_N], P[0, 0, MU], dt)
+    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_bare,
+                             pairs.flags.copy(), n, Fb, Tb, P, dt, np.zeros(1))
     scale = np.abs(Fn).max()
     assert scale > 0.0
     np.testing.assert_allclose(Fb, Fn, rtol=1e-12, atol=1e-12 * scale)
@@ -61,8 +60,7 @@ def test_bare_kernel_gives_the_engines_forces():
 def test_ablation_with_every_piece_gives_the_engines_forces():
     """The bare kernel with every piece (benchmarks/ablation.py's "all") computes what the engine does
     with the same conventions (contact arms, two materials, a tangential dashpot, new contacts and
-    opening ones, the dissipation), and with none of them what the bare kernel does: its pieces time
-    the engine's physics, not another one."""
+    opening ones, the dissipation): its pieces time the engine's physics, not another one."""
     rng = np.random.default_rng(7)
     sim = Simulation(_cluster(materials={"soil": dict(SOIL, eta_n=0.02, eta_s=0.01), "wall": dict(SOIL),
                                          "clay": dict(SOIL, kn=2000.0, ks=700.0, eta_n=0.03, eta_s=0.02, mu=0.4)}))
@@ -80,8 +78,8 @@ def test_ablation_with_every_piece_gives_the_engines_forces():
     kernel.pair_forces(p, pairs, P, dt, False, False, False, False, False, True, False, acc_n,
                        np.zeros(kernel.NMEAS), Fn, Tn, FCn, Fn, Tn, FCn, p.pos.shape[0], 0, n)
     Fa, Ta, acc_a = np.zeros_like(p.force), np.zeros_like(p.torque), np.zeros(1)
-    ablation._pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_a, flags_a, n, Fa, Ta,
-                          P, dt, acc_a, True, True, True, True, True)
+    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_a, flags_a, n, Fa, Ta,
+                             P, dt, acc_a, True, True, True, True, True)
     scale = np.abs(Fn).max()
     np.testing.assert_allclose(Fa, Fn, rtol=1e-12, atol=1e-12 * scale)
     np.testing.assert_allclose(Ta, Tn, rtol=1e-12, atol=1e-12 * scale * 1e-3)
@@ -89,16 +87,6 @@ def test_ablation_with_every_piece_gives_the_engines_forces():
     assert np.array_equal(flags_a[:n], pairs.flags[:n])
     assert acc_n[kernel.DISS] > 0.0
     np.testing.assert_allclose(acc_a[0], acc_n[kernel.DISS], rtol=1e-10)
-    # no piece: the bare kernel
-    es_b, es_0 = pairs.es.copy(), pairs.es.copy()
-    Fb, Tb, F0, T0 = (np.zeros_like(p.force), np.zeros_like(p.torque), np.zeros_like(p.force), np.zeros_like(p.torque))
-    ceiling.bare_pair_forces(p.pos, p.vel, p.omega, p.radius, pairs.i, pairs.j, es_b, n, Fb, Tb,
-                             P[0, 0, KN], P[0, 0, KS], P[0, 0, ETA_N], P[0, 0, MU], dt)
-    ablation._pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es_0, pairs.flags.copy(), n,
-                          F0, T0, P, dt, np.zeros(1), False, False, False, False, False)
-    np.testing.assert_allclose(F0, Fb, rtol=1e-12, atol=1e-12 * scale)     # (ks dt v_s rounds apart from ks (v_s dt))
-    np.testing.assert_allclose(T0, Tb, rtol=1e-12, atol=1e-12 * scale * 1e-3)
-    np.testing.assert_allclose(es_0[:n], es_b[:n], rtol=1e-12, atol=1e-15)
 
 
 def test_ceiling_times_the_scenes_own_contacts():
