@@ -17,8 +17,6 @@ advances ``steps`` steps with a kick from copies of the scene's end state, inter
 ``reps``: us a step and the ratio to the bare kernel.  What is left between ``all`` and native is what
 the native step carries beyond these pieces (links, bonds, local damping, the energies at t_n).
 """
-import argparse
-import json
 import sys
 import time
 
@@ -26,7 +24,7 @@ import numpy as np
 
 from native_model.jit import njit
 
-from .ceiling import _bare, _check, _copy, _native_contact, _native_tension, bare_steps, scene_end_state
+from .ceiling import _bare, _check, _copy, _native_contact, _native_tension, bare_steps, end_state_main
 
 PIECES = ("arm", "materials", "new_contact", "dashpot", "energy")
 
@@ -110,18 +108,7 @@ def measure(sim, steps=50, reps=11):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m benchmarks.ablation", description=__doc__.split("\n\n")[0])
-    ap.add_argument("scene", help="scene file (YAML); it is run first, then timed at its end state")
-    ap.add_argument("--steps", type=int, default=50, help="steps per timing (default 50)")
-    ap.add_argument("--reps", type=int, default=11, help="timings per variant (default 11; the median is kept)")
-    a = ap.parse_args(argv)
-    try:
-        sim = scene_end_state(a.scene)
-        print(json.dumps(measure(sim, a.steps, a.reps)))
-    except ValueError as exc:          # SceneError included: one line naming the file and the key
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    return 0
+    return end_state_main("python -m benchmarks.ablation", __doc__, measure, 11, argv)
 
 
 if __name__ == "__main__":

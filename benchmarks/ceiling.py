@@ -238,11 +238,14 @@ def measure(sim, steps=50, reps=15):
             "bare_element_steps_per_s": n_el / (bare_us * 1e-6)}
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m benchmarks.ceiling", description=__doc__.split("\n\n")[0])
+def end_state_main(prog, doc, measure, default_reps, argv=None):
+    """The command line of a tool that runs a scene to its end and times kernels there (this one,
+    benchmarks/ablation.py): one JSON line out, or one error line naming the file and exit 2."""
+    ap = argparse.ArgumentParser(prog=prog, description=doc.split("\n\n")[0])
     ap.add_argument("scene", help="scene file (YAML); it is run first, then timed at its end state")
     ap.add_argument("--steps", type=int, default=50, help="steps per timing (default 50)")
-    ap.add_argument("--reps", type=int, default=15, help="timings per kernel (default 15; the median is kept)")
+    ap.add_argument("--reps", type=int, default=default_reps,
+                    help=f"timings per kernel (default {default_reps}; the median is kept)")
     a = ap.parse_args(argv)
     try:
         print(json.dumps(measure(scene_end_state(a.scene), a.steps, a.reps)))
@@ -250,6 +253,10 @@ def main(argv=None):
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0
+
+
+def main(argv=None):
+    return end_state_main("python -m benchmarks.ceiling", __doc__, measure, 15, argv)
 
 
 if __name__ == "__main__":
