@@ -3,8 +3,9 @@ the native contact law added, on the same contacts.
 
     python -m benchmarks.ablation scene.yaml [--steps 50] [--reps 11]   (prints one JSON line)
 
-The bare kernel is benchmarks/ceiling.py's (one material, radii as arms, a tangential spring capped
-by the slider, no energy accounting; ``bare_pair_forces``, whose flags add the pieces).  The pieces, each added alone and then all together:
+The bare kernel is benchmarks/ceiling.py's ``bare_pair_forces`` (one material, radii as arms, a
+tangential spring capped by the slider, no energy accounting), whose flags add the pieces.  The
+pieces, each added alone and then all together:
 
 * ``arm``: moment arms to the contact point, r - overlap / 2 (the bench's cuts and settle use them);
 * ``materials``: the parameters read per pair from the material table (soil, roots, blade);
@@ -18,15 +19,12 @@ advances ``steps`` steps with a kick from copies of the scene's end state, inter
 the native step carries beyond these pieces (links, bonds, local damping, the energies at t_n).
 """
 import sys
-import time
 
 import numpy as np
 
 from native_model.jit import njit
 
-from .ceiling import _bare, _check, _copy, _native_contact, _native_tension, bare_steps, end_state_main
-
-PIECES = ("arm", "materials", "new_contact", "dashpot", "energy")
+from .ceiling import _bare, _check, bare_steps, bare_timer, end_state_main, native_timer
 
 
 # One entry point per variant, the pieces as literal constants (as kernel.ADVANCE does for the physics):
@@ -74,29 +72,7 @@ def measure(sim, steps=50, reps=11):
     """us a step of each variant and of the native pair pass + kick on sim's current state (one thread),
     and each one's ratio to the bare kernel."""
     _check(sim)
-    s, P, p0, pairs0 = sim.settings, sim.P, sim.particles, sim.pairs
-    from native_model import kernel
-    dt, gx, gy = s[kernel.S_DT], s[kernel.S_GX], s[kernel.S_GY]
-
-    def run_variant(fn, k):
-        p = _copy(p0)
-        es, flags, acc = pairs0.es.copy(), pairs0.flags.copy(), np.zeros(1)
-        t0 = time.perf_counter()
-        fn(p, pairs0, es, flags, P, dt, gx, gy, acc, k)
-        return time.perf_counter() - t0
-
-    native_steps = _native_tension if sim.use_tension else _native_contact
-    args = (dt, gx, gy, s[kernel.S_RELINK] != 0.0, s[kernel.S_FORM] != 0.0, s[kernel.S_CAP_DASHPOT] != 0.0,
-            s[kernel.S_CONTACT_ARM] != 0.0, s[kernel.S_DAMP])
-
-    def run_native(k):
-        p, pairs = _copy(p0), _copy(pairs0)
-        t0 = time.perf_counter()
-        native_steps(p, pairs, P, *args, np.zeros_like(sim.acc), np.zeros_like(sim.meas), np.zeros_like(sim.vsync),
-                     sim.work, k)
-        return time.perf_counter() - t0
-
-    runs = dict({name: (lambda k, f=fn: run_variant(f, k)) for name, fn in VARIANTS.items()}, native=run_native)
+    runs = dict({name: bare_timer(sim, fn) for name, fn in VARIANTS.items()}, native=native_timer(sim))
     for run in runs.values():
         run(1)                      # compile (or load the cache) outside the timing
     times = {name: [] for name in runs}

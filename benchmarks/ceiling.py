@@ -143,7 +143,7 @@ def bare_steps(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps, arm, materials, 
     """``nsteps`` steps of the bare kernel (with the pieces flagged) and the bare kick."""
     for _ in range(nsteps):
         bare_pair_forces(p.pos, p.vel, p.omega, p.radius, p.material, pairs.i, pairs.j, es, flags, pairs.n[0],
-                     p.force, p.torque, P, dt, acc, arm, materials, new_contact, dashpot, energy)
+                         p.force, p.torque, P, dt, acc, arm, materials, new_contact, dashpot, energy)
         bare_kick(p.pos, p.vel, p.omega, p.inv_mass, p.inv_inertia, p.fixed, p.force, p.torque, dt, gx, gy)
 
 
@@ -198,30 +198,46 @@ def scene_end_state(path):
     return sim
 
 
-def measure(sim, steps=50, reps=15):
-    """Time the native pair pass + kick and the bare kernel on sim's current state (one thread).
-    The bare kernel takes the parameters of material pair (0, 0)."""
-    _check(sim)
+def native_timer(sim):
+    """run(k): seconds for k steps of the native pair pass + kick (the scene's own laws) from copies of
+    sim's current state, one thread."""
     s, P, p0, pairs0 = sim.settings, sim.P, sim.particles, sim.pairs
     native_steps = _native_tension if sim.use_tension else _native_contact
-    n = int(pairs0.n[0])
     args = (s[kernel.S_DT], s[kernel.S_GX], s[kernel.S_GY], s[kernel.S_RELINK] != 0.0, s[kernel.S_FORM] != 0.0,
             s[kernel.S_CAP_DASHPOT] != 0.0, s[kernel.S_CONTACT_ARM] != 0.0, s[kernel.S_DAMP])
 
-    def run_native(k):
+    def run(k):
         p, pairs = _copy(p0), _copy(pairs0)
         acc, meas = np.zeros_like(sim.acc), np.zeros_like(sim.meas)
         t0 = time.perf_counter()
         native_steps(p, pairs, P, *args, acc, meas, np.zeros_like(sim.vsync), sim.work, k)
         return time.perf_counter() - t0
+    return run
 
-    def run_bare(k):
+
+def bare_timer(sim, variant=None):
+    """run(k): seconds for k steps of the bare kernel (or of one of its variants with pieces added,
+    benchmarks/ablation.py) from copies of sim's current state, on its pair list."""
+    s, P, p0, pairs0 = sim.settings, sim.P, sim.particles, sim.pairs
+    fn = variant or _bare
+    dt, gx, gy = s[kernel.S_DT], s[kernel.S_GX], s[kernel.S_GY]
+
+    def run(k):
         p = _copy(p0)
         es, flags = pairs0.es.copy(), pairs0.flags.copy()
         t0 = time.perf_counter()
-        _bare(p, pairs0, es, flags, P, args[0], args[1], args[2], np.zeros(1), k)
+        fn(p, pairs0, es, flags, P, dt, gx, gy, np.zeros(1), k)
         return time.perf_counter() - t0
+    return run
 
+
+def measure(sim, steps=50, reps=15):
+    """Time the native pair pass + kick and the bare kernel on sim's current state (one thread).
+    The bare kernel takes the parameters of material pair (0, 0)."""
+    _check(sim)
+    p0, pairs0 = sim.particles, sim.pairs
+    n = int(pairs0.n[0])
+    run_native, run_bare = native_timer(sim), bare_timer(sim)
     run_native(1)          # compile (or load the cache) outside the timing
     run_bare(1)
     tn, tb = [], []
