@@ -111,25 +111,83 @@ def root_elements(origin, size, diameter, spacing, orientation, form, first=None
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(rs), np.concatenate(ids)
 
 
+def _root_axes(across, diameter, spacing, first):
+    """The axes of straight roots across a block ``across`` wide: first + k spacing (first defaults
+    to half the spacing), as many as keep the root inside."""
+    first = 0.5 * spacing if first is None else first
+    axes, pos = [], first
+    while pos <= across - 0.5 * diameter + 1e-12:
+        axes.append(pos)
+        pos += spacing
+    return axes
+
+
 def lattice_roots(x, y, origin, size, diameter, spacing, orientation, first=None):
-    """Roots made of the block's own elements: those whose centre lies in the band
-    [axis - d/2, axis + d/2) of a root's axis (vertical: x = x0 + first + k spacing;
-    horizontal: y = y0 + first + k spacing) become root material.  Nothing is added or
-    deleted; on the paper's hex lattice of 1 mm elements a 4 mm root is two elements across
-    in every row (the half-open band holds d / 2r centres whatever the row's offset).
-    Returns the root index of every element, -1 for soil."""
+    """Roots made of the block's own elements, chosen on the lattice (x, y: the lattice sites,
+    before any jitter): in each row of sites (vertical roots; columns of sites for horizontal
+    ones) the n = d / pitch sites nearest a root's axis become root material, pitch the spacing of
+    the sites along the row (2r: a 4 mm root is two elements of r = 1 mm in every row).  Where the
+    n-th and the next site are equally far (an odd row has a site on the axis and two at 2r), the
+    tie goes to alternate sides row by row, so that the root's centre line lies on its axis.
+    Nothing is added or deleted.  Returns the root index of every element, -1 for soil."""
+    x0, y0 = origin
+    vertical = orientation == "vertical"
+    across = size[0] if vertical else size[1]
+    c = (np.asarray(x, float) - x0) if vertical else (np.asarray(y, float) - y0)
+    row_key = np.asarray(y if vertical else x, float)
+    root = np.full(len(c), -1, int)
+    rows = [np.flatnonzero(row_key == v) for v in np.unique(row_key)]
+    for k, axis in enumerate(_root_axes(across, diameter, spacing, first)):
+        ties = 0
+        for idx in rows:
+            if len(idx) == 0:
+                continue
+            order = np.sort(c[idx])
+            pitch = float(np.median(np.diff(order))) if len(idx) > 1 else diameter
+            n = min(max(1, int(round(diameter / pitch))), len(idx))
+            dist = np.abs(c[idx] - axis)
+            tol = 1e-9 * pitch
+            by = np.argsort(dist, kind="stable")
+            if n < len(idx) and abs(dist[by[n]] - dist[by[n - 1]]) <= tol:
+                edge = dist[by[n - 1]]
+                sure = by[dist[by] < edge - tol]
+                tied = by[np.abs(dist[by] - edge) <= tol]
+                side = 1.0 if ties % 2 == 0 else -1.0       # alternate the side a tie goes to
+                tied = tied[np.argsort(-side * (c[idx][tied] - axis), kind="stable")]
+                pick = np.concatenate([sure, tied[:n - len(sure)]])
+                ties += 1
+            else:
+                pick = by[:n]
+            root[idx[pick]] = k
+    return root
+
+
+def band_roots(x, y, origin, size, diameter, spacing, orientation, first=None):
+    """Roots of a packing without a lattice (poured): the elements whose centre lies in the
+    band [axis - d/2, axis + d/2) of a root's axis become root material.  Returns the root index of
+    every element, -1 for soil."""
     x0, y0 = origin
     across = size[0] if orientation == "vertical" else size[1]
     c = (np.asarray(x) - x0) if orientation == "vertical" else (np.asarray(y) - y0)
-    first = 0.5 * spacing if first is None else first
     root = np.full(len(c), -1, int)
-    k, pos = 0, first
-    while pos <= across - 0.5 * diameter + 1e-12:
+    for k, pos in enumerate(_root_axes(across, diameter, spacing, first)):
         band = (c >= pos - 0.5 * diameter - 1e-12) & (c < pos + 0.5 * diameter - 1e-12)
         root[band] = k
-        k += 1
-        pos += spacing
     return root
+
+
+def root_neighbour_pairs(root, x, y, reach):
+    """The element pairs (i, j), i < j, of one root each whose centres (x, y) are within
+    ``reach(i, j)`` of each other: with the lattice's sites and reach 2r, the lattice
+    neighbours along a root and across it (the links a root of a perfect lattice starts with)."""
+    out = []
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    for k in np.unique(root[root >= 0]):
+        m = np.flatnonzero(root == k)
+        d = np.hypot(x[m, None] - x[None, m], y[m, None] - y[None, m])
+        a, b = np.nonzero(np.triu(d <= reach(m[:, None], m[None, :]), 1))
+        out += list(zip(m[a].tolist(), m[b].tolist()))
+    return out
 
 
 def clear_overlaps(x, y, r, keep_x, keep_y, keep_r, gap=0.0):

@@ -274,7 +274,7 @@ def write_state(sim, path, stage_index, rows):
     arrays.update(acc=sim.acc, ctrl=sim.ctrl, settings=sim.settings, meas=sim.meas, vsync=sim.vsync)
     header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "stage_index": stage_index,
               "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
-              "rows": rows, "e0": sim._e0}
+              "rows": rows, "e0": sim._e0, "links_at_t0": sim.links_at_t0}
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
@@ -384,6 +384,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
         header = load_state(sim, resume)
         first_stage = header["stage_index"]
         rows = header["rows"]
+        sim.links_at_t0 = header.get("links_at_t0")
     writer = None
     if out is not None:                   # a fresh staging directory (ResultDir)
         write_meta(out / "meta.json", sim.meta("running", 0.0))
@@ -485,10 +486,12 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     try:
         if resume is None:
             sim.settings[kernel.S_FORM] = 1.0 if sim.use_tension and scene.form_on_contact else 0.0
+            sim.links_at_t0 = 0
             if scene.initial_links:
-                link_material_pairs(sim, scene.initial_links)
+                sim.links_at_t0 += link_material_pairs(sim, scene.initial_links)
             if scene.initial_link_pairs:
                 made = link_element_pairs(sim, scene.initial_link_pairs)
+                sim.links_at_t0 += made
                 if made < len(scene.initial_link_pairs):
                     warn_during_run(sim, f"{len(scene.initial_link_pairs) - made} of {len(scene.initial_link_pairs)} "
                                     "root links could not be made (the pair is not within the link's reach)")
@@ -601,6 +604,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     meta["packing"] = dict(cut[0].pop("packing_before") if cut else packing_state(sim, block_height()),
                            at="before the cut" if cut else "end")
     meta["max_pair_overlap_ratio"] = overlap["peak"]
+    meta["links_at_t0"] = sim.links_at_t0     # the roots' links made at t = 0
     meta.update(block=scene.block, roots=scene.roots, blade=scene.blade, mass_thickness=scene.thickness,
                 soil_density=float(scene.materials[scene.block["material"]].get("density", 0.0))
                 if scene.block else None)

@@ -452,6 +452,7 @@ def _p_block(v, ctx, out):
         n_rows = rows if rows is not None else (size[1] - 2.0 * radius) / (math.sqrt(3.0) * radius) + 1.0
         _check_count(ctx, "block", per_row * n_rows)
         x, y, r = builders.hex_block(origin, size, radius, rows)
+        out["lattice"] = (x, y, radius)        # the sites before any jitter: roots are chosen on them
         if "jitter" in v:
             jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
             if jitter >= 0.5:
@@ -614,16 +615,7 @@ def _p_roots(v, ctx, out):
         ctx.fail("roots.first", f"a root at {first:g} m sticks out of the block (0 to {across:g} m across)",
                  f"give first between {0.5 * d:g} and {across - 0.5 * d:g} m")
     if form == "lattice":                # the block's own elements become root material
-        k0 = out["block_first"]
-        root = builders.lattice_roots(out["x"][k0:], out["y"][k0:], blk["origin"], blk["size"], d, sp, orient,
-                                      first)
-        if not (root >= 0).any():
-            ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
-        out["material"][k0:][root >= 0] = mat
-        out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "orientation": orient,
-                        "form": form, "count": int(root.max()) + 1, "elements": int((root >= 0).sum()),
-                        **_straight_density(int(root.max()) + 1, orient, blk, out)}
-        out["initial_links"] = [(v["material"], v["material"])]
+        _lattice_roots(v, ctx, out, mat, d, sp, orient, first)
         return
     rx, ry, rr, ids = builders.root_elements(blk["origin"], blk["size"], d, sp, orient, form, first)
     if len(rx) == 0:
@@ -639,6 +631,35 @@ def _p_roots(v, ctx, out):
                     "form": form, "count": int(ids.max()) + 1, "elements": int(len(rx)),
                     **_straight_density(int(ids.max()) + 1, orient, blk, out)}
     out["initial_links"] = [(v["material"], v["material"])]
+
+
+def _lattice_roots(v, ctx, out, mat, d, sp, orient, first):
+    """Straight roots of the block's own elements.  On a hex block (jittered or not) the sites are
+    chosen on the lattice and every pair of one root's elements that are lattice neighbours (sites
+    2r apart, along the root and across it) is linked at t = 0 at its present gap; on a poured block
+    the elements in each root's band, linked where they are within the link's reach at t = 0."""
+    from . import builders
+    blk = out["block"]
+    k0 = out["block_first"]
+    x, y, r = out["x"][k0:], out["y"][k0:], out["r"][k0:]
+    lattice = out.get("lattice")
+    if lattice is not None:
+        lx, ly, lr = lattice
+        root = builders.lattice_roots(lx, ly, blk["origin"], blk["size"], d, sp, orient, first)
+        pairs = builders.root_neighbour_pairs(root, lx, ly, lambda i, j: 2.0 * lr * (1.0 + 1e-6))
+    else:
+        root = builders.band_roots(x, y, blk["origin"], blk["size"], d, sp, orient, first)
+        cd = float(out["materials"][v["material"]].get("cd", 0.0))
+        pairs = builders.root_neighbour_pairs(root, x, y, lambda i, j: (1.0 + cd) * (r[i] + r[j]))
+    if not (root >= 0).any():
+        ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
+    out["material"][k0:][root >= 0] = mat
+    count = int(root.max()) + 1
+    out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "orientation": orient,
+                    "form": "lattice", "count": count, "elements": int((root >= 0).sum()),
+                    "sites": "lattice" if lattice is not None else "band",
+                    **_straight_density(count, orient, blk, out)}
+    out["initial_link_pairs"] = [(k0 + i, k0 + j) for i, j in pairs]
 
 
 BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height", "contacts",
@@ -883,6 +904,7 @@ def scene_from_dict(data, source="<dict>"):
     out.setdefault("duration", None)
     out.setdefault("output_every", None)
     out.pop("block_first", None)
+    out.pop("lattice", None)
     return Scene(source=str(source), raw=data, **out)
 
 

@@ -152,6 +152,7 @@ class Simulation:
         self.settings[kernel.S_CAP_DASHPOT] = 1.0 if scene.slider_limits == "spring_and_dashpot" else 0.0
         self.settings[kernel.S_CONTACT_ARM] = 1.0 if scene.arm == "contact_point" else 0.0
         self._e0 = None
+        self.links_at_t0 = None         # links made at t = 0 (straight and grown roots), set by the run
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
         self.acc = np.zeros(4)

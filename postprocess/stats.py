@@ -1,7 +1,9 @@
 """Intervals and verdicts for findings measured over a few packings.
 
 Small samples (4-10 packings): Student's t interval of the mean, and of the mean of paired
-differences (the same packing under both conditions), without SciPy.
+differences (the same packing under both conditions); for a table of claims the two-sided p-value of
+each, Holm's step-down correction over the table, and the packings a claim would need (the power of
+the paired t test, SciPy's t and noncentral t distributions).
 """
 import math
 
@@ -77,3 +79,62 @@ def paired(a, b, expect):
     md, hd, n = mean_ci(a[ok] - b[ok])
     return {"n": n, "a_mean": ma, "a_ci": ha, "b_mean": mb, "b_ci": hb, "diff_mean": md, "diff_ci": hd,
             "verdict": verdict(md - hd, md + hd, expect)}
+
+
+def p_value(diffs):
+    """Two-sided p-value of the paired t test of mean(diffs) = 0 (the 95 % interval of ``mean_ci``
+    excludes 0 exactly when p < 0.05); nan below 2 finite values, 0 for a spread-free nonzero mean."""
+    from scipy import stats as st
+    v = np.asarray([x for x in diffs if x is not None and math.isfinite(x)], float)
+    n = len(v)
+    if n < 2:
+        return float("nan")
+    sd = float(v.std(ddof=1))
+    if sd == 0.0:
+        return 0.0 if v.mean() != 0.0 else 1.0
+    t = float(v.mean()) / (sd / math.sqrt(n))
+    return float(2.0 * st.t.sf(abs(t), n - 1))
+
+
+def holm(pvalues):
+    """Holm's step-down adjusted p-values of a family of tests (nan stays nan and is not counted):
+    the k-th smallest of m p-values times (m - k + 1), made monotone, capped at 1.  A claim holds at
+    family-wise level alpha when its adjusted p-value is below alpha."""
+    p = np.asarray(pvalues, float)
+    ok = np.flatnonzero(np.isfinite(p))
+    out = np.full(len(p), np.nan)
+    m = len(ok)
+    running = 0.0
+    for rank, k in enumerate(ok[np.argsort(p[ok], kind="stable")]):
+        running = max(running, min(1.0, (m - rank) * p[k]))
+        out[k] = running
+    return out
+
+
+def verdict_at(diff_mean, p, expect, alpha=0.05):
+    """The verdict of a claim a > b (or a < b) from its mean difference and a (possibly adjusted)
+    two-sided p-value: reproduced or not reproduced (the mean on the other side) when p < alpha,
+    inconclusive otherwise."""
+    if not (math.isfinite(p) and math.isfinite(diff_mean)) or p >= alpha:
+        return "inconclusive"
+    if expect not in ("greater", "less"):
+        raise ValueError(f"expect must be greater or less, not {expect!r}")
+    on_side = diff_mean > 0 if expect == "greater" else diff_mean < 0
+    return "reproduced" if on_side else "not reproduced"
+
+
+def packings_needed(diff_mean, diff_sd, alpha=0.05, power=0.8, n_max=1000):
+    """The smallest number of packings at which a two-sided paired t test at level ``alpha`` finds a
+    mean difference ``diff_mean`` with spread ``diff_sd`` (the observed ones) with probability
+    ``power`` (noncentral t); nan without a spread or an effect, n_max + 1 beyond n_max."""
+    from scipy import stats as st
+    if not (math.isfinite(diff_mean) and math.isfinite(diff_sd)) or diff_sd <= 0 or diff_mean == 0:
+        return float("nan")
+    d = abs(diff_mean) / diff_sd
+    for n in range(2, n_max + 1):
+        df = n - 1
+        tc = st.t.isf(alpha / 2.0, df)
+        nc = d * math.sqrt(n)
+        if st.nct.sf(tc, df, nc) + st.nct.cdf(-tc, df, nc) >= power:
+            return n
+    return n_max + 1

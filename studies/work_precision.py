@@ -21,7 +21,7 @@ from postprocess.stats import line, t975
 
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 MEASURES = ("vx", "vy", "omega", "dx")
-REGIMES = ("asymptotic", "plateau", "unstable", "exact")
+REGIMES = ("asymptotic", "plateau", "stalled", "diverging", "unstable", "exact")
 
 
 def phases(n):
@@ -114,33 +114,58 @@ def line_fit(x, y):
     return slope, (float(t975(dof) * math.sqrt(cov[0, 0])) if dof >= 1 else float("nan"))
 
 
-def classify(dt, error, ok, floor=0.0, exact_level=1e-12, flat=0.75, plateau_margin=3.0):
+def classify(dt, error, ok, floor=0.0, cause_size=None, exact_level=1e-12, flat=0.75, plateau_margin=3.0,
+             grow=1.5, cause_factor=3.0):
     """Regime of each point of one sweep (one scene, engine and measure), and the observed order.
 
     unstable: the run failed or blew up (ok False, or a non-finite error).
     exact: error at round-off (below exact_level): nothing to converge.
-    plateau: the error no longer falls with dt: below plateau_margin x the plateau level, where the
-      level is the larger of ``floor`` (the reference's own error) and, when the finest two points
-      differ by less than 1/flat, their mean (a model difference that dt does not remove).
+    diverging: the error grows as dt shrinks: above ``grow`` x the smallest error of the coarser
+      points and above plateau_margin x ``floor`` (the reference's own error); when no point before
+      the growth converged (the coarsest is the smallest), the coarsest is diverging too.
+    plateau: the error stops falling for a reason of known size: within plateau_margin x ``floor``
+      (the reference's own error), or where the finest two points agree with each other (their ratio
+      within 1/flat either way) and their mean with ``cause_size`` (the named cause's size, within a
+      factor ``cause_factor``): then every point below plateau_margin x that mean.
+    stalled: the finest two points agree but no named cause of their size explains them (no
+      cause_size, or one of another size): the points below plateau_margin x their mean.
     asymptotic: the rest; the observed order is the least-squares slope of log error on log dt over
       them, with its 95 % interval (at least 3 points, else nan).
-    Returns (regimes, order, order_ci95, plateau_level)."""
+    Returns (regimes, order, order_ci95, plateau_level); plateau_level is the level the plateau or the
+    stall was judged at (0 where there is none)."""
     dt, error = np.asarray(dt, float), np.asarray(error, float)
-    idx = np.argsort(dt)
+    idx = np.argsort(dt)[::-1]                       # coarsest first
     good = np.asarray(ok, bool) & np.isfinite(error)
     regime = np.array(["asymptotic"] * len(dt), dtype=object)
     regime[~good] = "unstable"
     regime[good & (error <= exact_level)] = "exact"
     live = [i for i in idx if regime[i] == "asymptotic"]
-    level = float(floor)
-    if len(live) >= 2:
-        e0, e1 = error[live[0]], error[live[1]]
-        if e0 > flat * e1:
-            level = max(level, 0.5 * (e0 + e1))
-    if level > 0:
+    floor = float(floor)
+    best = math.inf
+    for n, i in enumerate(live):                     # coarse to fine: growth beyond the coarser best
+        if n and error[i] > grow * best and error[i] > plateau_margin * floor:
+            regime[i] = "diverging"
+        best = min(best, error[i])
+    if len(live) > 1 and regime[live[1]] == "diverging":
+        regime[live[0]] = "diverging"                # nothing converged before the growth
+    live = [i for i in live if regime[i] == "asymptotic"]
+    fine = live[::-1]                                # finest first
+    level = 0.0
+    if floor > 0:
         for i in live:
-            if error[i] < plateau_margin * level:
+            if error[i] < plateau_margin * floor:
                 regime[i] = "plateau"
+                level = floor
+    if len(fine) >= 2:
+        e0, e1 = error[fine[0]], error[fine[1]]
+        if flat * e1 < e0 < e1 / flat:               # the finest two agree: the error stopped falling
+            mean = 0.5 * (e0 + e1)
+            named = (cause_size is not None and cause_size > 0
+                     and 1.0 / cause_factor <= mean / float(cause_size) <= cause_factor)
+            for i in fine:
+                if regime[i] == "asymptotic" and error[i] < plateau_margin * mean:
+                    regime[i] = "plateau" if named else "stalled"
+            level = max(level, mean)
     fit = [i for i in idx if regime[i] == "asymptotic"]
     order, ci = (line_fit(np.log(dt[fit]), np.log(error[fit])) if len(fit) >= 3
                  else (float("nan"), float("nan")))

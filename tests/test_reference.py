@@ -259,15 +259,32 @@ def test_bench_reports_the_median_run():
 
 
 def test_the_machine_bound_is_a_two_thread_ratio():
-    """benchmarks.machine: each loop's halves run on two threads at most twice as fast as on one
-    (10 % allowed for the timer); no lower bound: a second thread the host withholds gives 1.0x or
-    less (1.0-2.0x measured here, 0.1-0.3x once in a bench); the bench prints it beside the
-    engine's ratio."""
+    """benchmarks.machine: the two halves of each loop do the same work as one loop over the whole
+    (checked against NumPy and a plain sum), the reported ratio is the 1-thread median over the
+    2-thread one, and the bench prints it beside the engine's ratio.  The measured ratio itself is
+    not asserted: a neighbour on a shared core makes any ratio (5.3x seen where 2 is the bound)."""
+    import math
     from benchmarks import machine
     from benchmarks.bench import report
-    m = machine.measure(reps=3, n_compute=2_000_000, n_stream=30_000, sweeps=200)
-    for k in ("compute_2_over_1", "stream_2_over_1"):
-        assert 0.0 < m[k] <= 2.2, (k, m[k])
+    out = np.zeros(2)
+    machine.compute(out, 1000)
+    for c in range(2):
+        x, s = 1.0 + c, 0.0
+        for _ in range(1000):
+            x = x * 1.0000001 + 1e-9
+            s += math.sqrt(x)
+        assert out[c] == pytest.approx(s, rel=1e-12)
+    a = np.random.default_rng(3).random(1001)          # an odd length: the halves meet in the middle
+    b = np.zeros(1001)
+    machine.stream(a, b, 7)
+    ref = np.zeros(1001)
+    for _ in range(7):
+        ref = a * 1.0001 + ref
+    np.testing.assert_allclose(b, ref, rtol=1e-14)
+    m = machine.measure(reps=3, n_compute=20_000, n_stream=3_000, sweeps=20)
+    for k in ("compute", "stream"):
+        assert m[f"{k}_2_over_1"] == m[f"{k}_seconds_1"] / m[f"{k}_seconds_2"]
+        assert math.isfinite(m[f"{k}_2_over_1"])
     row = {"n": 10, "steps": 10, "runs": 1, "peak_rss_mb": 1.0, "compile_seconds": 0.0}
     rows = [dict(row, scene="settle_2856", engine="native", threads=1, element_steps_per_s=1.0),
             dict(row, scene="settle_2856", engine="native", threads=2, element_steps_per_s=1.5,

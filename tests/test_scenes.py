@@ -49,7 +49,8 @@ def test_lattice_roots_keep_the_2856_elements_and_link_along_each_root(spacing):
     """form: lattice (the paper's "radius 1.0 mm ... total number 2856"): the block's elements
     within d/2 of each axis become root material, two across a 4 mm root in every one of the
     48 rows; nothing is added or deleted; the links made at t = 0 join root elements of the same
-    root only (touching neighbours along and across the band), never two roots."""
+    root only (lattice neighbours along and across the root: 48 across + 141 between rows a root),
+    never two roots."""
     import yaml
     d = yaml.safe_load((ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml").read_text())
     d["roots"].update(form="lattice", spacing=spacing)
@@ -64,8 +65,8 @@ def test_lattice_roots_keep_the_2856_elements_and_link_along_each_root(spacing):
     dist = np.abs(sc.x[root, None] - axes[None, :]).min(axis=1)
     assert dist.max() <= 2e-3 + 1e-12                  # every root element within d/2 of an axis
     sim = Simulation(sc)
-    from native_model.runner import link_material_pairs
-    link_material_pairs(sim, sc.initial_links)
+    from native_model.runner import link_element_pairs
+    assert link_element_pairs(sim, sc.initial_link_pairs) == len(sc.initial_link_pairs) == n_roots * (48 + 141)
     i, j, _ = sim.links()
     which = np.abs(sc.x[:, None] - axes[None, :]).argmin(axis=1)
     assert len(i) > 0 and root[i].all() and root[j].all() and (which[i] == which[j]).all()
@@ -83,6 +84,50 @@ def test_lattice_roots_keep_the_2856_elements_and_link_along_each_root(spacing):
                 seen.add(e)
                 todo += adj.get(e, [])
         assert seen == members
+
+
+def _paper_root_scene(seed=None, spacing=12e-3):
+    import yaml
+    d = yaml.safe_load((ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml").read_text())
+    d["roots"]["spacing"] = spacing
+    if seed is not None:
+        d["block"].update(jitter=0.05, seed=seed)
+    return scene_from_dict(d)
+
+
+@pytest.mark.parametrize("seed", [None, 1, 2, 3])
+@pytest.mark.parametrize("spacing", [8e-3, 12e-3, 20e-3])
+def test_lattice_roots_lie_on_their_axes_two_elements_in_every_row(seed, spacing):
+    """The sites nearest each axis, chosen on the lattice before the jitter: every one of the 48
+    rows of a 4 mm root holds exactly two of its elements (the odd rows' tie between the sites
+    at +-2 mm goes to alternate sides), and each root's mean centre line lies within 0.1 mm of its
+    axis, on the lattice and on jittered packings (which hold the lattice's root elements)."""
+    sc = _paper_root_scene(seed, spacing)
+    lattice = _paper_root_scene(None, spacing)
+    root = sc.material == sc.material_names.index("root")
+    assert np.array_equal(root, lattice.material == lattice.material_names.index("root"))
+    n_roots = sc.roots["count"]
+    axes = 0.5 * spacing + spacing * np.arange(n_roots)
+    which = np.abs(sc.x[:, None] - axes[None, :]).argmin(axis=1)
+    row = np.rint((sc.y - 1e-3) / (math.sqrt(3.0) * 1e-3)).astype(int)
+    for k in range(n_roots):
+        mine = root & (which == k)
+        assert np.array_equal(np.bincount(row[mine], minlength=48), np.full(48, 2)), k
+        assert abs(sc.x[mine].mean() - axes[k]) < 1e-4, (k, sc.x[mine].mean() - axes[k])
+
+
+def test_jittered_packings_start_with_the_lattices_root_links():
+    """Every packing starts as the lattice does: the lattice neighbours of one root are linked at
+    t = 0 at their present gap (within the root link's reach, (1 + c_d)(r_i + r_j)), so three
+    jittered seeds of a paper root scene carry the lattice's 1890 initial root links within 2 %."""
+    from native_model.runner import link_element_pairs
+    ref = _paper_root_scene()
+    n_ref = link_element_pairs(Simulation(ref), ref.initial_link_pairs)
+    assert n_ref == 10 * (48 + 141)
+    for seed in (1, 2, 3):
+        sc = _paper_root_scene(seed)
+        made = link_element_pairs(Simulation(sc), sc.initial_link_pairs)
+        assert abs(made - n_ref) <= 0.02 * n_ref, (seed, made)
 
 
 def test_blade_polygon_has_the_tip_angle():

@@ -43,18 +43,19 @@ def test_copies_are_the_same_problem_shifted_in_time_and_apart():
 
 def test_classify_finds_the_order_a_plateau_and_a_blow_up():
     dt = 1e-5 * 0.5 ** np.arange(10)
-    # second order down to a model difference of 1e-6, the largest dt blew up
+    # second order down to a model difference of 1e-6 (the named cause's size), the largest dt blew up
     err = 1e8 * dt ** 2 + 1e-6
     ok = np.ones(10, bool)
     ok[0] = False
-    regime, order, ci, level = wp.classify(dt, err, ok)
+    regime, order, ci, level = wp.classify(dt, err, ok, cause_size=1e-6)
     assert regime[0] == "unstable"
     assert regime[-1] == "plateau" and regime[-2] == "plateau"
     assert level == pytest.approx(1e-6, rel=0.1)
     assert 1.8 < order < 2.2 and ci < 0.5
-    # a clean first-order sweep: no plateau, order 1 within its interval
-    regime, order, ci, level = wp.classify(dt, 0.1 * dt, np.ones(10, bool))
-    assert set(regime) == {"asymptotic"} and abs(order - 1) < 1e-9 and level == 0
+    # the same without a cause of that size: the stall is named as such, never a plateau
+    for size in (None, 1e-4):
+        regime, _, _, _ = wp.classify(dt, err, ok, cause_size=size)
+        assert "plateau" not in regime and regime[-1] == regime[-2] == "stalled"
     # round-off: exact, no order
     regime, order, _, _ = wp.classify(dt, np.zeros(10), np.ones(10, bool))
     assert set(regime) == {"exact"} and math.isnan(order)
@@ -62,6 +63,32 @@ def test_classify_finds_the_order_a_plateau_and_a_blow_up():
     regime, _, _, _ = wp.classify(dt, 10 * dt, np.ones(10, bool), floor=1e-4)
     assert [r for r, e in zip(regime, 10 * dt) if e < 3e-4] and all(
         r == "plateau" for r, e in zip(regime, 10 * dt) if e < 3e-4)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_classify_a_clean_sweep_of_known_order(order):
+    """Errors c dt^p over 6 halvings: every point asymptotic, the observed order p, no plateau."""
+    dt = 1e-5 * 0.5 ** np.arange(6)
+    regime, got, ci, level = wp.classify(dt, 3.0 * (dt / 1e-5) ** order * 1e-2, np.ones(6, bool), cause_size=1e-6)
+    assert set(regime) == {"asymptotic"} and abs(got - order) < 1e-9 and level == 0
+
+
+def test_classify_never_calls_divergence_a_plateau():
+    """An error that doubles at every halving of dt is diverging at every point (nothing converged);
+    one that converges at first order and then grows is asymptotic down to its smallest error and
+    diverging after; neither has a plateau or a stall, even with a named cause of the same size."""
+    dt = 1e-5 * 0.5 ** np.arange(6)
+    grows = 1e-4 * 2.0 ** np.arange(6)
+    regime, order, _, _ = wp.classify(dt, grows, np.ones(6, bool), cause_size=1e-3)
+    assert regime == ["diverging"] * 6 and math.isnan(order)
+    turn = np.array([8e-4, 4e-4, 2e-4, 1e-4, 2e-4, 4e-4])
+    regime, order, _, _ = wp.classify(dt, turn, np.ones(6, bool), cause_size=2e-4)
+    assert regime == ["asymptotic"] * 4 + ["diverging"] * 2
+    assert abs(order - 1) < 1e-9
+    # growth within the reference's own error is no divergence: a plateau at that error
+    regime, _, _, _ = wp.classify(dt, np.array([8e-4, 4e-4, 2e-4, 1e-4, 1.6e-4, 1.2e-4]), np.ones(6, bool),
+                                  floor=1e-4)
+    assert "diverging" not in regime and regime[-3:] == ["plateau"] * 3
 
 
 def test_line_fit_interval_covers_the_slope():

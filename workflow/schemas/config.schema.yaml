@@ -45,7 +45,16 @@ properties:
                     measures: {type: array, minItems: 1, items: {enum: [vx, vy, omega, dx]}}
                     reference: {enum: [native]}
                     duration: {type: number, exclusiveMinimum: 0, description: "end the variant here (s)"}
-              plateaus: {type: object, additionalProperties: {type: string}}
+              plateaus:
+                type: object
+                description: "scene.measure or measure -> why the error stops falling with dt and how large that is"
+                additionalProperties:
+                  type: object
+                  additionalProperties: false
+                  required: [cause, size]
+                  properties:
+                    cause: {type: string, description: "the model difference that dt does not remove"}
+                    size: {type: number, exclusiveMinimum: 0, description: "its size, as a relative error (the measure's scale)"}
               cut:
                 type: ["object", "null"]
                 additionalProperties: false

@@ -20,7 +20,7 @@ from studies import work_precision as wp  # noqa: E402
 
 runs = snakemake.params.runs                # "sid/engine" -> [base, engine, fraction, repeat]
 scenes = snakemake.params.scenes            # base -> {file, measures, reference?, bound}
-plateaus = snakemake.params.plateaus        # "scene.measure" or "measure" -> why the error stops falling
+plateaus = snakemake.params.plateaus        # "scene.measure" or "measure" -> {cause, size}: why and where it stops falling
 expected = yaml.safe_load(open(snakemake.params.expected)) if snakemake.params.expected else {}
 
 
@@ -81,21 +81,25 @@ for base, spec in scenes.items():
             ge = ge.sort_values("dt", ascending=False)
             err = [wp.errors(values[(base, engine, fr)][q], exact, scale[q])
                    if values.get((base, engine, fr)) is not None else float("nan") for fr in ge["fraction"]]
-            regime, order, ci, level = wp.classify(ge["dt"], err, ge["status"] == "ok", floor=floor)
-            cause = plateaus.get(f"{name}.{q}") or plateaus.get(q) or (
-                "the reference's own error" if floor > 0 else "not named")
+            named = plateaus.get(f"{name}.{q}") or plateaus.get(q)
+            size = float(named["size"]) if named else None
+            regime, order, ci, level = wp.classify(ge["dt"], err, ge["status"] == "ok", floor=floor, cause_size=size)
+            cause = (f"{named['cause']} (size {size:.2g})" if named and level != floor
+                     else "the reference's own error" if floor > 0 else "not named")
             for (_, r), e_, reg in zip(ge.iterrows(), err, regime):
                 out.append({"scene": name, "engine": engine, "measure": q, "dt": r["dt"],
                             "dt_fraction_of_bound": r["fraction"], "step_seconds": r["step_seconds"],
                             "process_seconds": r["process_seconds"], "error": e_, "regime": reg,
                             "observed_order": order, "order_ci95": ci, "plateau_level": level,
-                            "plateau_cause": cause if reg == "plateau" else "", "reference": source,
+                            "plateau_cause": cause if reg == "plateau" else (
+                                f"no named cause of size {level:.2g}" if reg == "stalled" else ""),
+                            "reference": source,
                             "n_replicas": r["n_replicas"], "n_repeats": r["n_repeats"], "status": r["status"],
                             "primary": q == spec["measures"][0]})
 df = pd.DataFrame(out)
 df.to_csv(snakemake.output.table, index=False)
 
-MARK = {"asymptotic": "o", "plateau": "s", "unstable": "x", "exact": "^"}
+MARK = {"asymptotic": "o", "plateau": "s", "stalled": "D", "diverging": "v", "unstable": "x", "exact": "^"}
 COLOUR = {"native": "C0", "yade": "C1", "liggghts": "C2"}
 names = list(dict.fromkeys(df["scene"]))
 
@@ -138,6 +142,7 @@ for out_path, xcol, xlabel in ((snakemake.output.plot, "step_seconds", "stepping
             ax.set_title("\n".join(textwrap.wrap(title, 60)), fontsize=7.5)
             ax.set_ylabel("median relative error")
             ax.set_xlabel(xlabel)
-    fig.suptitle("filled: asymptotic (in the fit), square: plateau, x: unstable, triangle: exact", fontsize=9)
+    fig.suptitle("filled: asymptotic (in the fit), square: plateau (a named cause of its size), diamond: stalled "
+                 "(no such cause), down-triangle: diverging, x: unstable, triangle: exact", fontsize=9)
     fig.tight_layout()
     fig.savefig(out_path, dpi=110)
