@@ -18,10 +18,13 @@ scenes:
   - scenes/paper/cut_bonded_yade.yaml
 expected: scenes/verification/expected.yaml
 studies:
-  # the paper's findings over 4 packings (the hex lattice and three jittered ones): mean and 95 %
-  # interval of each side and of the paired difference, and the verdict (workflow/scripts/findings.py)
+  # the paper's findings over 8 packings of one kind (each scene's generator with seeds 1-8: the hex
+  # lattice jittered by 0.05 r, a poured block poured), the scene as written (the perfect lattice) run
+  # beside and not pooled: mean and 95 % interval of each side and of the paired difference, p, the
+  # verdict before and after Holm's correction over every row, the packings a row still inconclusive
+  # would need (workflow/scripts/findings.py)
   findings:
-    packings: 4
+    packings: 8
     jitter: 0.05
     # measured over the packings too, without a claim: the blade's bevel on each side (README)
     scenes: [scenes/paper/fig12_simple_soil.yaml, scenes/paper_blade/bevel_front_fig12_simple_soil.yaml,
@@ -34,6 +37,13 @@ studies:
          a: scenes/paper/fig07_no_tension.yaml, b: scenes/paper/fig07_tension.yaml, expect: greater}
       - {finding: "Fig. 7: with tension the block keeps its shape (slump < 0.1)", measure: slump,
          a: scenes/paper/fig07_tension.yaml, below: 0.1, expect: less}
+      # Fig. 7 on the packing a soil bin has: poured (the hex lattice stands by friction alone)
+      - {finding: "Fig. 7 (poured): without tension the block flows apart (spread past its edges, m)", measure: spread,
+         a: scenes/paper_poured/fig07_no_tension.yaml, b: scenes/paper_poured/fig07_tension.yaml, expect: greater}
+      - {finding: "Fig. 7 (poured): without tension the block slumps", measure: slump,
+         a: scenes/paper_poured/fig07_no_tension.yaml, b: scenes/paper_poured/fig07_tension.yaml, expect: greater}
+      - {finding: "Fig. 7 (poured): with tension the block keeps its shape (slump < 0.1)", measure: slump,
+         a: scenes/paper_poured/fig07_tension.yaml, below: 0.1, expect: less}
       - {finding: "Fig. 8: larger c_d, fewer detached elements", measure: detached_elements,
          a: scenes/paper/fig08_cd04.yaml, b: scenes/paper/fig08_cd16.yaml, expect: greater}
       - {finding: "Fig. 8: larger c_d, larger linked groups", measure: largest_group,

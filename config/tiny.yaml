@@ -12,7 +12,8 @@ studies:
     replicas: 4
     scenes:
       - {file: scenes/verification/oblique_sliding.yaml, measures: [vy, omega]}
-    plateaus: {omega: "contact-point arm r - overlap/2 against the analytic answer's r"}
+    plateaus:             # size: arm contact_point less arm radius at 1/80 of the bound (config/config.yaml)
+      oblique_sliding.omega: {cause: "contact-point arm r - overlap/2 against the analytic answer's r", size: 5.6e-4}
   stability: true
   extreme_cases: false
   bench: false

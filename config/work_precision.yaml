@@ -15,9 +15,14 @@ studies:
       - {file: scenes/verification/oblique_sticking.yaml, measures: [vy, vx, omega]}
       - {file: scenes/verification/rolling.yaml, measures: [dx, vx, omega]}
       - {file: scenes/verification/two_disks.yaml, measures: [vx, dx], reference: native, duration: 0.006}
-    plateaus:
-      omega: "contact-point arm r - overlap/2 against the analytic answer's r"
-      oblique_sticking.vx: "contact-point arm r - overlap/2 against the analytic answer's r"
-      rolling.vx: "contact-point arm: the final rolling state is set by momentum about the contact point at any dt"
+    plateaus:             # why a measure stops falling with dt, and how large that is (a relative error): the
+      # contact-point arm r - overlap/2 against the analytic answer's r; size: native's final state with
+      # arm: contact_point less the same with arm: radius at 1/80 of the bound (one copy each), which is
+      # what the verification scenes' contact-point arm alone changes
+      oblique_sliding.omega: {cause: "contact-point arm r - overlap/2 against the analytic answer's r", size: 5.6e-4}
+      oblique_sticking.omega: {cause: "contact-point arm r - overlap/2 against the analytic answer's r", size: 5.0e-4}
+      oblique_sticking.vx: {cause: "contact-point arm r - overlap/2 against the analytic answer's r", size: 6.9e-4}
+      rolling.vx: {cause: "contact-point arm: the final rolling state is set by momentum about the contact point", size: 2.2e-6}
+      rolling.omega: {cause: "contact-point arm: the final rolling state is set by momentum about the contact point", size: 1.7e-6}
     cut: {scene: scenes/small/cut_no_tension_sphere.yaml, factors: [3, 2, 1, 0.5], reference_factor: 0.25,
           packings: 8}

@@ -77,8 +77,9 @@ def paired(a, b, expect):
     ma, ha, _ = mean_ci(a[ok])
     mb, hb, _ = mean_ci(b[ok])
     md, hd, n = mean_ci(a[ok] - b[ok])
+    sd = float(np.std(a[ok] - b[ok], ddof=1)) if n >= 2 else float("nan")
     return {"n": n, "a_mean": ma, "a_ci": ha, "b_mean": mb, "b_ci": hb, "diff_mean": md, "diff_ci": hd,
-            "verdict": verdict(md - hd, md + hd, expect)}
+            "diff_sd": sd, "p": p_value(a[ok] - b[ok]), "verdict": verdict(md - hd, md + hd, expect)}
 
 
 def p_value(diffs):

@@ -160,6 +160,15 @@ def blade_sides():
                                                     bevel=side) for side in ("front", "both")}
 
 
+def poured_fig07():
+    """name -> scene dict: Fig. 7's block on the packing a soil bin has, poured (rained under gravity
+    from a loose grid, radii 1 mm +- 15 %, seed 0; the findings vary the seed), without and with
+    tension.  No roots: straight roots are chosen on a lattice's sites, which a poured block has none
+    of before it settles; Fig. 7's claim is about the soil's tension."""
+    return {name: base("paper", name, roots=None, tension=tension, blade=False, packing="poured", seed=0)
+            for name, tension in (("fig07_no_tension", False), ("fig07_tension", True))}
+
+
 HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
 # Mass: {mass}.
 """
@@ -181,6 +190,7 @@ def files():
     sets = [(size, f"{size}_", family(size)) for size in SIZES]
     sets.append(("paper_mass", "paper_mass_", mass_sensitivity()))
     sets.append(("paper_blade", "paper_blade_", blade_sides()))
+    sets.append(("paper_poured", "paper_poured_", poured_fig07()))
     for folder, prefix, scenes in sets:
         for name, d in scenes.items():
             d["name"] = f"{prefix}{name}"

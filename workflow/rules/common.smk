@@ -125,7 +125,8 @@ def sweep_variants(name, study):
     keys = list(study["vary"])
     out = {}
     for i, combo in enumerate(itertools.product(*(study["vary"][k] for k in keys))):
-        for k in range(int(study.get("packings", 1))):
+        n = int(study.get("packings", 1))
+        for k in ([0] if n == 1 else range(1, n + 1)):     # one: the base as it is; more: seeds 1 ... n
             d = json.loads(json.dumps(base))
             for key, value in zip(keys, combo):
                 _set_key(d, key, value, f"studies.sweeps.{name}.vary")
@@ -288,9 +289,10 @@ def study_targets():
 
 def packing_runs(path, study=None):
     """The runs of one findings (or root-density) scene: the scene itself (packing 0: as configured,
-    the hex lattice) and its seeded variants {scene}__p{k} (results/scenes/, common.smk: packing_yaml)."""
+    the hex lattice, run beside and never pooled) and its seeded variants {scene}__p{k}, k = 1 ...
+    packings (results/scenes/, common.smk: packing_yaml), which the study pools."""
     sid = scene_id(path)
-    return [sid] + [f"{sid}__p{k}" for k in range(1, int((study or FINDINGS)["packings"]))]
+    return [sid] + [f"{sid}__p{k}" for k in range(1, int((study or FINDINGS)["packings"]) + 1)]
 
 
 def root_density_inputs(wc):
@@ -358,7 +360,7 @@ def wp_cut_runs():
     out = {}
     for fac in [float(x) for x in WP_CUT["factors"]] + [float(WP_CUT["reference_factor"])]:
         engines = engines_for(base) if fac != float(WP_CUT["reference_factor"]) else ["native"]
-        for k in range(int(WP_CUT["packings"])):
+        for k in range(1, int(WP_CUT["packings"]) + 1):      # seeds 1 ... n: one generator, no lattice
             for e in engines:
                 out[(f"{base}__wc{fac:g}_p{k}", e)] = (fac, k)
     return out

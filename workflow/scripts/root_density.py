@@ -26,7 +26,7 @@ MEASURES = (("mean_draft", "mean draft (N per 42 mm)"), ("links_broken_in_cut", 
 
 rows = []
 for f, sid in IDS.items():
-    for k in range(P):
+    for k in range(P + 1):          # 0: the scene as written (the lattice), beside; 1 ... P: pooled
         path = Path("results") / (sid if k == 0 else f"{sid}__p{k}") / "native"
         meta = json.loads((path / "meta.json").read_text())
         roots = meta.get("roots") or {}
@@ -48,7 +48,7 @@ runs = pd.DataFrame(rows)
 runs.to_csv(snakemake.output.table, index=False)
 
 out = []
-for sid, g in runs.groupby("scene", sort=False):
+for sid, g in runs[runs["packing"] > 0].groupby("scene", sort=False):
     r = {"scene": sid, "kind": g["kind"].iloc[0], "n_packings": int((g["status"] == "ok").sum())}
     for q in ("root_length_density", "root_elements") + tuple(q for q, _ in MEASURES):
         m, h, _ = mean_ci(pd.to_numeric(g[q], errors="coerce"))
@@ -63,7 +63,8 @@ for _, r in summ.iterrows():
                  f"{r['root_elements_mean']:.0f} | {r['mean_draft_mean']:.3g} ± {r['mean_draft_ci95']:.2g} | "
                  f"{r['links_broken_in_cut_mean']:.0f} ± {r['links_broken_in_cut_ci95']:.2g} | "
                  f"{r['porosity_after_mean']:.3f} ± {r['porosity_after_ci95']:.2g} |")
-lines.append(f"\n(mean ± 95 % interval over {P} packings; the grown mats regrown from another seed on each)")
+lines.append(f"\n(mean ± 95 % interval over {P} packings of one kind, seeds 1-{P}: the hex lattice jittered, the grown "
+             "mats regrown from another seed on each; the scene as written, packing 0, is in runs.csv, not pooled)")
 Path(snakemake.output.markdown).write_text("\n".join(lines) + "\n")
 
 fig, axes = plt.subplots(1, len(MEASURES), figsize=(5.2 * len(MEASURES), 4.2))
@@ -82,7 +83,7 @@ for ax, (q, label) in zip(axes, MEASURES):
     ax.set_ylabel(label)
     ax.grid(alpha=0.3)
 axes[0].legend(fontsize=7)
-fig.suptitle(f"mean and 95 % interval over {P} packings", fontsize=9)
+fig.suptitle(f"mean and 95 % interval over {P} packings (seeds 1-{P})", fontsize=9)
 fig.tight_layout()
 fig.savefig(snakemake.output.plot, dpi=110)
 
