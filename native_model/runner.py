@@ -19,7 +19,7 @@ import numpy as np
 from . import kernel
 from .errors import SceneError, UnstableRun
 from .output import TIMESERIES_COLUMNS, ResultDir, TimeseriesWriter, write_final, write_meta
-from .sanity import OVERLAP_LIMIT, max_pair_overlap, packing_state
+from .sanity import OVERLAP_LIMIT, contact_types, energy_residual, energy_warning, max_pair_overlap, packing_state
 from .snapshots import write_links, write_snapshot
 from .params import CD, KT
 from .state import BONDED, BROKEN
@@ -410,6 +410,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
     snap_index = [0]
     stage_info = []
     overlap = {"peak": 0.0, "warned": False}
+    touched = set()                        # the contact types the rows found touching
 
     def block_height():
         return block_surface(sim) - scene.block["origin"][1] if scene.block else None
@@ -451,6 +452,7 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
                        f"bound {sim.dt_bound:.3g} s): the integration blew up")
             return False
         check_overlap(row)
+        touched.update(contact_types(sim))
         total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
                  + row["dissipated_energy"] - row["external_work"])
         if sim._e0 is None:
@@ -596,7 +598,16 @@ def _run_stages(sim, out, save_state, resume, stop_at_cut):
         if writer:
             writer.close()
     wall = time.perf_counter() - t_start
+    residual = energy_residual(*([r[c] for r in rows] for c in ("kinetic_energy", "elastic_energy",
+                                                                 "potential_energy", "dissipated_energy",
+                                                                 "external_work")))
+    text, budget = energy_warning(residual, sim.bounds, sim.dt, touched) if status == "ok" else (None, None)
+    if text:
+        warn_during_run(sim, text)
     meta = sim.meta(status, wall, message)
+    meta["energy_residual"] = residual
+    if budget:
+        meta["energy_budget"] = budget
     meta["step_seconds"] = step_clock["seconds"]
     meta["stages"] = stage_info
     meta["columns"] = list(columns)

@@ -8,9 +8,14 @@ fraction of the smaller radius) and the mean coordination number, and warns once
 element-element overlap passes ``OVERLAP_LIMIT`` (blade and wall contacts are left out: a
 blade may press harder where it cuts).
 """
+import math
+
 import numpy as np
 
 OVERLAP_LIMIT = 0.3
+ENERGY_LIMIT = 0.01          # the budget's drift a run may show before it says why
+CLOSE_FRACTION = 0.008       # dt = this x the shortest dashpot time scale keeps the drift under 1 %
+DRIFT_MARGIN = 0.4           # the suggested dt: the first-order estimate, less the rows' phase (2x) and 25 %
 
 
 def pair_overlap_ratios(pos, radius, i, j):
@@ -56,3 +61,91 @@ def max_pair_overlap(sim):
     n = int(pr.n[0])
     ratio = pair_overlap_ratios(sim.particles.pos, sim.particles.radius, pr.i[:n], pr.j[:n])
     return float(ratio.max()) if len(ratio) else 0.0
+
+
+def contact_types(sim):
+    """The contact types touching now, named as the stable-dt bounds name them (stability.py):
+    "a-b" for two free elements (materials in the scene's order), "a-b(fixed)" for a free a on a fixed b,
+    "a-w" for a free element on a wall of material w."""
+    p, pr, wp, W = sim.particles, sim.pairs, sim.wpairs, sim.walls
+    names = sim.scene.material_names
+    out = set()
+    n = int(pr.n[0])
+    if n:
+        i, j = pr.i[:n], pr.j[:n]
+        d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+        touch = d < p.radius[i] + p.radius[j]
+        for a, b, fa, fb in set(zip(p.material[i][touch].tolist(), p.material[j][touch].tolist(),
+                                    p.fixed[i][touch].tolist(), p.fixed[j][touch].tolist())):
+            if fa and fb:
+                continue
+            if fa or fb:
+                free, fixed = (b, a) if fa else (a, b)
+                out.add(f"{names[free]}-{names[fixed]}(fixed)")
+            else:
+                out.add(f"{names[min(a, b)]}-{names[max(a, b)]}")
+    nw = int(wp.n[0])
+    if nw:
+        for e, w in set(zip(wp.i[:nw].tolist(), wp.w[:nw].tolist())):
+            if W.active[w] and not p.fixed[e] and _touches_wall(p.pos[e], p.radius[e], W.a[w], W.b[w]):
+                out.add(f"{names[p.material[e]]}-{names[W.material[w]]}")
+    return out
+
+
+def _touches_wall(c, r, a, b):
+    ab = b - a
+    t = min(max(float((c - a) @ ab / (ab @ ab)), 0.0), 1.0) if ab @ ab > 0 else 0.0
+    return float(np.hypot(*(c - a - t * ab))) < r
+
+
+def energy_residual(kinetic, elastic, potential, dissipated, work):
+    """The largest drift of the energy budget (kinetic + elastic + potential + dissipated - external
+    work) from its start, over the energy that flowed (dissipated at the end, the largest external
+    work, the budget at the start); nan when any term is not finite.  The summary's "energy residual"."""
+    ke, el, pe, diss, w = (np.asarray(a, float) for a in (kinetic, elastic, potential, dissipated, work))
+    budget = ke + el + pe + diss - w
+    if not len(budget) or not np.isfinite(budget).all():
+        return float("nan")
+    flowed = abs(diss[-1]) + float(np.abs(w).max()) + abs(budget[0])
+    return float(np.abs(budget - budget[0]).max() / flowed) if flowed > 0 else 0.0
+
+
+def dashpot_time_scales(bounds, dt, seen=None):
+    """The dashpot contacts (of the types in ``seen``, if given) whose relaxation time tau = m_eff / eta spans fewer than 1 / CLOSE_FRACTION
+    steps of dt, shortest first: [{contact, kind, tau (s), steps}].  Leapfrog books a dashpot's
+    dissipation with the velocity of the step before while the kick takes it from the step's mean, and a
+    row's synchronous velocity holds half of the step's kick: together they miss up to about dt / tau of
+    the energy a dashpot takes (two_disks: 11.7 % at dt / tau = 0.118, first order in dt)."""
+    out = []
+    for b in bounds:
+        if seen is not None and b.contact not in seen:
+            continue
+        if b.kind in ("normal", "tangential") and 0.0 < b.c < math.inf and b.m_eff > 0:
+            tau = b.m_eff / b.c
+            if tau * CLOSE_FRACTION < dt:
+                out.append({"contact": b.contact, "kind": b.kind, "tau": tau, "steps": tau / dt})
+    return sorted(out, key=lambda c: c["tau"])
+
+
+def energy_warning(residual, bounds, dt, seen=None):
+    """(warning text, meta record) when the measured residual exceeds ENERGY_LIMIT, else (None, None);
+    seen: the contact types the run's rows found touching (contact_types), the dashpots named among them."""
+    if not (math.isfinite(residual) and residual > ENERGY_LIMIT):
+        return None, None
+    fast = dashpot_time_scales(bounds, dt, seen)
+    record = {"residual": residual, "limit": ENERGY_LIMIT, "contacts": fast}
+    if not fast:
+        return (f"the energy budget drifts by {100 * residual:.2g} % of the energy that flowed (over "
+                f"{100 * ENERGY_LIMIT:g} %), and no dashpot's time scale explains it: check the run's stages "
+                "(walls taken out, fixed elements) and dt"), record
+    # the drift is first order in dt; where the rows fall against a contact's start moves the largest
+    # drift by up to 2x (two_disks: 5.7 % with rows every 10 steps, 11.7 % with a row every step), hence
+    # the margin; never finer than the bound every listed dashpot closes under
+    close = max(DRIFT_MARGIN * dt * ENERGY_LIMIT / residual, CLOSE_FRACTION * fast[0]["tau"])
+    record["closes_at_dt"] = close
+    names = ", ".join(f"{c['contact']} {c['kind']} (tau = m_eff / eta = {c['tau']:.3g} s, {c['steps']:.3g} steps)"
+                      for c in fast[:3]) + (f" and {len(fast) - 3} more" if len(fast) > 3 else "")
+    return (f"the energy budget drifts by {100 * residual:.2g} % of the energy that flowed (over "
+            f"{100 * ENERGY_LIMIT:g} %): the leapfrog update books a dashpot whose time scale tau spans few steps "
+            f"up to dt / tau off, here {names}; dt <= {close:.2g} s closes it within 1 % (the drift is first "
+            "order in dt; the forces are not in question, only the bookkeeping)"), record

@@ -81,7 +81,8 @@ def lab_materials(scene, material, tool=None):
 
 def lab_scene(scene, material, x, y, r, walls, name, tool=None, duration=1.0):
     """A scene dict for the native engine: the sample's elements and the cell's walls
-    ([(from, to, material)]), with the scene's contact physics."""
+    ([(from, to, material)] or [(from, to, material, body)]: segments of one body touch an element
+    once), with the scene's contact physics."""
     d = {k: copy.deepcopy(scene.raw[k]) for k in KEEP if k in scene.raw}
     d["name"] = name
     d["gravity"] = [0.0, 0.0]
@@ -93,8 +94,8 @@ def lab_scene(scene, material, x, y, r, walls, name, tool=None, duration=1.0):
         d["pairs"] = copy.deepcopy(pairs)
     d["particles"] = [{"x": float(a), "y": float(b), "r": float(c), "material": material}
                       for a, b, c in zip(x, y, r)]
-    d["walls"] = [{"from": [float(a[0]), float(a[1])], "to": [float(b[0]), float(b[1])], "material": m}
-                  for a, b, m in walls]
+    d["walls"] = [{"from": [float(w[0][0]), float(w[0][1])], "to": [float(w[1][0]), float(w[1][1])], "material": w[2],
+                   **({"body": w[3]} if len(w) > 3 else {})} for w in walls]
     return d
 
 
@@ -153,6 +154,17 @@ class Cell:
         w = self.walls[name]
         self.sim.walls.vel[w, 0] = vx
         self.sim.walls.vel[w, 1] = vy
+
+    def set_normal_velocity(self, name, v, normal):
+        """Set the platen's speed along ``normal`` to v, keeping its speed across it (a shear box's top
+        platen is servo-held in y while the frame carries it along x)."""
+        w = self.walls[name]
+        nx, ny = normal
+        vel = self.sim.walls.vel[w]
+        along = vel[0] * nx + vel[1] * ny
+        tx, ty = vel[0] - along * nx, vel[1] - along * ny      # (0, 0) exactly for a platen at rest across
+        vel[0] = tx + v * nx
+        vel[1] = ty + v * ny
 
     def box(self):
         """(width, height) of the box the four platens make (m)."""

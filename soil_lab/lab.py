@@ -158,22 +158,33 @@ def run_tension(scene, plan, progress):
     return tests, curves
 
 
-def interface_walls(tool, radius):
-    """The interface cell: a long plate of the tool's material under the sample (``bottom``), a
-    frictionless top platen, and frictionless frame sides that stop 0.3 radii above the plate."""
+SHEAR_BOX = ("plate_left", "bottom", "plate_right", "top", "left", "right")
+
+
+def shear_box_walls(tool, radius, travel):
+    """The interface shear box: a fixed plate of the tool's material under the sample, and a frame
+    (a frictionless top platen and frictionless sides that stop 0.3 radii above the plate, so no
+    element passes under them) that carries the soil along the plate.  The plate is one wall body of
+    three collinear segments (an element touches it once): the middle one (``bottom``) is where the
+    stresses are read, under the sample's interior for the whole slide (``travel`` plus 4 radii from
+    the frame's sides), so that the elements the frame's sides wedge against the plate are not."""
     def walls(x0, y0, x1, y1, over):
-        lift = 0.3 * radius
-        long = 3.0 * (x1 - x0)
-        segs = [((x0 - long, y0), (x1 + long, y0), tool), ((x0 - over, y1), (x1 + over, y1), PLATEN),
+        lift, long, margin = 0.3 * radius, 3.0 * (x1 - x0), 4.0 * radius
+        a, b = x0 + travel + margin, x1 - margin
+        if b - a < 4.0 * radius:
+            raise ValueError(f"the interface sample ({1e3 * (x1 - x0):.3g} mm) is too short for a slide of "
+                             f"{1e3 * travel:.3g} mm: make it longer than the travel plus 12 radii")
+        segs = [((x0 - long, y0), (a, y0), tool, "plate"), ((a, y0), (b, y0), tool, "plate"),
+                ((b, y0), (x1 + long, y0), tool, "plate"), ((x0 - over, y1), (x1 + over, y1), PLATEN),
                 ((x0, y0 + lift), (x0, y1 + over), PLATEN), ((x1, y0 + lift), (x1, y1 + over), PLATEN)]
-        return segs, BOX
+        return segs, SHEAR_BOX
     return walls
 
 
 def run_interface(scene, plan, progress):
     st, modulus = plan.settings, stiffness_scale(scene, plan.material)
     tool = wall_material(scene)
-    walls = interface_walls(tool, float(scene.block["radius"]))
+    walls = shear_box_walls(tool, float(scene.block["radius"]), plan.slide_travel)
     tests, curves = [], []
     runs = [(p, s) for p in plan.pressures for s in seeds(scene, plan)]
     for k, (p, seed) in enumerate(runs):

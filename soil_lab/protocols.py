@@ -3,7 +3,8 @@
     consolidate  servo the named platens to their stresses (isotropic seating, a normal load)
     biaxial      strain-controlled axial compression at a servo-held confining stress
     tension      direct tension between kinematic grips (links only), the sides free
-    interface    the soil dragged over a plate of the tool's material under a servo-held normal stress
+    interface    a shear box: the soil carried along a fixed plate of the tool's material by its frame,
+                 under a servo-held normal stress
 
 Compression is positive.  Strains are nominal (of the dimensions at the test's start).
 """
@@ -45,8 +46,7 @@ def _servo(cell, targets, gains, stresses, st, integral):
         gain, v_max = gains[name]
         v, integral[name] = servo_speed(stresses[name], target, gain, v_max, integral.get(name, 0.0), T,
                                         st.integral_time)
-        nx, ny = INWARD[name]
-        cell.set_velocity(name, v * nx, v * ny)
+        cell.set_normal_velocity(name, v, INWARD[name])
 
 
 def _interval(cell, targets, modulus, st, integral):
@@ -162,18 +162,20 @@ def tension(cell, rate, strain_max, st, grip=3.0):
 
 
 def interface(cell, sigma_n, speed, travel, modulus, st):
-    """The plate (the ``bottom`` platen, of the tool's material) slides under the sample at ``speed`` for
-    ``travel`` (m); the frame's sides stay, the top platen holds ``sigma_n``.  Rows: t, slip (m),
-    tau and sigma_n on the plate (Pa of the sample's width), tau / sigma_n."""
-    W, _ = cell.box()
+    """A shear box: the frame (the top platen, which holds ``sigma_n``, and the sides) carries the soil
+    at ``speed`` along the fixed plate for ``travel`` (m).  Rows: t, slip (m), tau and sigma_n that the
+    soil puts on the plate's middle segment (``bottom``; Pa of its length and the sample's depth),
+    tau / sigma_n."""
     top = {"top": sigma_n}
-    cell.set_velocity("bottom", speed, 0.0)
+    for name in ("top", "left", "right"):
+        cell.set_velocity(name, speed, 0.0)
+    w = cell.walls["bottom"]
+    length = float(np.hypot(*(cell.sim.walls.b[w] - cell.sim.walls.a[w])))
     rows, acc, k, integral = [], np.zeros(2), 0, {}
     t0 = cell.t
     while True:
         f, _ = _interval(cell, top, modulus, st, integral)
-        fl = f[cell.walls["bottom"]]
-        acc += (-fl[0] / (W * cell.depth), -fl[1] / (W * cell.depth))
+        acc += (f[w, 0] / (length * cell.depth), -f[w, 1] / (length * cell.depth))
         k += 1
         if k == st.record_every:
             tau, sn = acc / k
@@ -183,5 +185,6 @@ def interface(cell, sigma_n, speed, travel, modulus, st):
             acc[:], k = 0.0, 0
             if slip >= travel:
                 break
-    cell.set_velocity("bottom", 0.0, 0.0)
+    for name in ("top", "left", "right"):
+        cell.set_velocity(name, 0.0, 0.0)
     return rows

@@ -199,3 +199,34 @@ def test_slack_loss_is_the_dashpot_loss_until_the_force_reaches_zero():
             f += (kt * v - f * kt / eta) * h
         assert maxwell_slack_loss(f_old, v * dt, dt, kt, eta) == pytest.approx(loss, rel=1e-4, abs=1e-15)
     assert maxwell_slack_loss(0.01, -1e-7, dt, kt, math.inf) == 0.0
+
+
+def test_two_disks_budget_closes_or_says_why_and_the_dt_it_names_closes_it(tmp_path):
+    """two_disks (Table 3's soil dashpot on a sphere-mass element against a fixed one: tau = m / eta_n =
+    8.5 us, 8.5 steps of its dt): the budget drifts by more than 1 % of the energy that flowed, so the
+    run warns, names that contact (the only one it touched) with its time scale in steps, and a dt;
+    rerun at that dt (a row every 10 steps, as the scene has) the budget closes
+    within 1 % and the run does not warn.
+    The residual is the summary's own (native_model.sanity.energy_residual, also in meta.json)."""
+    import copy
+    import json
+    from pathlib import Path
+    import yaml
+    d = yaml.safe_load((Path(__file__).parent.parent / "scenes/verification/two_disks.yaml").read_text())
+    Simulation(scene_from_dict(d, "<two_disks>")).run(tmp_path / "a")
+    meta = json.loads((tmp_path / "a" / "meta.json").read_text())
+    assert meta["energy_residual"] > 0.01
+    budget = meta["energy_budget"]
+    fixed = [c for c in budget["contacts"] if c["contact"] == "soil-soil(fixed)" and c["kind"] == "normal"]
+    assert fixed and fixed[0]["steps"] == pytest.approx(8.54, rel=0.01)
+    # only the contacts the run touched: the disk never reaches the wall
+    assert {c["contact"] for c in budget["contacts"]} == {"soil-soil(fixed)"}
+    assert any("energy budget" in w and "soil-soil(fixed) normal" in w and "8.54 steps" in w
+               for w in meta["warnings"])
+    v = copy.deepcopy(d)
+    v["time"]["dt"] = budget["closes_at_dt"]
+    v["output"]["every"] = 10 * budget["closes_at_dt"]
+    Simulation(scene_from_dict(v, "<two_disks at the named dt>")).run(tmp_path / "b")
+    again = json.loads((tmp_path / "b" / "meta.json").read_text())
+    assert again["energy_residual"] < 0.01 and "energy_budget" not in again
+    assert not any("energy budget" in w for w in again["warnings"])

@@ -28,7 +28,7 @@ from native_model.runner import form_links
 from native_model.scene import read_yaml
 from soil_lab import fit
 from soil_lab.cell import build_cell
-from soil_lab.lab import Plan, readings, resolved, run_biaxial, run_tension
+from soil_lab.lab import Plan, readings, resolved, run_biaxial, run_interface, run_tension
 from soil_lab.protocols import Settings, tension
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -84,12 +84,33 @@ def test_the_pull_is_what_the_links_across_a_section_carry():
     assert 0.6 * bound < peak <= bound
 
 
-def poured(mu):
+def poured(mu, wall_mu=None):
     d = read_yaml(ROOT / "scenes" / "small" / "cut_no_tension.yaml")
     d["block"].update(packing="poured", polydispersity=0.2, seed=1)
     d["block"].pop("rows", None)
     d["materials"]["soil"]["mu"] = mu
-    return scene_from_dict(d, f"<poured, mu {mu}>")
+    if wall_mu is not None:
+        d["materials"]["wall"]["mu"] = wall_mu
+    return scene_from_dict(d, f"<poured, mu {mu}, wall mu {wall_mu}>")
+
+
+@pytest.mark.parametrize("wall_mu", [0.1, 0.2])
+def test_shear_box_slides_along_a_plate_weaker_than_the_soil(wall_mu):
+    """The interface shear box (a frame carries the soil along a fixed plate; the stresses read on the
+    plate's middle, away from the frame's sides) on a poured soil without links (mu 0.75: tan phi 0.39
+    at the peak, 0.30 residual): on a plate weaker than the soil the soil slides on it, so
+    tan(delta) is the plate's mu (delta within 0.5 deg of atan(mu); measured 5.71 and 11.25 deg against
+    5.71 and 11.31) and there is no adhesion (c_a's 95 % interval holds 0).  (At mu 0.25-0.3 the grains
+    next to the plate roll and the reading falls below atan(mu): an interface is no stronger than the
+    soil beside it; docs/soil_lab.md.)"""
+    sc = poured(0.75, wall_mu)
+    plan = resolved(sc, Plan(samples=3, tests=("interface",)))
+    tests, _ = run_interface(sc, plan, progress=False)
+    lab = readings(sc, plan, [], None, tests)
+    d, ca = lab["wall_friction_angle_deg"], lab["wall_adhesion_pa"]
+    print(f"wall mu {wall_mu}: delta {d['value']:.2f} {d['ci95']} deg, c_a {ca['value']:.2f} {ca['ci95']} Pa")
+    assert abs(d["value"] - math.degrees(math.atan(wall_mu))) < 0.5
+    assert ca["ci95"][0] <= 0.0 <= ca["ci95"][1]
 
 
 SQUARE = (0.04, 0.04)   # 20 elements wide: at 10 (SMALL) a sample's few force chains hide mu (below)
@@ -212,8 +233,11 @@ def test_lab_command_writes_every_reading(tmp_path):
     assert lab["status"] == "complete" and lab["depth_m"] == 0.042
     for f in lab["figures"] + lab["curves"]:
         assert (out / f).stat().st_size > 0
-    # the soil slides on the wall with about its element friction (mu 0.75 = 36.9 deg), no adhesion
-    assert 25.0 < lab["wall_friction_angle_deg"]["value"] < 40.0
+    # the tool (mu 0.75) is stronger than this soil: the shear box fails it beside the plate, so the
+    # interface is no stronger than the soil's own peak line (each test within its upper 95 % limits)
+    phi_hi, c_hi = lab["friction_angle_deg"]["ci95"][1], lab["cohesion_pa"]["ci95"][1]
+    for t in lab["tests"]["interface"]:
+        assert t["tau"] <= c_hi + t["sigma_n"] * math.tan(math.radians(phi_hi)), t
     assert abs(lab["rate_check"]["q_peak_ratio"]["%g" % lab["plan"]["pressures"][1]] - 1.0) < 0.05
 
 

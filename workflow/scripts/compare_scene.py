@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
+from native_model.sanity import energy_residual  # noqa: E402
 from postprocess import analysis, plots  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
 
@@ -31,10 +32,10 @@ for e, run in runs.items():
     row = {"engine": e, "status": run.meta.get("status"), "wall_seconds": run.meta.get("wall_seconds"),
            "steps": run.meta.get("steps"), "n_particles": run.meta.get("n_particles"),
            "n_links_broken": int(ts["n_links_broken"].iloc[-1])}
-    budget = (ts["kinetic_energy"] + ts["elastic_energy"] + ts["potential_energy"] + ts["dissipated_energy"]
-              - ts["external_work"])
-    flowed = abs(ts["dissipated_energy"].iloc[-1]) + abs(ts["external_work"]).max() + abs(budget.iloc[0])
-    row["energy_residual"] = float(np.nanmax(np.abs(budget - budget.iloc[0])) / flowed) if np.isfinite(budget).all() else float("nan")
+    row["energy_residual"] = energy_residual(*(ts[c].to_numpy(float) for c in (
+        "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy", "external_work")))
+    # native says why a budget drifts past 1 % and which dt closes it (native_model/sanity.py)
+    row["energy_closes_at_dt"] = (run.meta.get("energy_budget") or {}).get("closes_at_dt", float("nan"))
     if run.has_blade:
         row.update(analysis.draft(run))
     pack = run.meta.get("packing") or {}            # native: the packing before the cut (or at the end)

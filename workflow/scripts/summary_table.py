@@ -60,7 +60,7 @@ def kind(g):
 SECTIONS = {
     "verification": ("Verification scenes: analytic answers",
                      ["final v_x (m/s)", "final v_y (m/s)", "final omega (rad/s)", "error vs analytic",
-                      "tolerance", "", "vs native (largest)", "tolerance", ""]),
+                      "tolerance", "", "vs native (largest)", "tolerance", "", "energy residual"]),
     "cut": ("Blade cuts", ["mean draft (N)", "peak draft (N)", "links broken", "mean draft / native", "tolerance", "",
                            "wall time (s)"]),
     "other": ("Other scenes", ["energy residual", "max overlap / r", "coordination", "links broken", "wall time (s)"]),
@@ -73,10 +73,10 @@ def verification_cells(r, ref):
     cells = [num(get(r, "final_vx")), num(get(r, "final_vy")), num(get(r, "final_omega"))]
     cells = [f"<td>{c}</td>" for c in cells] + [f"<td>{err:.2e}</td>", f"<td>{tol:g}</td>", mark(err <= tol)]
     if ref is None or r["engine"] == "native":
-        return cells + ["<td>-</td><td>-</td><td></td>"]
+        return cells + ["<td>-</td><td>-</td><td></td>", energy_cell(r)]
     scale = max(abs(ref["final_vx"]), abs(ref["final_vy"]), 1e-9)
     dev = max(abs(r[f"final_{k}"] - ref[f"final_{k}"]) / max(abs(ref[f"final_{k}"]), 1e-2 * scale) for k in ("vx", "vy"))
-    return cells + [f"<td>{dev:.2e}</td>", "<td>1 %</td>", mark(dev <= 1e-2)]
+    return cells + [f"<td>{dev:.2e}</td>", "<td>1 %</td>", mark(dev <= 1e-2), energy_cell(r)]
 
 
 def cut_cells(r, ref):
@@ -90,9 +90,18 @@ def cut_cells(r, ref):
     return cells + [f"<td>{num(get(r, 'wall_seconds'), 3)}</td>"]
 
 
+def energy_cell(r):
+    """The budget's residual, and beside it native's warning: the dt that closes it within 1 %."""
+    close = get(r, "energy_closes_at_dt")
+    text = num(get(r, "energy_residual"), 3)
+    if close:
+        text += f" <span class='fail'>(over 1 %: dt &le; {close:.2g} s closes it; meta.json warnings)</span>"
+    return f"<td>{text}</td>"
+
+
 def other_cells(r, ref):
-    return [f"<td>{num(get(r, k), 3)}</td>" for k in ("energy_residual", "max_overlap_ratio", "coordination_number",
-                                                         "n_links_broken", "wall_seconds")]
+    return [energy_cell(r)] + [f"<td>{num(get(r, k), 3)}</td>" for k in ("max_overlap_ratio", "coordination_number",
+                                                                            "n_links_broken", "wall_seconds")]
 
 
 CELLS = {"verification": verification_cells, "cut": cut_cells, "other": other_cells}
