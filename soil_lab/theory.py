@@ -34,11 +34,14 @@ def factors(alpha, beta, phi, delta):
     return ((ca + cb) / (2.0 * D), (1.0 + cb * cbp) / D, (ca + cb) / D, (1.0 - ca * cbp) / D)
 
 
+BETAS = np.radians(np.linspace(1.0, 89.0, 1761))      # the failure planes tried, 0.05 deg apart
+
+
 def blade_force(depth, gamma, phi_deg, c, delta_deg, c_a=0.0, q=0.0, alpha_deg=90.0, width=1.0):
     """Least wedge force over beta: {P, draft, vertical, beta_deg, N_gamma, N_c, N_q, N_ca} (N)."""
     alpha, phi, delta = (math.radians(x) for x in (alpha_deg, phi_deg, delta_deg))
     best = None
-    for beta in np.radians(np.linspace(1.0, 89.0, 1761)):
+    for beta in BETAS:
         if beta + phi >= math.pi:
             continue
         n = factors(alpha, beta, phi, delta)
@@ -53,6 +56,100 @@ def blade_force(depth, gamma, phi_deg, c, delta_deg, c_a=0.0, q=0.0, alpha_deg=9
     vertical = P * math.cos(alpha + delta) - c_a * depth * width
     return {"P": P, "draft": draft, "vertical": vertical, "beta_deg": math.degrees(beta),
             "N_gamma": n[0], "N_c": n[1], "N_q": n[2], "N_ca": n[3]}
+
+
+def drafts(depth, gamma, phi_deg, c, delta_deg, c_a, alpha_deg=90.0, width=1.0):
+    """blade_force's draft (N) for arrays of readings at once (one per draw), the same planes tried:
+    NumPy over draws x planes; nan where no plane gives a positive force."""
+    alpha = math.radians(alpha_deg)
+    phi, delta = np.radians(np.asarray(phi_deg, float))[:, None], np.radians(np.asarray(delta_deg, float))[:, None]
+    gamma, c, c_a = (np.asarray(v, float)[:, None] for v in (gamma, c, c_a))
+    beta = BETAS[None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cbp = 1.0 / np.tan(beta + phi)
+        D = np.cos(alpha + delta) + np.sin(alpha + delta) * cbp
+        ca, cb = math.cos(alpha) / math.sin(alpha), 1.0 / np.tan(beta)
+        P = (gamma * depth ** 2 * (ca + cb) / (2.0 * D) + c * depth * (1.0 + cb * cbp) / D
+             + c_a * depth * (1.0 - ca * cbp) / D) * width
+        P = np.where((beta + phi < math.pi) & (D > 0) & np.isfinite(P) & (P > 0), P, np.inf)
+    best = P.min(axis=1)
+    draft = best * np.sin(alpha + delta[:, 0]) + c_a[:, 0] * depth * width * ca
+    return np.where(np.isfinite(best), draft, np.nan)
+
+
+def _stratified(rng, tests, key):
+    """A bootstrap resample of tests: within each value of ``key`` (the stress a test was run at),
+    as many drawn with replacement as there were, so every resample keeps the stresses tested."""
+    out = []
+    groups = {}
+    for t in tests:
+        groups.setdefault(t[key], []).append(t)
+    for g in groups.values():
+        out += [g[k] for k in rng.integers(0, len(g), len(g))]
+    return out
+
+
+def _fit(x, y, through_origin):
+    """Least-squares slope and intercept of y on x (intercept 0 when held through the origin)."""
+    if through_origin:
+        return float(x @ y / (x @ x)), 0.0
+    xm, ym = x.mean(), y.mean()
+    a = float((x - xm) @ (y - ym) / ((x - xm) @ (x - xm)))
+    return a, float(ym - a * xm)
+
+
+def _mc_line(tests, through_origin):
+    """(phi deg, c Pa) of the Mohr-Coulomb line through the tests' peaks (c = 0 held through 0)."""
+    s3 = np.array([t["sigma3_peak"] for t in tests])
+    s1 = np.array([t["sigma1_peak"] for t in tests])
+    A, B = _fit(s3, s1, through_origin)
+    if not A > 0:
+        return math.nan, math.nan
+    return math.degrees(math.asin(min(1.0, max(-1.0, (A - 1.0) / (A + 1.0))))), B / (2.0 * math.sqrt(A))
+
+
+def _coulomb_line(tests, through_origin):
+    """(delta deg, c_a Pa) of tau = c_a + sigma_n tan(delta) through the interface tests."""
+    sn = np.array([t["sigma_n"] for t in tests])
+    tau = np.array([t["tau"] for t in tests])
+    a, b = _fit(sn, tau, through_origin)
+    return math.degrees(math.atan(a)), b
+
+
+def reading_draws(lab, draws=1000, seed=0):
+    """Joint draws of the readings the equation takes, by a stratified bootstrap over the lab's tests:
+    the biaxial tests resampled within each confining stress and the Mohr-Coulomb line refitted (phi
+    and c together: they are fitted together and anticorrelated), the interface tests likewise within
+    each normal stress (delta and c_a), the bulk density with the biaxial resample.  A soil without
+    links takes the lines through the origin (c = c_a = 0).  Negative c, c_a are held at 0 and the
+    angles within [0, 89] deg, as the point estimate is.  Returns {phi_deg, c, delta_deg, c_a,
+    bulk_density}: arrays of ``draws``."""
+    rng = np.random.default_rng(seed)
+    rate = lab["plan"]["rate"]
+    biax = [t for t in lab["tests"]["biaxial"] if t["rate"] == rate]
+    inter = lab["tests"]["interface"]
+    c0 = not lab["links"]
+    out = {k: np.empty(draws) for k in ("phi_deg", "c", "delta_deg", "c_a", "bulk_density")}
+    for k in range(draws):
+        b = _stratified(rng, biax, "pressure")
+        phi, c = _mc_line(b, c0)
+        delta, c_a = _coulomb_line(_stratified(rng, inter, "pressure"), c0)
+        out["phi_deg"][k], out["c"][k] = min(max(phi, 0.0), 89.0), max(c, 0.0)
+        out["delta_deg"][k], out["c_a"][k] = min(max(delta, 0.0), 89.0), max(c_a, 0.0)
+        out["bulk_density"][k] = float(np.mean([t["bulk_density"] for t in b]))
+    return out
+
+
+def draft_band(lab, g, depth, draws, level=0.95):
+    """The equation's draft (N) at ``depth`` over joint draws of the readings (``reading_draws``): the
+    (lo, hi) of the central ``level`` of the drafts they give (nan draws, where no wedge fits, left out)."""
+    d = drafts(depth, draws["bulk_density"] * g, draws["phi_deg"], draws["c"], draws["delta_deg"], draws["c_a"],
+               width=lab["depth_m"])
+    d = d[np.isfinite(d)]
+    if not len(d):
+        return math.nan, math.nan
+    lo, hi = np.quantile(d, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
+    return float(lo), float(hi)
 
 
 def depth_exponent(depths, drafts):

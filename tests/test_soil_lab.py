@@ -344,3 +344,50 @@ def test_calibrate_bad_input_is_one_line(tmp_path, scene_name, args, key):
     lines = p.stderr.strip().splitlines()
     assert p.returncode == 2 and len(lines) == 1 and key in lines[0], p.stderr
     assert not (tmp_path / "c" / "calibration.json").exists()
+
+
+def _synthetic_lab(rng, phi, c, delta, c_a, rho, width):
+    """A lab record of 3 x 3 biaxial and interface tests drawn about a known soil (scatter of the
+    size the paper soil's lab shows)."""
+    A = (1 + math.sin(math.radians(phi))) / (1 - math.sin(math.radians(phi)))
+    biax, inter = [], []
+    for p in (500.0, 1000.0, 2000.0):
+        for _ in range(3):
+            biax.append({"rate": 0.25, "pressure": p, "sigma3_peak": p, "bulk_density": rho + rng.normal(0, 20),
+                         "sigma1_peak": A * p + 2 * c * math.sqrt(A) + rng.normal(0, 400)})
+            sn = p * (1 + rng.normal(0, 0.05))
+            inter.append({"pressure": p, "sigma_n": sn,
+                          "tau": c_a + sn * math.tan(math.radians(delta)) + rng.normal(0, 60)})
+    return {"plan": {"rate": 0.25}, "links": True, "depth_m": width, "tests": {"biaxial": biax, "interface": inter}}
+
+
+def test_theory_band_from_joint_draws_covers_the_true_draft_and_is_narrower_than_the_corners():
+    """The earthmoving equation's band from the joint uncertainty of the lab's readings (a bootstrap
+    of the tests within each stress, phi and c refitted together): over 100 synthetic labs drawn about
+    a known soil (phi 20 deg, c 2 kPa, delta 15 deg, c_a 300 Pa) its 95 % band holds the true draft in
+    at least 80 % of them (measured 91 % over 200: a percentile bootstrap of 9 tests is a little
+    short), and it is narrower than the band from the corners of the separate intervals, every time;
+    the draws' draft equals blade_force's for the same readings."""
+    from soil_lab import theory
+    rng = np.random.default_rng(1)
+    truth = dict(phi=20.0, c=2000.0, delta=15.0, c_a=300.0, rho=1600.0, width=0.042)
+    g, depth = 9.81, 0.035
+    true = theory.blade_force(depth, truth["rho"] * g, truth["phi"], truth["c"], truth["delta"], truth["c_a"],
+                              width=truth["width"])["draft"]
+    assert theory.drafts(depth, [truth["rho"] * g], [truth["phi"]], [truth["c"]], [truth["delta"]], [truth["c_a"]],
+                         width=truth["width"])[0] == pytest.approx(true, rel=1e-12)
+    hits = 0
+    for trial in range(100):
+        lab = _synthetic_lab(rng, **truth)
+        lo, hi = theory.draft_band(lab, g, depth, theory.reading_draws(lab, draws=200, seed=trial))
+        hits += lo <= true <= hi
+        b = lab["tests"]["biaxial"]
+        phi, c, _ = fit.mohr_coulomb([t["sigma3_peak"] for t in b], [t["sigma1_peak"] for t in b], "")
+        d, ca = fit.coulomb([t["sigma_n"] for t in lab["tests"]["interface"]],
+                            [t["tau"] for t in lab["tests"]["interface"]], "")
+        rho = fit.mean_value([t["bulk_density"] for t in b], "")
+        corner = [theory.blade_force(depth, rho["ci95"][k] * g, phi["ci95"][k], max(c["ci95"][k], 0.0),
+                                     d["ci95"][k], max(ca["ci95"][k], 0.0), width=truth["width"])["draft"]
+                  for k in (0, 1)]
+        assert hi - lo < corner[1] - corner[0]
+    assert hits >= 80, hits

@@ -1,7 +1,9 @@
 """The cut against the earthmoving equation (snakemake script): for each sweep of the blade depth,
 the DEM's draft per depth (mean and 95 % interval over the packings) beside the equation with that
 soil's lab readings (soil_lab/theory.py); the fitted exponent of draft against depth, DEM and theory;
-a table (CSV, Markdown) and a plot.
+a table (CSV, Markdown) and a plot.  The theory's 95 % band is that of the drafts over joint bootstrap
+draws of the lab's readings (the tests resampled within each stress, phi and c refitted together:
+soil_lab.theory.reading_draws), not the corners of their separate intervals.
 
 The DEM's draft is its mean while the theory's failure wedge still fits in the block: from 5 % of
 the block's length past its edge until the soil ahead of the blade is shorter than the wedge's
@@ -22,23 +24,18 @@ import pandas as pd  # noqa: E402
 from postprocess.analysis import cutting_window  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
 from postprocess.stats import mean_ci, t975  # noqa: E402
-from soil_lab.theory import blade_force, depth_exponent  # noqa: E402
+from soil_lab.theory import blade_force, depth_exponent, draft_band, reading_draws  # noqa: E402
 
 KEY = "blade.depth"
+DRAWS = 2000          # bootstrap draws of the lab's readings for the theory's 95 % band
 
 
-def theory_draft(lab, g, depth, which="value"):
-    """The equation's draft (N) at this depth with the lab's readings (``which``: value, or lo / hi of
-    their 95 % intervals: the draft grows with each, so lo and hi bound it)."""
+def theory_draft(lab, g, depth):
+    """The equation's draft (N) at this depth with the lab's readings (their point values; the band
+    comes from joint draws of them: soil_lab.theory.draft_band)."""
     def pick(key, default=0.0):
         v = lab.get(key)
-        if v is None:
-            return default
-        if which == "value":
-            return v["value"]
-        lo, hi = v["ci95"]
-        x = lo if which == "lo" else hi
-        return x if math.isfinite(x) else v["value"]
+        return default if v is None else v["value"]
     gamma = pick("bulk_density") * g
     if lab["links"]:
         phi, c = pick("friction_angle_deg"), max(pick("cohesion_pa"), 0.0)
@@ -78,6 +75,7 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
                                                            snakemake.input.tables, snakemake.input.labs,
                                                            snakemake.params.gravity)):
     lab = json.loads(open(lab_f).read())
+    draws = reading_draws(lab, DRAWS, seed=0)       # joint: phi and c (and delta, c_a) refitted together
     summ = pd.read_csv(summ_f).sort_values(KEY)
     table = pd.read_csv(table_f)
     label = f"{sweep} ({lab['material']}, {'linked' if lab['links'] else 'no links'})"
@@ -90,14 +88,15 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
     dem = []
     for _, r in summ.iterrows():
         d = float(r[KEY])
-        th, lo, hi = (theory_draft(lab, g, d, w) for w in ("value", "lo", "hi"))
+        th = theory_draft(lab, g, d)
+        lo, hi = draft_band(lab, g, d, draws)
         sel = per_run[np.isclose(per_run["depth"], d)]
         mean, ci, n = mean_ci(sel["draft"].tolist())
         dem.append((d, mean, ci))
         rows.append({"sweep": sweep, "depth": d, "n_seeds": n, "dem_draft": mean, "dem_ci95": ci,
                      "window_end_x": float(sel["window_end"].iloc[0]),
                      "dem_whole_cut_draft": r["mean_draft_mean"], "dem_whole_cut_ci95": r["mean_draft_ci95"],
-                     "theory_draft": th["draft"], "theory_low": lo["draft"], "theory_high": hi["draft"],
+                     "theory_draft": th["draft"], "theory_low": lo, "theory_high": hi,
                      "dem_over_theory": mean / th["draft"], "failure_plane_deg": th["beta_deg"],
                      **inputs(lab, g)})
     ok = per_run[np.isfinite(per_run["draft"]) & (per_run["draft"] > 0)]
@@ -115,8 +114,8 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
     ax.plot(ok["depth"] * 1e3, ok["draft"], ".", color=col, alpha=0.35, ms=4)
     ax.plot(summ[KEY] * 1e3, summ["mean_draft_mean"], "x", color=col, ms=6, alpha=0.6)
     ax.plot(depths * 1e3, th, "-", color=col, label=f"theory: depth^{bt:.2f}")
-    ax.fill_between(depths * 1e3, [theory_draft(lab, g, d, "lo")["draft"] for d in depths],
-                    [theory_draft(lab, g, d, "hi")["draft"] for d in depths], color=col, alpha=0.12, lw=0)
+    band = np.array([draft_band(lab, g, d, draws) for d in depths])
+    ax.fill_between(depths * 1e3, band[:, 0], band[:, 1], color=col, alpha=0.12, lw=0)
 ax.plot([], [], "kx", alpha=0.6, label="DEM, whole-cut mean (the wedge no longer fits)")
 ax.set(xlabel="blade depth (mm)", ylabel="mean draft (N per model depth)",
        title="DEM draft against the earthmoving equation (lab phi, c, delta, c_a, gamma)")
@@ -129,7 +128,7 @@ out = pd.DataFrame(rows)
 out.to_csv(snakemake.output.table, index=False)
 ex = pd.DataFrame(exps)
 ex.to_csv(snakemake.output.exponents, index=False)
-lines = ["| sweep | depth (mm) | DEM draft while the wedge fits (N) | whole-cut mean (N) | theory (N) [lab 95 %] "
+lines = ["| sweep | depth (mm) | DEM draft while the wedge fits (N) | whole-cut mean (N) | theory (N) [95 %, joint draws] "
          "| DEM / theory |", "|---|---|---|---|---|---|"]
 for r in rows:
     lines.append(f"| {r['sweep']} | {1e3 * r['depth']:.0f} | {r['dem_draft']:.3g} +- {r['dem_ci95']:.2g} "
