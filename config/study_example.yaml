@@ -1,5 +1,5 @@
 # A study of your own, the example: the draft of the small root-matted cut against the blade's tip
-# angle and depth, over 3 packings (the scene's hex lattice and two jittered ones).
+# angle and depth, over 3 packings (the scene's hex lattice jittered with seeds 1-3).
 #   snakemake --cores 2 --configfile config/study_example.yaml
 # writes results/studies/tip-depth/{table,summary}.csv and one plot per measure. The variants differ
 # only in the blade, so each packing is consolidated once and shared by its six variants.

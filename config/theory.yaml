@@ -1,6 +1,6 @@
 # The cut against soil-mechanics theory (issue: virtual soil laboratory, item 3): the cohesionless
-# cut and the linked paper soil at three depths over 4 packings each (the hex lattice and three
-# jittered), the virtual lab on each soil, and the earthmoving equation with the lab's readings.
+# cut and the linked paper soil at three depths over 4 packings each (the hex lattice jittered with
+# seeds 1-4), the virtual lab on each soil, and the earthmoving equation with the lab's readings.
 #   snakemake --cores 2 results/studies/cut-vs-theory/theory.csv --configfile config/theory.yaml
 # (about 15 min on 2 cores) writes results/studies/cut-vs-theory/{theory.csv,theory.md,
 # exponents.csv,draft-vs-depth.png} and the labs in results/lab/cut-vs-theory/.

@@ -193,7 +193,7 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
     smk(wd, "--configfile", "config/study_example.yaml", "-q")
     out = wd / "results/studies/tip-depth"
     table, summ = pd.read_csv(out / "table.csv"), pd.read_csv(out / "summary.csv")
-    assert len(table) == 18 and set(table["packing"]) == {0, 1, 2}
+    assert len(table) == 18 and set(table["packing"]) == {1, 2, 3}       # seeds 1-3: one generator
     for col in ("blade.tip_angle", "blade.depth", "n_seeds", "mean_draft_mean", "mean_draft_ci95",
                 "peak_draft_mean", "links_broken_mean", "links_broken_ci95"):
         assert col in summ.columns
@@ -219,7 +219,7 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
 def test_the_cut_against_theory_study(tmp_path):
     """config/theory_small.yaml as shipped: two depth sweeps, a lab on each soil, the earthmoving
     equation beside the DEM.  theory.csv has a row per soil and depth with the DEM's mean and interval
-    and the theory within the band of the lab's intervals; the theory's depth exponent is 2 for the
+    and the theory within its band (joint draws of the lab's readings); the theory's depth exponent is 2 for the
     cohesionless soil (gamma alone) and between 1 and 2 for the linked one; the lab.json of each soil
     is there; the report names the study's figure."""
     import pandas as pd
