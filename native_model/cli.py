@@ -1,4 +1,4 @@
-"""Command line: python -m native_model {run,resolve,bounds,compile,lab} ...
+"""Command line: python -m native_model {run,resolve,bounds,compile,schema,reference,lab} ...
 
 (The benchmarks drive the engine from outside it: python -m benchmarks bench; ``lab`` hands its
 arguments to the soil laboratory, python -m soil_lab, which does too.)
@@ -89,6 +89,22 @@ def cmd_compile(args):
     return 0
 
 
+def cmd_schema(args):
+    from .scene_keys import json_schema
+    print(json.dumps(json_schema(), indent=1))
+    return 0
+
+
+def cmd_reference(args):
+    from .scene_keys import reference_markdown
+    text = reference_markdown()
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["lab"]:              # the soil laboratory parses its own options
@@ -123,6 +139,11 @@ def main(argv=None):
     w = sub.add_parser("compile", help="compile every step-loop variant into the JIT cache (set-up does this)")
     w.add_argument("--quiet", action="store_true")
     w.set_defaults(fn=cmd_compile)
+    j = sub.add_parser("schema", help="print the scene format as a JSON Schema (for editors)")
+    j.set_defaults(fn=cmd_schema)
+    d = sub.add_parser("reference", help="write the scene reference (every section and key) as Markdown")
+    d.add_argument("--out", help="the file (default: standard output); the project's is docs/scene_reference.md")
+    d.set_defaults(fn=cmd_reference)
     sub.add_parser("lab", help="the scene's material in the virtual soil lab (python -m soil_lab --help)")
     args = ap.parse_args(argv)
     import numpy as np

@@ -15,11 +15,11 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 import yaml
 
+from . import scene_keys as K
 from .errors import SceneError
 from .laws import ALWAYS, LAWS
-from .params import NAMES
 
-MATERIAL_KEYS = ("density",) + NAMES
+MATERIAL_KEYS = K.names(K.MATERIAL)
 MASS_MODELS = ("sphere", "disk")
 # what one run may ask for: larger is refused with the count (a typo such as rows: 1000000000
 # or r: 1e-300 would otherwise hang the machine or exhaust its memory)
@@ -239,7 +239,7 @@ def _p_name(v, ctx, out):
 
 
 def _p_mass(v, ctx, out):
-    ctx.mapping(v, "mass", ("model", "thickness"), ("model",))
+    ctx.mapping(v, "mass", K.names(K.BY_NAME["mass"].keys), ("model",))
     if v["model"] not in MASS_MODELS:
         ctx.fail("mass.model", f"unknown mass model {v['model']!r}", "use sphere or disk")
     if v["model"] == "disk":
@@ -256,7 +256,7 @@ def _p_gravity(v, ctx, out):
 
 
 def _p_time(v, ctx, out):
-    ctx.mapping(v, "time", ("dt", "duration"), ("dt",))
+    ctx.mapping(v, "time", K.names(K.BY_NAME["time"].keys), ("dt",))
     if v["dt"] == "auto":
         out["dt"] = "auto"
     else:
@@ -268,7 +268,7 @@ def _p_time(v, ctx, out):
 
 
 def _p_output(v, ctx, out):
-    ctx.mapping(v, "output", ("every", "snapshot_every"))
+    ctx.mapping(v, "output", K.names(K.BY_NAME["output"].keys))
     if "every" in v:
         out["output_every"] = ctx.number(v["every"], "output.every", 0.0, strict=True)
     if "snapshot_every" in v:
@@ -281,7 +281,7 @@ def _p_materials(v, ctx, out):
     mats = {}
     for name, m in v.items():
         key = f"materials.{name}"
-        ctx.mapping(m, key, MATERIAL_KEYS, ("kn", "ks", "eta_n", "eta_s", "mu"))
+        ctx.mapping(m, key, MATERIAL_KEYS, K.required(K.MATERIAL))
         vals = {}
         for k, val in m.items():
             if k in ("eta_t", "ft_max", "fs_max"):
@@ -314,7 +314,7 @@ def _material_ref(val, key, ctx, out):
     return out["material_names"].index(val)
 
 
-PARTICLE_KEYS = ("x", "y", "r", "material", "vx", "vy", "omega", "fixed")
+PARTICLE_KEYS = K.names(K.PARTICLE)
 
 
 def _p_particles(v, ctx, out):
@@ -354,7 +354,7 @@ def _p_walls(v, ctx, out):
     bodies = []
     for k, w in enumerate(v):
         key = f"walls[{k}]"
-        ctx.mapping(w, key, ("from", "to", "material", "body"), ("from", "to", "material"))
+        ctx.mapping(w, key, K.names(K.WALL), K.required(K.WALL))
         if "body" in w and (not isinstance(w["body"], str) or not w["body"].strip()):
             ctx.fail(f"{key}.body", f"must be a name, got {w['body']!r}",
                      "name the body its segments make up, e.g. body: floor")
@@ -402,8 +402,7 @@ def _add_particles(out, x, y, r, material):
     out["fixed"] = np.concatenate([out["fixed"], np.zeros(n, bool)])
 
 
-BLOCK_KEYS = ("packing", "origin", "size", "radius", "rows", "polydispersity", "seed", "jitter", "material",
-              "container", "fixed_base")
+BLOCK_KEYS = K.names(K.BLOCK)
 
 
 def _seed(seed, ctx):
@@ -475,7 +474,7 @@ def _p_block(v, ctx, out):
     out["block_first"] = len(out["r"])
     _add_particles(out, x, y, r, mat)
     if "container" in v:
-        c = ctx.mapping(v["container"], "block.container", ("material", "height"), ("material",))
+        c = ctx.mapping(v["container"], "block.container", K.names(K.CONTAINER), K.required(K.CONTAINER))
         cmat = _material_ref(c["material"], "block.container.material", ctx, out)
         top = float(np.max(y + r)) - origin[1]
         height = ctx.number(c.get("height", 1.25 * top), "block.container.height", 0.0, strict=True)
@@ -487,14 +486,14 @@ def _p_block(v, ctx, out):
     out["block"] = info
 
 
-ROOT_KEYS = ("material", "diameter", "spacing", "orientation", "form", "first")
+ROOT_KEYS = K.names(K.ROOTS)
 # large: elements of the root's diameter replace the soil they overlap; chain: two rows of quarter-
 # diameter elements, likewise; lattice: the block's elements within d/2 of the axis become roots
 ROOT_FORMS = ("large", "chain", "lattice")
 
 
-ARCH_KEYS = ("architecture", "material", "parameters", "age", "seed", "plants", "file", "unit", "section_y")
-PLANT_KEYS = ("spacing", "reach", "positions")
+ARCH_KEYS = K.names(K.ARCHITECTURE)
+PLANT_KEYS = K.names(K.PLANTS)
 
 
 def _plant_positions(v, ctx, blk):
@@ -662,8 +661,7 @@ def _lattice_roots(v, ctx, out, mat, d, sp, orient, first):
     out["initial_link_pairs"] = [(k0 + i, k0 + j) for i, j in pairs]
 
 
-BLADE_KEYS = ("material", "thickness", "tip_angle", "depth", "speed", "start_gap", "ramp", "height", "contacts",
-              "bevel")
+BLADE_KEYS = K.names(K.BLADE)
 # body: the blade polygon is one wall body (an element touches it once); segments: each of its four
 # segments is a contact of its own, as YADE's facets are (twice the contact at the tip)
 BLADE_CONTACTS = ("body", "segments")
@@ -717,12 +715,7 @@ def _p_blade(v, ctx, out):
     out["blade"] = info
 
 
-STAGE_KINDS = {
-    "consolidation": ("kind", "duration", "output_every", "snapshot_every"),
-    "form_links": ("kind", "tolerance", "remove_container_sides"),
-    "settle": ("kind", "duration", "output_every", "snapshot_every"),
-    "cutting": ("kind", "duration", "output_every", "snapshot_every"),
-}
+STAGE_KINDS = {kind: K.names(keys) for kind, keys in K.STAGES.items()}
 
 
 def _p_stages(v, ctx, out):
@@ -775,7 +768,7 @@ def _p_pairs(v, ctx, out):
     overrides = []
     for k, row in enumerate(v):
         key = f"pairs[{k}]"
-        ctx.mapping(row, key, ("materials",) + NAMES, ("materials",))
+        ctx.mapping(row, key, K.names(K.BY_NAME["pairs"].keys), ("materials",))
         ms = row["materials"]
         if not isinstance(ms, list) or len(ms) != 2:
             ctx.fail(f"{key}.materials", "must name two materials", "write materials: [A, B]")
@@ -794,7 +787,7 @@ def _p_pairs(v, ctx, out):
 
 
 def _p_links(v, ctx, out):
-    ctx.mapping(v, "links", ("relink", "form_on_contact"))
+    ctx.mapping(v, "links", K.names(K.BY_NAME["links"].keys))
     for key in ("relink", "form_on_contact"):
         if key in v:
             if not isinstance(v[key], bool):
@@ -803,7 +796,7 @@ def _p_links(v, ctx, out):
 
 
 def _p_integrator(v, ctx, out):
-    ctx.mapping(v, "integrator", ("local_damping",))
+    ctx.mapping(v, "integrator", K.names(K.BY_NAME["integrator"].keys))
     if "local_damping" in v:
         lam = ctx.number(v["local_damping"], "integrator.local_damping", 0.0)
         if lam >= 1.0:
@@ -830,13 +823,13 @@ def _p_tangential(v, ctx, out):
 
 
 def _p_neighbor(v, ctx, out):
-    ctx.mapping(v, "neighbor", ("skin",))
+    ctx.mapping(v, "neighbor", K.names(K.BY_NAME["neighbor"].keys))
     if "skin" in v:
         out["skin"] = ctx.number(v["skin"], "neighbor.skin", 0.0, strict=True)
 
 
 def _p_checks(v, ctx, out):
-    ctx.mapping(v, "checks", ("initial_overlap_tolerance",))
+    ctx.mapping(v, "checks", K.names(K.BY_NAME["checks"].keys))
     if "initial_overlap_tolerance" in v:
         out["initial_overlap_tolerance"] = ctx.number(
             v["initial_overlap_tolerance"], "checks.initial_overlap_tolerance", 0.0)
