@@ -112,10 +112,10 @@ def energy_residual(kinetic, elastic, potential, dissipated, work):
 
 def dashpot_time_scales(bounds, dt, seen=None):
     """The dashpot contacts (of the types in ``seen``, if given) whose relaxation time tau = m_eff / eta spans fewer than 1 / CLOSE_FRACTION
-    steps of dt, shortest first: [{contact, kind, tau (s), steps}].  Leapfrog books a dashpot's
-    dissipation with the velocity of the step before while the kick takes it from the step's mean, and a
-    row's synchronous velocity holds half of the step's kick: together they miss up to about dt / tau of
-    the energy a dashpot takes (two_disks: 11.7 % at dt / tau = 0.118, first order in dt)."""
+    steps of dt, shortest first: [{contact, kind, tau (s), steps}].  The kernel books a dashpot's loss
+    with the velocity of the step before while the kick takes its force through the step's mean
+    velocity; the budget's rows then miss up to about dt / tau of what the dashpot takes (two_disks:
+    11.7 % with a row every step at dt / tau = 0.118, first order in dt)."""
     out = []
     for b in bounds:
         if seen is not None and b.contact not in seen:
