@@ -40,6 +40,16 @@ def tiny(tmp_path_factory):
     return wd
 
 
+def test_no_rule_claims_another_studys_outputs(tmp_path):
+    """The findings table's dry run (config/paper.yaml) builds its DAG without a traceback: the sweeps'
+    rules take only the configured sweeps' names for {study}, so results/studies/findings/table.csv
+    and findings.png are the findings rule's alone (they printed an InputFunctionException before)."""
+    wd = workdir(tmp_path)
+    p = smk(wd, "results/studies/findings/table.csv", "-n", "--configfile", "config/paper.yaml")
+    out = p.stdout + p.stderr
+    assert "Traceback" not in out and "InputFunctionException" not in out and "rule findings:" in out
+
+
 def test_lint_is_clean():
     p = subprocess.run([SNAKEMAKE, "--lint"], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr

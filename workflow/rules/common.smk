@@ -1,6 +1,7 @@
 # Scenes, engines and what each engine can express.  Read at DAG-building time.
 import functools
 import json
+import re
 import math
 import os
 import sys
@@ -144,6 +145,9 @@ def sweep_variants(name, study):
 
 
 SWEEP_VARIANTS = {name: sweep_variants(name, st) for name, st in SWEEPS.items()}
+# the {study} of the sweeps' rules is one of the configured sweeps' names, so that their outputs
+# (results/studies/{study}/table.csv, {measure}.png) never claim another study's files (the findings')
+SWEEP_NAME = "|".join(re.escape(n) for n in SWEEPS) or "(?!)"
 SWEEP_OF = {sid: name for name, v in SWEEP_VARIANTS.items() for sid in v}
 THEORY = STUDIES.get("theory") or {}
 LAB_OPTIONS = {"samples": "--samples", "jitter": "--jitter", "size": "--size", "rate": "--rate",

@@ -232,7 +232,7 @@ rule sweep_variant:
     log:
         "results/logs/sweep_variant_{study}__v{i}_p{k}.log",
     wildcard_constraints:
-        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+        study=SWEEP_NAME,
         i=r"[0-9]+",
         k=r"[0-9]+",
     params:
@@ -255,7 +255,7 @@ rule sweep_summary:
     log:
         "results/logs/sweep_summary_{study}.log",
     wildcard_constraints:
-        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+        study=SWEEP_NAME,
     params:
         variants=lambda wc: {sid: {k: v for k, v in spec.items() if k != "yaml"}
                              for sid, spec in SWEEP_VARIANTS[wc.study].items()},
@@ -277,7 +277,7 @@ rule sweep_plot:
     log:
         "results/logs/sweep_plot_{study}_{measure}.log",
     wildcard_constraints:
-        study=r"[A-Za-z0-9][A-Za-z0-9\-]*",
+        study=SWEEP_NAME,
         measure=r"[a-z_0-9]+",
     params:
         varied=lambda wc: list(SWEEPS[wc.study]["vary"]),
