@@ -127,7 +127,8 @@ def main(argv=None):
                    help="run the stages before cutting, save the state in FILE and stop (no --out needed)")
     r.add_argument("--resume", metavar="FILE",
                    help="start from a state saved by --save-state of a scene that differs at most in "
-                        "the blade's speed and the cutting stage")
+                        "the blade (speed, tip angle, depth, thickness; not its bevel side or contacts) "
+                        "and the cutting stage")
     r.set_defaults(fn=cmd_run)
     s = sub.add_parser("resolve", help="write the scene with every element and parameter as JSON")
     s.add_argument("scene")

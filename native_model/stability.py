@@ -60,8 +60,8 @@ class ContactBound:
 
     def describe(self):
         if self.kind == "lattice":
-            return (f"packed hex lattice of {self.contact} contacts (six an element, k_n={self.k:g} N/m, "
-                    f"eta_n={self.c:g} N s/m, m={self.m_eff:.3g} kg)")
+            return (f"packed hex lattice of {self.contact} contacts (six an element, k = max(k_n, k_t) = "
+                    f"{self.k:g} N/m, eta_n={self.c:g} N s/m, m={self.m_eff:.3g} kg)")
         if self.kind == "tension":
             term = "plain spring" if math.isinf(self.c) else f"eta_t={self.c:g} N s/m"
             return (f"{self.contact} tension link (k_t={self.k:g} N/m, {term}, "
