@@ -2,9 +2,9 @@
 
 Each check runs the small twin of a paper scene (scenes/make_scenes.py, 40 x 30 mm block,
 Table 3's parameters and element mass, the 42 mm disk) for seeds 1-3 and asserts the finding for
-every seed, with the margin printed.  The paper-size verdicts over 4 packings are the pipeline's
-findings study (README).  A finding the engine does not reproduce is marked xfail
-(strict) with the measured numbers, and the README says so.
+every seed, with the margin printed.  The paper-size verdicts over 8 packings are the pipeline's
+findings study (docs/findings.md).  A finding the engine does not reproduce here is marked xfail
+(strict) with the measured numbers.
 """
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -75,7 +75,8 @@ def test_fig7_with_tension_the_block_keeps_its_shape(results):
 
 
 @pytest.mark.xfail(strict=True, reason="with Table 3's element mass the small linked blocks shed no single "
-                   "element at c_d 0.04 or 0.16 (0 vs 0-1 on seeds 1-3): nothing to compare (README)")
+                   "element at c_d 0.04 or 0.16 (0 vs 0 on seeds 1-3): nothing to compare (at paper size "
+                   "reproduced over 8 packings: docs/findings.md)")
 def test_fig8_larger_cd_fewer_detached_elements(results):
     a, b = per_seed(results, "cd04", "detached_elements"), per_seed(results, "cd16", "detached_elements")
     report("detached elements cd 0.04 / 0.16", a, b)
@@ -107,9 +108,9 @@ def test_fig14_closer_roots_raise_it_further(results):
 
 
 @pytest.mark.xfail(strict=True, reason="with Table 3's element mass doubling the speed raises the small cut's "
-                   "draft and loosening on seeds 2 and 3 but not on seed 1 (draft 2.78 vs 2.85 N, porosity after "
-                   "0.380 vs 0.407); at paper size loosening is reproduced over 4 packings, the draft is "
-                   "inconclusive (README)")
+                   "draft on seeds 1 and 3, not on seed 2 (1.86 vs 2.12 N), and its loosening on seed 2 only "
+                   "(porosity after 0.352 vs 0.365 on seed 1, 0.362 vs 0.400 on seed 3); at paper size over 8 "
+                   "packings the loosening is reproduced, the draft inconclusive (-0.2 +- 1.1 N: docs/findings.md)")
 def test_fig13_higher_speed_more_force_and_loosening(results):
     a, b = per_seed(results, "root12_v08", "mean_draft"), per_seed(results, "root12_v04", "mean_draft")
     report("mean draft 0.8 / 0.4 m/s", a, b)
@@ -119,8 +120,8 @@ def test_fig13_higher_speed_more_force_and_loosening(results):
 
 
 @pytest.mark.xfail(strict=True, reason="on the small poured blocks rolling resistance curbs the rotation at the "
-                   "blade on seeds 2 and 3, not on seed 1 (2.82 vs 2.18 rad); at paper size it is reproduced "
-                   "over 4 packings (README)")
+                   "blade on seeds 1 and 2, not on seed 3 (3.46 vs 2.75 rad); at paper size it is reproduced "
+                   "over 8 packings, after Holm's correction (docs/findings.md)")
 def test_sec42_rolling_resistance_curbs_rotation_at_the_blade(results):
     a = per_seed(results, "rolling", "mean_rotation_touching")
     b = per_seed(results, "root12_v04", "mean_rotation_touching")
