@@ -239,12 +239,15 @@ def test_the_cut_against_theory_study(tmp_path):
     t = pd.read_csv(out / "theory.csv")
     assert len(t) == 6 and set(t["sweep"]) == {"small-depth-cohesionless", "small-depth-soil"}
     assert (t["dem_whole_cut_draft"] > 0).all()
-    # the DEM's draft is read while the theory's wedge fits in the 40 mm block: where it never does (the
-    # window ends before 5 % of the block), there is no reading, and the row says so
+    # the DEM's draft is read while the theory's wedge fits in the 40 mm block, from the blade's first
+    # touch of the soil on: where it never fits (the window ends before 5 % of the block) or the blade
+    # meets no soil in it (a cohesionless block slumps back from its edge), there is no reading, and the
+    # row says so
     fits = t["window_end_x"] > 0.05 * 0.04
-    assert (t.loc[fits, "n_seeds"] == 2).all() and (t.loc[fits, "dem_draft"] > 0).all()
-    assert (t.loc[~fits, "n_seeds"] == 0).all() and t.loc[~fits, "dem_draft"].isna().all()
-    assert fits.sum() >= 3
+    read = t["n_seeds"] > 0
+    assert (t.loc[~fits, "n_seeds"] == 0).all() and (read <= fits).all()
+    assert (t.loc[read, "n_seeds"] == 2).all() and (t.loc[read, "dem_draft"] > 0).all()
+    assert t.loc[~read, "dem_draft"].isna().all() and read.sum() >= 3
     assert ((t["theory_low"] <= t["theory_draft"]) & (t["theory_draft"] <= t["theory_high"])).all()
     ex = pd.read_csv(out / "exponents.csv").set_index("sweep")
     assert ex.loc["small-depth-cohesionless", "theory_exponent"] == pytest.approx(2.0, abs=0.02)

@@ -6,7 +6,7 @@ draws of the lab's readings (the tests resampled within each stress, phi and c r
 soil_lab.theory.reading_draws), not the corners of their separate intervals.
 
 The DEM's draft is its mean while the theory's failure wedge still fits in the block: from 5 % of
-the block's length past its edge until the soil ahead of the blade is shorter than the wedge's
+the block's length past its edge (or the blade's first touch of the soil, if later) until the soil ahead of the blade is shorter than the wedge's
 reach d cot(beta) (the block is finite and its far side free; past that point the soil ahead is
 pushed off as a whole and the draft falls away, measured).  The whole-cut mean draft of the sweep
 is kept beside it (dem_whole_cut_draft)."""
@@ -59,13 +59,16 @@ def inputs(lab, g):
 
 
 def wedge_draft(run_dir, depth, beta_deg):
-    """Mean draft (N) while the blade's front is between 5 % of the block past its edge and the point
-    where the soil ahead is shorter than the wedge's reach; nan when that window is empty.  Also the
-    window's end (m)."""
+    """Mean draft (N) while the blade's front is between 5 % of the block past its edge (or its first
+    touch of the soil, if later: a block without tension slumps back from its edge once the container's
+    side is gone) and the point where the soil ahead is shorter than the wedge's reach; nan when the
+    blade meets no soil in that window.  Also the window's end (m)."""
     run = load_run(run_dir)
     reach = depth / math.tan(math.radians(beta_deg))
     w = cutting_window(run, 0.05, ahead=reach)
     blk = run.meta["block"]
+    touching = np.flatnonzero(w["blade_fx"].to_numpy() != 0.0)
+    w = w.iloc[touching[0]:] if len(touching) else w.iloc[:0]
     return (float(-w["blade_fx"].mean()) if len(w) else math.nan), blk["origin"][0] + blk["size"][0] - reach
 
 
