@@ -103,7 +103,7 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
                      "dem_over_theory": mean / th["draft"], "failure_plane_deg": th["beta_deg"],
                      **inputs(lab, g)})
     ok = per_run[np.isfinite(per_run["draft"]) & (per_run["draft"] > 0)]
-    b, se = depth_exponent(ok["depth"], ok["draft"])
+    b, se = depth_exponent(ok["depth"], ok["draft"]) if len(ok) >= 2 else (math.nan, math.nan)
     half = t975(len(ok) - 2) * se if len(ok) > 2 else math.nan
     depths = np.linspace(summ[KEY].min(), summ[KEY].max(), 30)
     th = [theory_draft(lab, g, d)["draft"] for d in depths]
