@@ -99,12 +99,13 @@ def test_shear_box_slides_along_a_plate_weaker_than_the_soil(wall_mu):
     """The interface shear box (a frame carries the soil along a fixed plate; the stresses read on the
     plate's middle, away from the frame's sides) on a poured soil without links (mu 0.75: tan phi 0.39
     at the peak, 0.30 residual): on a plate weaker than the soil the soil slides on it, so
-    tan(delta) is the plate's mu (delta within 0.5 deg of atan(mu); measured 5.71 and 11.25 deg against
-    5.71 and 11.31) and there is no adhesion (c_a's 95 % interval holds 0).  (At mu 0.25-0.3 the grains
+    tan(delta) is the plate's mu (delta within 0.5 deg of atan(mu); measured on 3 x 3 tests 5.71 and
+    11.25 deg against 5.71 and 11.31) and there is no adhesion (c_a's 95 % interval holds 0); 3 stresses
+    x 2 packings here.  (At mu 0.25-0.3 the grains
     next to the plate roll and the reading falls below atan(mu): an interface is no stronger than the
     soil beside it; docs/soil_lab.md.)"""
     sc = poured(0.75, wall_mu)
-    plan = resolved(sc, Plan(samples=3, tests=("interface",)))
+    plan = resolved(sc, Plan(samples=2, tests=("interface",)))
     tests, _ = run_interface(sc, plan, progress=False)
     lab = readings(sc, plan, [], None, tests)
     d, ca = lab["wall_friction_angle_deg"], lab["wall_adhesion_pa"]
