@@ -136,15 +136,14 @@ def lattice_roots(x, y, origin, size, diameter, spacing, orientation, first=None
     c = (np.asarray(x, float) - x0) if vertical else (np.asarray(y, float) - y0)
     row_key = np.asarray(y if vertical else x, float)
     root = np.full(len(c), -1, int)
-    rows = [np.flatnonzero(row_key == v) for v in np.unique(row_key)]
+    rows = []                                # (the row's elements, its pitch, the sites a root takes)
+    for v in np.unique(row_key):
+        idx = np.flatnonzero(row_key == v)
+        pitch = float(np.median(np.diff(np.sort(c[idx])))) if len(idx) > 1 else diameter
+        rows.append((idx, pitch, min(max(1, int(round(diameter / pitch))), len(idx))))
     for k, axis in enumerate(_root_axes(across, diameter, spacing, first)):
         ties = 0
-        for idx in rows:
-            if len(idx) == 0:
-                continue
-            order = np.sort(c[idx])
-            pitch = float(np.median(np.diff(order))) if len(idx) > 1 else diameter
-            n = min(max(1, int(round(diameter / pitch))), len(idx))
+        for idx, pitch, n in rows:
             dist = np.abs(c[idx] - axis)
             tol = 1e-9 * pitch
             by = np.argsort(dist, kind="stable")

@@ -26,15 +26,20 @@ def pair_overlap_ratios(pos, radius, i, j):
     return ov[touch] / np.minimum(radius[i], radius[j])[touch]
 
 
+def wall_touching(pos, radius, elements, a, b):
+    """Which of the element-wall candidate pairs touch (element centres' distance to segments a-b
+    below their radius): a boolean mask."""
+    e = pos[elements]
+    ab = b - a
+    s = np.clip(np.einsum("ij,ij->i", e - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0.0, 1.0)
+    return np.hypot(*(a + s[:, None] * ab - e).T) < radius[elements]
+
+
 def wall_contacts(pos, radius, elements, a, b):
     """How many of the element-wall candidate pairs touch (segments a-b)."""
     if len(elements) == 0:
         return 0
-    e = pos[elements]
-    ab = b - a
-    s = np.clip(np.einsum("ij,ij->i", e - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300), 0.0, 1.0)
-    dist = np.hypot(*(a + s[:, None] * ab - e).T)
-    return int(np.count_nonzero(dist < radius[elements]))
+    return int(np.count_nonzero(wall_touching(pos, radius, elements, a, b)))
 
 
 def packing_state(sim, surface=None):
@@ -69,33 +74,32 @@ def contact_types(sim):
     "a-w" for a free element on a wall of material w."""
     p, pr, wp, W = sim.particles, sim.pairs, sim.wpairs, sim.walls
     names = sim.scene.material_names
+    m = len(names)
     out = set()
     n = int(pr.n[0])
     if n:
         i, j = pr.i[:n], pr.j[:n]
-        d = np.hypot(*(p.pos[j] - p.pos[i]).T)
-        touch = d < p.radius[i] + p.radius[j]
-        for a, b, fa, fb in set(zip(p.material[i][touch].tolist(), p.material[j][touch].tolist(),
-                                    p.fixed[i][touch].tolist(), p.fixed[j][touch].tolist())):
-            if fa and fb:
-                continue
-            if fa or fb:
-                free, fixed = (b, a) if fa else (a, b)
-                out.add(f"{names[free]}-{names[fixed]}(fixed)")
-            else:
-                out.add(f"{names[min(a, b)]}-{names[max(a, b)]}")
+        touch = np.hypot(*(p.pos[j] - p.pos[i]).T) < p.radius[i] + p.radius[j]
+        fi, fj = p.fixed[i][touch].astype(np.int64), p.fixed[j][touch].astype(np.int64)
+        mi, mj = p.material[i][touch].astype(np.int64), p.material[j][touch].astype(np.int64)
+        free, one = (fi == 0) | (fj == 0), fi != fj                      # one fixed: the free one first
+        lo = np.where(one, np.where(fi == 0, mi, mj), np.minimum(mi, mj))
+        hi = np.where(one, np.where(fi == 0, mj, mi), np.maximum(mi, mj))
+        for code in np.unique(((lo * m + hi) * 2 + one)[free]).tolist():
+            pair, fixed = divmod(code, 2)
+            a, b = divmod(pair, m)
+            out.add(f"{names[a]}-{names[b]}" + ("(fixed)" if fixed else ""))
     nw = int(wp.n[0])
     if nw:
-        for e, w in set(zip(wp.i[:nw].tolist(), wp.w[:nw].tolist())):
-            if W.active[w] and not p.fixed[e] and _touches_wall(p.pos[e], p.radius[e], W.a[w], W.b[w]):
-                out.add(f"{names[p.material[e]]}-{names[W.material[w]]}")
+        e, w = wp.i[:nw].astype(np.int64), wp.w[:nw].astype(np.int64)
+        keep = (W.active[w] != 0) & (p.fixed[e] == 0)
+        e, w = e[keep], w[keep]
+        if len(e):
+            touch = wall_touching(p.pos, p.radius, e, W.a[w], W.b[w])
+            for code in np.unique(p.material[e][touch].astype(np.int64) * m
+                                  + W.material[w][touch].astype(np.int64)).tolist():
+                out.add(f"{names[code // m]}-{names[code % m]}")
     return out
-
-
-def _touches_wall(c, r, a, b):
-    ab = b - a
-    t = min(max(float((c - a) @ ab / (ab @ ab)), 0.0), 1.0) if ab @ ab > 0 else 0.0
-    return float(np.hypot(*(c - a - t * ab))) < r
 
 
 def energy_residual(kinetic, elastic, potential, dissipated, work):

@@ -26,6 +26,13 @@ def mean_value(xs, source):
     return value(float(x.mean()), se, n - 1, source, n)
 
 
+def phi_c(A, B):
+    """(phi rad, c) of the Mohr-Coulomb line sigma1 = A sigma3 + B: A = (1 + sin phi) / (1 - sin phi),
+    B = 2 c sqrt(A)."""
+    s = (A - 1.0) / (A + 1.0)
+    return math.asin(max(-1.0, min(1.0, s))), B / (2.0 * math.sqrt(A))
+
+
 def mohr_coulomb(sigma3, sigma1, source):
     """Friction angle (deg) and cohesion (Pa) from peak (sigma3, sigma1) pairs:
     sigma1 = A sigma3 + B, A = (1 + sin phi) / (1 - sin phi), B = 2 c sqrt(A); errors by the delta
@@ -35,9 +42,8 @@ def mohr_coulomb(sigma3, sigma1, source):
     if A <= 0:
         raise ValueError(f"the peak stresses fall with the confining stress (slope {A:.3g}): no Mohr-Coulomb line")
     s = (A - 1.0) / (A + 1.0)
-    phi = math.asin(max(-1.0, min(1.0, s)))
+    phi, c = phi_c(A, B)
     dphi = np.array([2.0 / ((A + 1.0) ** 2 * math.sqrt(max(1e-300, 1.0 - s * s))), 0.0])
-    c = B / (2.0 * math.sqrt(A))
     dc = np.array([-B / (4.0 * A ** 1.5), 1.0 / (2.0 * math.sqrt(A))])
     se_phi = math.sqrt(float(dphi @ cov @ dphi)) if dof >= 1 else math.nan
     se_c = math.sqrt(float(dc @ cov @ dc)) if dof >= 1 else math.nan

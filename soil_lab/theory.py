@@ -91,28 +91,24 @@ def _stratified(rng, tests, key):
 
 def _fit(x, y, through_origin):
     """Least-squares slope and intercept of y on x (intercept 0 when held through the origin)."""
-    if through_origin:
-        return float(x @ y / (x @ x)), 0.0
-    xm, ym = x.mean(), y.mean()
-    a = float((x - xm) @ (y - ym) / ((x - xm) @ (x - xm)))
-    return a, float(ym - a * xm)
+    from .fit import line, through_origin as origin_line
+    return (origin_line(x, y)[0], 0.0) if through_origin else line(x, y)[:2]
 
 
 def _mc_line(tests, through_origin):
     """(phi deg, c Pa) of the Mohr-Coulomb line through the tests' peaks (c = 0 held through 0)."""
-    s3 = np.array([t["sigma3_peak"] for t in tests])
-    s1 = np.array([t["sigma1_peak"] for t in tests])
-    A, B = _fit(s3, s1, through_origin)
+    from .fit import phi_c
+    A, B = _fit(np.array([t["sigma3_peak"] for t in tests]), np.array([t["sigma1_peak"] for t in tests]),
+                through_origin)
     if not A > 0:
         return math.nan, math.nan
-    return math.degrees(math.asin(min(1.0, max(-1.0, (A - 1.0) / (A + 1.0))))), B / (2.0 * math.sqrt(A))
+    phi, c = phi_c(A, B)
+    return math.degrees(phi), c
 
 
 def _coulomb_line(tests, through_origin):
     """(delta deg, c_a Pa) of tau = c_a + sigma_n tan(delta) through the interface tests."""
-    sn = np.array([t["sigma_n"] for t in tests])
-    tau = np.array([t["tau"] for t in tests])
-    a, b = _fit(sn, tau, through_origin)
+    a, b = _fit(np.array([t["sigma_n"] for t in tests]), np.array([t["tau"] for t in tests]), through_origin)
     return math.degrees(math.atan(a)), b
 
 
