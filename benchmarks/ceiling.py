@@ -153,28 +153,28 @@ def _bare(p, pairs, es, flags, P, dt, gx, gy, acc, nsteps):
 
 
 @njit
-def _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vhalf, tw,
+def _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vsync, tw,
                   nsteps, use_tension):
     for _ in range(nsteps):
         kernel.pair_forces(p, pairs, P, dt, use_tension, relink, False, form, cap_dashpot, contact_arm, False,
                            acc, meas, p.force, p.torque, p.fcontact, p.force, p.torque, p.fcontact, p.pos.shape[0],
                            0, pairs.n[0])
-        kernel.kick_drift_range(p, dt, gx, gy, False, vhalf, tw.F, tw.T, tw.FC, tw.side, 0, True, math.inf,
+        kernel.kick_drift_range(p, dt, gx, gy, False, vsync, tw.F, tw.T, tw.FC, tw.side, 0, True, math.inf,
                                 0, p.pos.shape[0], lam)
 
 
 # use_tension as a constant, as in kernel.ADVANCE
 @njit
-def _native_contact(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vhalf, tw,
+def _native_contact(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vsync, tw,
                     nsteps):
-    _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vhalf, tw,
+    _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vsync, tw,
                   nsteps, False)
 
 
 @njit
-def _native_tension(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vhalf, tw,
+def _native_tension(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vsync, tw,
                     nsteps):
-    _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vhalf, tw,
+    _native_steps(p, pairs, P, dt, gx, gy, relink, form, cap_dashpot, contact_arm, lam, acc, meas, vsync, tw,
                   nsteps, True)
 
 
@@ -210,7 +210,7 @@ def native_timer(sim):
         p, pairs = _copy(p0), _copy(pairs0)
         acc, meas = np.zeros_like(sim.acc), np.zeros_like(sim.meas)
         t0 = time.perf_counter()
-        native_steps(p, pairs, P, *args, acc, meas, np.zeros_like(sim.vsync), sim.work, k)
+        native_steps(p, pairs, P, *args, acc, meas, np.zeros_like(sim.vsync), sim.thread_buffers, k)
         return time.perf_counter() - t0
     return run
 

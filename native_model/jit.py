@@ -11,9 +11,11 @@ Every kernel in the engine is compiled with these options:
 
 Numba's cache checks only the timestamp of the file that holds a function,
 not of the functions it inlines from other files (a kernel would keep a stale
-contact law).  The cache therefore lives in a directory named after a hash of
-the sources that hold jitted code (``JIT_SOURCES``): an edit of any of them
-starts a fresh cache.  A user-set NUMBA_CACHE_DIR is honoured as the parent
+contact law), nor of the module constants it freezes in.  The cache therefore
+lives in a directory named after a hash of every module of the package that
+holds jitted code (it uses ``njit``) and of every package module those import,
+found by reading their imports (:func:`jitted_sources`): a new jitted module,
+or an edit of any of them, starts a fresh cache.  A user-set NUMBA_CACHE_DIR is honoured as the parent
 directory.
 
 Several processes may fill one cache at once (the pipeline, a user's own
@@ -50,14 +52,52 @@ JIT_OPTIONS = dict(cache=True, fastmath=False, nogil=True)
 _PKG = Path(__file__).resolve().parent
 
 
-JIT_SOURCES = ("jit.py", "params.py", "state.py", "neighbors.py", "kernel.py", "laws/*.py")
+def _package_imports(path, pkg):
+    """The package's modules that module ``path`` imports (relative imports and imports by the
+    package's own name), as files."""
+    import ast
+    tree = ast.parse(path.read_text(), str(path))
+    here = path.parent
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = here
+                for _ in range(node.level - 1):
+                    base = base.parent
+            elif node.module and node.module.split(".")[0] == pkg.name:
+                base = pkg.parent
+            else:
+                continue
+            parts = (node.module or "").split(".") if node.module else []
+            target = base.joinpath(*parts) if parts else base
+            names = [a.name for a in node.names]
+            candidates = [target.with_suffix(".py"), target / "__init__.py"]
+            candidates += [target / f"{n}.py" for n in names] + [target / n / "__init__.py" for n in names]
+            found.update(c for c in candidates if c.is_file())
+    return found
 
 
-def _source_hash():
+def jitted_sources(pkg=None):
+    """Every module of the package that holds jitted code, and every package module those
+    import (transitively): the files a compiled kernel may depend on."""
+    pkg = Path(pkg or _PKG)
+    todo = [f for f in pkg.rglob("*.py") if "njit" in f.read_text() and "__pycache__" not in f.parts]
+    seen = set()
+    while todo:
+        f = todo.pop()
+        if f in seen:
+            continue
+        seen.add(f)
+        todo.extend(_package_imports(f, pkg) - seen)
+    return sorted(seen)
+
+
+def _source_hash(pkg=None):
+    pkg = Path(pkg or _PKG)
     h = hashlib.sha256()
-    files = sorted({f for pattern in JIT_SOURCES for f in _PKG.glob(pattern)})
-    for f in files:
-        h.update(str(f.relative_to(_PKG)).encode())
+    for f in jitted_sources(pkg):
+        h.update(str(f.relative_to(pkg)).encode())
         h.update(f.read_bytes())
     return h.hexdigest()[:16]
 

@@ -6,7 +6,7 @@
     result.timeseries["kinetic_energy"]
 
 Validation, units and allocation live here in plain Python; the kernels in
-``kernel.py`` never see the scene.
+``kernel/`` never see the scene.
 """
 import math
 import sys
@@ -158,7 +158,7 @@ class Simulation:
         self.acc = np.zeros(4)
         self.meas = np.zeros(kernel.NMEAS)
         self.vsync = np.zeros((n, 3))
-        self.work = thread_work(self.threads, n, kernel.NMEAS)
+        self.thread_buffers = thread_work(self.threads, n, kernel.NMEAS)
         self.steps_done = 0
         self.compile_seconds = None
         from .runner import check_budget
@@ -169,7 +169,7 @@ class Simulation:
     # ------------------------------------------------------------ kernels
     def _loop_args(self, nsteps, measure, drift_last):
         return (self.particles, self.walls, self.pairs, self.scratch, self.wpairs, self.wscratch, self.broken,
-                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync, self.work,
+                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync, self.thread_buffers,
                 nsteps, measure, drift_last)
 
     def compile(self):
@@ -218,7 +218,7 @@ class Simulation:
 
     def _rebuild_now(self):
         while True:
-            status = kernel.rebuild(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
+            status = kernel.rebuild_lists(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
                                     self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
             if status == kernel.OK:
                 return

@@ -1,6 +1,6 @@
 """Stable time step of every contact type, dashpots included.
 
-The integrator (``kernel.py``) is leapfrog with the dashpots fed the
+The integrator (``kernel/integrate.py``) is leapfrog with the dashpots fed the
 displacement of the last step.  For one contact with effective mass m,
 stiffness k and dashpot c the step maps (x_n, v_{n-1/2}) to
 (x_{n+1}, v_{n+1/2}) by

@@ -3,7 +3,7 @@
 Kernels take these NamedTuples of contiguous arrays and mutate them in place.
 Counts live in one-element arrays so kernels can update them.  Contact lists
 have a fixed capacity; a kernel that would overflow one stops and reports it,
-and :func:`grow_pairs` reallocates in Python (as JAX-MD's
+and :func:`grow` reallocates in Python (as JAX-MD's
 ``did_buffer_overflow``).
 """
 from typing import NamedTuple

@@ -84,7 +84,7 @@ def test_concurrent_cold_compiles_leave_a_correct_cache(tmp_path, scenes, round_
         if round_ == "staggered_with_a_kill":
             if k == 0:          # the recipe: kill -9 the first as soon as its step loop's index exists
                 for _ in range(3000):
-                    if list(cache.glob("jit-*/*/kernel._advance-*.nbi")):
+                    if list(cache.glob("jit-*/*/loop._advance-*.nbi")):
                         break
                     time.sleep(0.05)
                 procs[name].kill()
@@ -107,7 +107,7 @@ def test_concurrent_cold_compiles_leave_a_correct_cache(tmp_path, scenes, round_
     # a second run alone after the kill (the segfault came on that one)
     run_alone({killed: scenes[killed]}, tmp_path, cache, "again")
     # an unreadable entry (truncated, as by a full disk or a killed copy) is recompiled, with a warning
-    entries = sorted(cache.glob("jit-*/*/kernel.rebuild-*.nb[ci]"))    # the neighbour rebuild's entry and index
+    entries = sorted(cache.glob("jit-*/*/loop.rebuild_lists-*.nb[ci]"))    # the neighbour rebuild's entry and index
     assert len(entries) == 2
     for f in entries:
         f.write_bytes(f.read_bytes()[: 40])

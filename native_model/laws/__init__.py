@@ -3,7 +3,7 @@
 A scene's physics is the list of laws it uses (``Scene.laws``, derived from
 what its materials define and written to meta.json); the kernel runs exactly
 those.  Adding a law is one function in its own module plus one row here (and
-its branch in ``kernel.py``).
+its branch in ``kernel/pairs.py`` and ``kernel/walls.py``).
 """
 from typing import Callable, NamedTuple, Tuple
 

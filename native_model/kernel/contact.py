@@ -1,0 +1,71 @@
+"""The contact sequence: what every compressed contact runs, an element pair's or an element's
+against a wall, in this order (paper eqs. 1-7):
+
+1. a new contact loads its tangential spring with only the share of the step spent in contact;
+2. the normal spring + dashpot (``laws.normal``);
+3. a bond's shear capacity where the contact is a bond (``laws.bond``), else, or when the bond
+   shears off, the tangential spring + dashpot with its Coulomb slider (``laws.tangential``);
+4. the force on the first body from the normal and tangential forces along (nx, ny).
+
+Pairs and walls differ only in what they do around it (moment arms, links, one contact per wall
+body).  The functions are inlined into their callers by Numba; they take and return scalars, so
+a 3D kernel keeps the sequence and supplies its vector tangential step.
+"""
+from ..jit import njit, njit_inline
+from ..laws.bond import bond_shear
+from ..laws.normal import normal_spring_dashpot
+from ..laws.tangential import tangential_history_slider
+from ..state import TOUCHING
+
+
+@njit_inline
+def compressed_contact(es_old, overlap, v_n, v_s, first_touch, dt, kn, eta_n, ks, eta_s, mu,
+                       cap_dashpot, bond, fs_max):
+    """Steps 1-3 for a contact of ``overlap`` > 0 (m), approach rate v_n and tangential rate v_s
+    (m/s), its tangential spring force es_old (N) from the last step.  ``bond``: the contact is a
+    bond of strength fs_max (N).  Returns (f_n, f_s, e_s, dissipated, sheared_off): the normal and
+    tangential forces (N), the new spring force, the energy the dashpots and slider took (J), and
+    whether the bond sheared off in this step."""
+    if first_touch:
+        if v_n * dt > overlap:
+            v_s *= overlap / (v_n * dt)
+    fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, eta_n)
+    intact = False
+    fs = 0.0
+    es = es_old
+    ds = 0.0
+    if bond:
+        fs, es, ds, intact = bond_shear(es_old, v_s, dt, ks, eta_s, fs_max, mu, fn)
+    if not intact:
+        fs, es, ds = tangential_history_slider(es_old, v_s, dt, ks, eta_s, mu, fn, cap_dashpot)
+    return fn, fs, es, dn + ds, bond and not intact
+
+
+@njit_inline
+def contact_force(fn, fs, nx, ny):
+    """Step 4: the force on the first body (eqs. 6, 7), n pointing from it to the second."""
+    return -fn * nx + fs * ny, -fn * ny - fs * nx
+
+
+@njit_inline
+def spring_energy(elastic, kn, overlap, ks, es):
+    """``elastic`` plus the energy in a contact's normal and tangential springs (J)."""
+    elastic += 0.5 * kn * overlap * overlap
+    if ks > 0.0:
+        elastic += 0.5 * es * es / ks
+    return elastic
+
+
+@njit
+def open_contact(c, k, ks, kr):
+    """Contact k of list c (Pairs or WallPairs) opens: its tangential and rolling springs are
+    unloaded and it is no longer touching.  Returns the spring energy that is lost."""
+    e = 0.0
+    if c.es[k] != 0.0:
+        e += 0.5 * c.es[k] * c.es[k] / ks
+    if c.mr[k] != 0.0:
+        e += 0.5 * c.mr[k] * c.mr[k] / kr
+    c.es[k] = 0.0
+    c.mr[k] = 0.0
+    c.flags[k] &= ~TOUCHING
+    return e
