@@ -138,9 +138,7 @@ def _median_run(runs):
 def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
               repeat_external=1):
     """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows."""
-    from native_model.resolve import resolved_scene
-    from native_model.scene import load_scene, scene_from_dict
-    from native_model.simulation import Simulation
+    from native_model import Simulation, resolved_scene, scene_from_dict
     import yaml
     rows = []
     bounds = []

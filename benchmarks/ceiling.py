@@ -190,8 +190,7 @@ def _check(sim):
 
 def scene_end_state(path):
     """The scene of ``path`` checked for the comparison, then run to its end."""
-    from native_model.scene import load_scene
-    from native_model.simulation import Simulation
+    from native_model import Simulation, load_scene
     sim = Simulation(load_scene(path), allow_unstable_dt=True)
     _check(sim)             # before the run, not after it
     sim.run()

@@ -6,9 +6,7 @@ persistent contact (by gravity, or by a link), plus its predicted bound.
 """
 import math
 
-from native_model.errors import UnstableRun
-from native_model.scene import scene_from_dict
-from native_model.simulation import Simulation
+from native_model import Simulation, UnstableRun, scene_from_dict
 from native_model.stability import maxwell_bound, spring_dashpot_bound
 from native_model.state import BONDED
 

@@ -9,31 +9,20 @@ Validation, units and allocation live here in plain Python; the kernels in
 ``kernel/`` never see the scene.
 """
 import math
-import sys
 import time
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Dict, List, Optional
 
 import numba
 import numpy as np
 
 from . import __version__, kernel
-from .errors import SceneError, UnstableRun
+from .errors import SceneError
 from .materials import pair_tables
-from .output import TIMESERIES_COLUMNS, TimeseriesWriter, write_final, write_meta
 from .params import CD, ETA_T, FT_MAX, KT
+from .run.limits import check_budget
+from .run.stages import run_stages
 from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
 from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
                     grow, thread_work)
-
-
-@dataclass
-class RunResult:
-    status: str
-    timeseries: Dict[str, np.ndarray]
-    meta: dict
-    message: str = ""
 
 
 def _threading_layer():
@@ -151,7 +140,7 @@ class Simulation:
         self.settings[kernel.S_DAMP] = scene.local_damping
         self.settings[kernel.S_CAP_DASHPOT] = 1.0 if scene.slider_limits == "spring_and_dashpot" else 0.0
         self.settings[kernel.S_CONTACT_ARM] = 1.0 if scene.arm == "contact_point" else 0.0
-        self._e0 = None
+        self.energy_start = None        # the energy budget's reference at the first row (run/record.py)
         self.links_at_t0 = None         # links made at t = 0 (straight and grown roots), set by the run
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
@@ -161,7 +150,6 @@ class Simulation:
         self.thread_buffers = thread_work(self.threads, n, kernel.NMEAS)
         self.steps_done = 0
         self.compile_seconds = None
-        from .runner import check_budget
         check_budget(self)
         self._rebuild_now()
         self._check_initial_overlaps()
@@ -255,6 +243,11 @@ class Simulation:
                                  "move the element off the wall, or raise checks.initial_overlap_tolerance")
 
     # ------------------------------------------------------------ queries
+    @property
+    def external_work(self):
+        """The work the kinematic bodies (walls, fixed elements) did on the elements so far (J)."""
+        return float(self.acc[kernel.WORK])
+
     def row(self):
         """The measured row of the last measuring step (SI units)."""
         m = self.meas
@@ -306,7 +299,6 @@ class Simulation:
         raises UnstableRun (after writing what there is, with status
         "unstable") when the integration blows up.
         """
-        from .runner import run_stages
         return run_stages(self, out_dir, save_state=save_state, resume=resume, stop_at_cut=stop_at_cut)
 
     def step_rows(self, nsteps, on_measure=None):

@@ -14,9 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from native_model import SceneError, Simulation, UnstableRun, scene_from_dict
-from native_model import builders
-from native_model.kernel import WORK
+from native_model import SceneError, Simulation, UnstableRun, builders, params, scene_from_dict
 
 PLATEN = "lab_platen"                 # the scene's wall stiffness, frictionless and undamped
 KEEP = ("mass", "links", "integrator", "tangential", "neighbor")
@@ -120,7 +118,7 @@ class Cell:
 
     def __post_init__(self):
         self._impulse = self.sim.walls.impulse.copy()
-        self._work = float(self.sim.acc[WORK])
+        self._work = self.sim.external_work
 
     @property
     def dt(self):
@@ -137,7 +135,7 @@ class Cell:
             raise UnstableRun(f"{self.source}: the lab sample blew up at t = {self.t:.4g} s "
                               f"(dt {self.dt:.3g} s)")
         imp = self.sim.walls.impulse.copy()
-        work = float(self.sim.acc[WORK])
+        work = self.sim.external_work
         span = steps * self.dt
         f = (imp - self._impulse) / span
         p = (work - self._work) / span
@@ -179,10 +177,9 @@ class Cell:
 
     @functools.cached_property
     def _impedance(self):
-        from native_model.params import ETA_N
         p = self.sim.particles
         mats, span = np.unique(p.material), 2.0 * float(np.mean(p.radius)) * self.depth
-        return {n: float(np.max(self.sim.PW[mats, self.sim.walls.material[w], ETA_N])) / span
+        return {n: float(np.max(self.sim.PW[mats, self.sim.walls.material[w], params.ETA_N])) / span
                 for n, w in self.walls.items()}
 
     def impedance(self, name):
@@ -203,7 +200,7 @@ class Cell:
         return self._mass
 
     def remove_walls(self, names):
-        from native_model.runner import remove_walls
+        from native_model import remove_walls
         remove_walls(self.sim, [self.walls[n] for n in names])
 
     def kinematic(self, select, vx=0.0, vy=0.0):

@@ -13,8 +13,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from native_model import SceneError
-from native_model.runner import form_links
+from native_model import SceneError, form_links
 
 from . import fit
 from .cell import PLATEN, build_cell, check_material, depth, stiffness_scale, wall_material

@@ -114,7 +114,7 @@ def test_energy_budget_closes_with_bonds_that_carry_shear():
 def _linked_pair(gap, v, eta_t=None):
     """Two free elements a gap apart, linked across it (form_links), approaching (v > 0) or
     separating (v < 0) at 2 |v|; no dashpots, no gravity."""
-    from native_model.runner import form_links
+    from native_model import form_links
     soil = {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.5, "kt": 800, "cd": 0.5}
     if eta_t is not None:
         soil["eta_t"] = eta_t

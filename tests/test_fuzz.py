@@ -19,7 +19,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from native_model import cli, runner, scene
+from native_model import cli, scene
+from native_model.run import limits
 
 ROOT = Path(__file__).resolve().parents[1]
 FILES = sorted(p for d in ("verification", "small") for p in (ROOT / "scenes" / d).glob("*.yaml")
@@ -117,10 +118,10 @@ def mutants(draw):
 
 @pytest.fixture(scope="module")
 def small_budget():
-    saved = runner.MAX_ELEMENT_STEPS, scene.MAX_ELEMENTS
-    runner.MAX_ELEMENT_STEPS, scene.MAX_ELEMENTS = 3.0e6, 100_000
+    saved = limits.MAX_ELEMENT_STEPS, scene.checks.MAX_ELEMENTS
+    limits.MAX_ELEMENT_STEPS, scene.checks.MAX_ELEMENTS = 3.0e6, 100_000
     yield
-    runner.MAX_ELEMENT_STEPS, scene.MAX_ELEMENTS = saved
+    limits.MAX_ELEMENT_STEPS, scene.checks.MAX_ELEMENTS = saved
 
 
 @settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))

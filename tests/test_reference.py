@@ -159,7 +159,7 @@ def test_slider_limits_the_dashpot_only_in_the_papers_mode():
 def test_kernel_matches_reference_with_links_formed_across_gaps(shear):
     """Links made by form_links between elements up to 10 % of r_i + r_j apart (stress-free at that
     gap), no relinking: a bond then loads its tangential spring before the pair ever touches."""
-    from native_model.runner import form_links
+    from native_model import form_links
     d = random_scene(6, relink=False, bond_shear=shear, arm="contact_point").raw
     d = dict(d, links={"relink": False, "form_on_contact": False})
     sim = Simulation(scene_from_dict(d, "<gaps>"))

@@ -75,3 +75,35 @@ def test_the_schema_refuses_what_the_validator_refuses_by_key(change, where):
         jsonschema.validate(d, K.json_schema(), cls=jsonschema.Draft202012Validator)
     with pytest.raises(scene.SceneError):
         scene.scene_from_dict(d, "<changed>")
+
+
+@pytest.mark.parametrize("soil,key", [
+    ({"kt": 5.0}, "cd"),                              # a link needs its reach
+    ({"cd": 0.1}, "cd"),                              # the reach without a link
+    ({"kt": 0.0, "eta_t": 1.0}, "eta_t"),             # kt 0 is no tension: eta_t has nothing to act on
+    ({"fs_max": 1.0}, "kt"),                          # a bond needs a link
+    ({"kr": 1e-6}, "mu_r"),                           # rolling resistance needs its cap
+    ({"mu_r": 0.1}, "mu_r"),                          # and its spring
+])
+def test_the_law_registry_says_which_material_keys_go_together(soil, key):
+    """The validator reads each optional law's keys and required keys from laws.LAWS (the first
+    required key, > 0, switches the law on): one line naming the material's key."""
+    d = read_yaml(ROOT / "scenes/small/fig12_simple_soil.yaml")
+    mat = d["materials"]["soil"]
+    for k in ("kt", "eta_t", "cd", "ft_max", "fs_max", "kr", "mu_r"):
+        mat.pop(k, None)
+    mat.update(soil)
+    with pytest.raises(scene.SceneError) as err:
+        scene.scene_from_dict(d, "<changed>")
+    assert f"materials.soil.{key}" in str(err.value)
+    assert scene.sections.ALWAYS_REQUIRED == tuple(dict.fromkeys(
+        k for law in ALWAYS for k in LAWS[law].required))
+    for law, switch in scene.sections.SWITCHES.items():    # what each law switched on needs, and only that
+        ok = {k: 1.0 for k in LAWS[law].required}
+        if law == "bond_shear":
+            ok["cd"] = 0.1
+        d2 = read_yaml(ROOT / "scenes/small/fig12_simple_soil.yaml")
+        for k in ("kt", "eta_t", "cd", "ft_max", "fs_max", "kr", "mu_r"):
+            d2["materials"]["soil"].pop(k, None)
+        d2["materials"]["soil"].update(ok, **({"cd": 0.1} if "kt" in ok else {}))
+        assert law in scene.scene_from_dict(d2, "<ok>").laws

@@ -37,7 +37,7 @@ def test_large_roots_replace_soil_and_are_linked_from_the_start():
     i, j = sim.pairs.i[:n], sim.pairs.j[:n]
     d = np.hypot(*(sim.particles.pos[j] - sim.particles.pos[i]).T)
     assert np.all(d >= (sim.particles.radius[i] + sim.particles.radius[j]) * (1 - 1e-9))
-    from native_model.runner import link_material_pairs
+    from native_model.run import link_material_pairs
     linked = link_material_pairs(sim, sc.initial_links)
     # consecutive elements of each root: (per root elements - 1) links
     per_root = sc.roots["elements"] // sc.roots["count"]
@@ -65,7 +65,7 @@ def test_lattice_roots_keep_the_2856_elements_and_link_along_each_root(spacing):
     dist = np.abs(sc.x[root, None] - axes[None, :]).min(axis=1)
     assert dist.max() <= 2e-3 + 1e-12                  # every root element within d/2 of an axis
     sim = Simulation(sc)
-    from native_model.runner import link_element_pairs
+    from native_model.run import link_element_pairs
     assert link_element_pairs(sim, sc.initial_link_pairs) == len(sc.initial_link_pairs) == n_roots * (48 + 141)
     i, j, _ = sim.links()
     which = np.abs(sc.x[:, None] - axes[None, :]).argmin(axis=1)
@@ -120,7 +120,7 @@ def test_jittered_packings_start_with_the_lattices_root_links():
     """Every packing starts as the lattice does: the lattice neighbours of one root are linked at
     t = 0 at their present gap (within the root link's reach, (1 + c_d)(r_i + r_j)), so three
     jittered seeds of a paper root scene carry the lattice's 1890 initial root links within 2 %."""
-    from native_model.runner import link_element_pairs
+    from native_model.run import link_element_pairs
     ref = _paper_root_scene()
     n_ref = link_element_pairs(Simulation(ref), ref.initial_link_pairs)
     assert n_ref == 10 * (48 + 141)

@@ -24,7 +24,7 @@ import numpy as np
 import pytest
 
 from native_model import scene_from_dict
-from native_model.runner import form_links
+from native_model import form_links
 from native_model.scene import read_yaml
 from soil_lab import fit
 from soil_lab.cell import build_cell

@@ -116,7 +116,7 @@ def test_an_element_pushed_inside_the_blade_leaves_through_the_nearest_face(cont
     the element on through the blade and out of its back.  With the blade as separate segments (YADE's
     facets) that is still what happens: the check is the closed body's."""
     from native_model import Simulation, scene_from_dict
-    from native_model.runner import place_blade
+    from native_model.run.blade import place_blade
     d = {"name": "inside", "mass": {"model": "disk", "thickness": 0.042}, "gravity": [0.0, 0.0],
          "time": {"dt": 1e-6, "duration": 1e-3}, "output": {"every": 1e-4},
          "materials": {"soil": dict(SOIL), "wall": dict(WALL)},

@@ -1,7 +1,7 @@
 """Fingerprint the engine's outputs, to show that a refactor changed nothing but the layout.
 
-Runs every verification scene and every small scene on one thread (and one jittered packing, and
-the small cut through a saved state and --resume), and writes one line per output file:
+Runs every verification scene and every small scene on one thread (and one jittered packing, two
+small scenes on two threads, and the small cut through a saved state and --resume), and writes one line per output file:
 ``sha256  scene/file``.  Run it on the commit you start from and on your change, then ``diff``:
 
     python tools/layout_check.py --out /tmp/before.txt          # at the starting commit
@@ -41,9 +41,10 @@ def jittered(work: Path) -> Path:
     return path
 
 
-def run(args: list[str], out: Path | None = None) -> int:
+def run(args: list[str], out: Path | None = None, threads: int = 1) -> int:
     """Run one scene; its exit code (a run stopped as unstable still writes its outputs)."""
-    cmd = [sys.executable, "-m", "native_model", "run", "--quiet", "--threads", "1", "--allow-unstable-dt", *args]
+    cmd = [sys.executable, "-m", "native_model", "run", "--quiet", "--threads", str(threads), "--allow-unstable-dt",
+           *args]
     done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0 and (out is None or not (out / "final.csv").is_file()):
         sys.exit(f"layout_check: {' '.join(args)} failed:\n{done.stderr.strip()}")
@@ -61,16 +62,18 @@ def main() -> None:
     lines = []
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        cases = [(p.parent.name + "/" + p.stem, [str(p)]) for p in scenes()]
+        cases = [(p.parent.name + "/" + p.stem, [str(p)], 1) for p in scenes()]
         seeded = jittered(work)
-        cases.append(("small/" + seeded.stem, [str(seeded)]))
+        cases.append(("small/" + seeded.stem, [str(seeded)], 1))
+        for name in ("fig09_root12_v04", "cut_bonded_yade"):      # the threaded step: its own bits, run to run
+            cases.append(("threads2/" + name, [str(ROOT / "scenes" / "small" / f"{name}.yaml")], 2))
         state = work / "cut.npz"
         cut = ROOT / "scenes" / "small" / "fig12_simple_soil.yaml"
         run(["--consolidate-only", str(state), str(cut)])
-        cases.append(("resume/fig12_simple_soil", ["--resume", str(state), str(cut)]))
-        for name, argv in cases:
+        cases.append(("resume/fig12_simple_soil", ["--resume", str(state), str(cut)], 1))
+        for name, argv, threads in cases:
             out = work / name
-            rc = run(["--out", str(out), *argv], out)
+            rc = run(["--out", str(out), *argv], out, threads)
             for f in FILES:
                 lines.append(f"{digest(out / f)}  {name}/{f}")
             lines.append(f"exit {rc}  {name}")

@@ -17,7 +17,8 @@ from .tension import maxwell_link
 class Law(NamedTuple):
     function: Callable
     keys: Tuple[str, ...]        # material keys the law reads
-    required: Tuple[str, ...]    # keys a material must give when it uses the law
+    required: Tuple[str, ...]    # keys a material must give when it uses the law; of an optional law
+                                 # the first switches it on (> 0): the scene's validator reads these
     summary: str
 
 
@@ -32,7 +33,7 @@ LAWS = {
         maxwell_link, ("kt", "eta_t", "cd", "ft_max"), ("kt", "cd"),
         "tensile Maxwell link k_t + eta_t for r_i+r_j < D <= (1+c_d)(r_i+r_j) (sec. 2.3)"),
     "bond_shear": Law(
-        bond_shear, ("fs_max",), ("kt", "fs_max"),
+        bond_shear, ("fs_max",), ("fs_max", "kt"),
         "a link also carries shear up to fs_max + mu f_n, then breaks (YADE CohFrict's fragile bond)"),
     "rolling_resistance": Law(
         rolling_resistance, ("kr", "mu_r"), ("kr", "mu_r"),

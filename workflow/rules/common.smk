@@ -11,9 +11,7 @@ import yaml
 
 from snakemake.exceptions import WorkflowError
 
-from native_model import SceneError, Simulation, load_scene, scene_from_dict
-from native_model.resolve import resolved_scene
-from native_model.runner import signature
+from native_model import SceneError, Simulation, load_scene, resolved_scene, scene_from_dict, signature
 
 sys.path.insert(0, "yade_scripts")
 from bonds import bond_problem  # noqa: E402  (the YADE adapter's own rule for tension as bonds)

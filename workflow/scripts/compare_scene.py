@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
 
-from native_model.sanity import energy_residual  # noqa: E402
+from native_model import energy_residual  # noqa: E402
 from postprocess import analysis, plots  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
 

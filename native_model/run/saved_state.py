@@ -1,0 +1,106 @@
+"""The saved state: everything the run holds right before the cut, for a later run that differs only
+in the blade and the cutting stage (a sweep consolidates once)."""
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import SceneError
+from ..state import grow
+from .limits import stages_of
+
+STATE_FORMAT = "native_model state 1"
+
+
+def signature(scene):
+    """Hash of everything that shapes the state before cutting."""
+    raw = json.loads(json.dumps(scene.raw, default=str))
+    raw.pop("name", None)
+    if "blade" in raw:       # placed when the cut starts: only what shapes its walls' list counts
+        raw["blade"] = {k: raw["blade"][k] for k in ("bevel", "contacts", "material") if k in raw["blade"]}
+    stages = raw.get("stages", [])
+    cut = next((k for k, st in enumerate(stages) if st.get("kind") == "cutting"), len(stages))
+    raw["stages"] = stages[:cut]
+    return hashlib.sha256(json.dumps(raw, sort_keys=True).encode()).hexdigest()
+
+
+def write_state(sim, path, stage_index, rows):
+    n, nw, nb = sim.pairs.n[0], sim.wpairs.n[0], sim.broken.n[0]
+    arrays = {f"p_{k}": v for k, v in sim.particles._asdict().items()}
+    arrays.update({f"w_{k}": v for k, v in sim.walls._asdict().items()})
+    arrays.update({f"pr_{k}": v[:n] for k, v in sim.pairs._asdict().items() if k != "n"})
+    arrays.update({f"wp_{k}": v[:nw] for k, v in sim.wpairs._asdict().items() if k != "n"})
+    arrays["broken_keys"] = sim.broken.keys[:nb]
+    arrays.update(acc=sim.acc, ctrl=sim.ctrl, settings=sim.settings, meas=sim.meas, vsync=sim.vsync)
+    header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "stage_index": stage_index,
+              "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
+              "rows": rows, "e0": sim.energy_start, "links_at_t0": sim.links_at_t0}
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
+    try:
+        np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays)
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _load_list(z, prefix, lst, scratch):
+    """A contact list (and its scratch twin, grown alike) filled from a state file's arrays."""
+    n = len(z[f"{prefix}_i"])
+    if n > len(lst.i):
+        lst, scratch = grow(lst, 2 * n), grow(scratch, 2 * n)
+    for k, arr in lst._asdict().items():
+        if k != "n":
+            arr[:n] = z[f"{prefix}_{k}"]
+    lst.n[0] = n
+    return lst, scratch
+
+
+def load_state(sim, path):
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, "(state)", "no such state file", "run the consolidation first (--save-state)")
+    bad = ("not a readable native_model state file", "give a file written by --save-state or --consolidate-only")
+    try:
+        z = np.load(path, allow_pickle=False)
+        header = json.loads(str(z["header"]))
+        if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
+            raise SceneError(path, "(state)", *bad)
+        if header["signature"] != signature(sim.scene) or header["dt"] != sim.dt:
+            raise SceneError(sim.scene.source, "(resume)", f"the state {path} was consolidated from a different "
+                             "scene (blocks, materials, dt or earlier stages differ)",
+                             "consolidate this scene first, or resume the scene that wrote it")
+        if header["n_particles"] != sim.scene.n_particles:
+            raise SceneError(path, "(state)", f"holds {header['n_particles']} elements, the scene "
+                             f"{sim.scene.n_particles}", bad[1])
+        arrays = {name: z[name] for name in z.files}
+        steps_done, e0, stage_index = int(header["steps_done"]), header["e0"], int(header["stage_index"])
+        if not 0 <= stage_index < len(stages_of(sim.scene)):
+            raise SceneError(path, "(state)", f"stage {stage_index} is not a stage of the scene", bad[1])
+    except SceneError:
+        raise
+    except Exception as exc:           # truncated, empty, foreign: zipfile, pickle, key and JSON errors
+        raise SceneError(path, "(state)", f"{bad[0]} ({type(exc).__name__})", bad[1]) from None
+    try:
+        for k, arr in sim.particles._asdict().items():
+            arr[...] = arrays[f"p_{k}"]
+        for k, arr in sim.walls._asdict().items():
+            arr[...] = arrays[f"w_{k}"]
+        sim.pairs, sim.scratch = _load_list(arrays, "pr", sim.pairs, sim.scratch)
+        sim.wpairs, sim.wscratch = _load_list(arrays, "wp", sim.wpairs, sim.wscratch)
+        nb = len(arrays["broken_keys"])
+        if nb > len(sim.broken.keys):
+            sim.broken = grow(sim.broken, 2 * nb)
+        sim.broken.keys[:nb] = arrays["broken_keys"]
+        sim.broken.n[0] = nb
+        for k in ("acc", "ctrl", "settings", "meas", "vsync"):
+            getattr(sim, k)[...] = arrays[k]
+    except (KeyError, ValueError, TypeError) as exc:   # the right kind of file, the wrong shape
+        raise SceneError(path, "(state)", f"does not fit this scene's arrays ({type(exc).__name__}: {exc})",
+                         bad[1]) from None
+    sim.steps_done = steps_done
+    sim.energy_start = e0
+    return header

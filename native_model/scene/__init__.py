@@ -1,0 +1,101 @@
+"""Scene files: load, validate, and resolve to arrays.
+
+A scene is one YAML file (docs/scene_reference.md lists every key).  Validation happens here, in
+plain Python, before anything is allocated or compiled: every problem is a :class:`SceneError`
+whose one-line message names the file, the key and the fix.  The rooms:
+
+* ``reader``: the YAML file to a dict;
+* ``checks``: the checks each parser uses and the limits of one run;
+* ``sections``, ``block``, ``roots``, ``architecture``, ``blade``: one parser per top-level section
+  (the generators they call are ``builders.py`` and ``root_architecture.py``);
+* ``model``: the validated :class:`Scene`.
+
+Top-level sections are rows of ``SECTIONS``; a new section is one parser plus one row (and its keys
+in ``scene_keys.py``).
+"""
+import numpy as np
+
+from ..errors import SceneError
+from . import checks
+from .blade import BLADE_CONTACTS, parse_blade
+from .block import parse_block
+from .checks import Checks
+from .model import MASS_MODELS, Scene
+from .reader import parse_yaml, read_yaml
+from .roots import ROOT_FORMS, parse_roots
+from .sections import (STAGE_KINDS, TANGENTIAL_OPTIONS, parse_checks, parse_gravity, parse_integrator,
+                       parse_links, parse_mass, parse_materials, parse_name, parse_neighbor, parse_output,
+                       parse_pairs, parse_particles, parse_stages, parse_tangential, parse_time, parse_walls)
+
+__all__ = ["Scene", "SceneError", "SECTIONS", "load_scene", "scene_from_dict", "read_yaml", "parse_yaml",
+           "MASS_MODELS", "ROOT_FORMS", "BLADE_CONTACTS", "STAGE_KINDS", "TANGENTIAL_OPTIONS", "checks"]
+
+# name -> (parser, required).  Order matters: materials before what refers to them.
+SECTIONS = {
+    "name": (parse_name, True),
+    "mass": (parse_mass, True),
+    "gravity": (parse_gravity, False),
+    "time": (parse_time, True),
+    "output": (parse_output, False),
+    "materials": (parse_materials, True),
+    "particles": (parse_particles, False),
+    "walls": (parse_walls, False),
+    "block": (parse_block, False),
+    "roots": (parse_roots, False),
+    "blade": (parse_blade, False),
+    "pairs": (parse_pairs, False),
+    "links": (parse_links, False),
+    "integrator": (parse_integrator, False),
+    "tangential": (parse_tangential, False),
+    "neighbor": (parse_neighbor, False),
+    "checks": (parse_checks, False),
+    "stages": (parse_stages, False),
+}
+
+
+def scene_from_dict(data, source="<dict>"):
+    """Validate a scene given as a dict (what the YAML file holds)."""
+    ctx = Checks(source)
+    if not isinstance(data, dict):
+        ctx.fail("(top level)", "a scene must be a mapping of sections", "see README: Scene format")
+    for key in data:
+        if key not in SECTIONS:
+            ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS)}")
+    out = {"thickness": None, "gravity": np.zeros(2)}
+    for key, (parser, required) in SECTIONS.items():
+        if key == "particles" and key not in data:
+            parse_particles([], ctx, out)
+        if key == "walls" and key not in data:
+            parse_walls([], ctx, out)
+        if key in data:
+            try:
+                parser(data[key], ctx, out)
+            except SceneError:
+                raise
+            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
+                    IndexError) as exc:   # a shape no validator foresaw: still one line, naming the section
+                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", "see README: Scene format")
+        elif required:
+            ctx.fail(key, "missing", f"add the {key} section (see README: Scene format)")
+    if len(out["r"]) == 0:
+        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
+    if not out.get("stages"):
+        if "duration" not in out:
+            ctx.fail("time.duration", "missing", "add duration (s), or stages")
+        if "output_every" not in out:
+            ctx.fail("output.every", "missing", "add every (s) to output, or stages")
+        if out["output_every"] > out["duration"]:
+            ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
+                     "make output.every <= time.duration")
+    elif "duration" in out:
+        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
+    out.setdefault("duration", None)
+    out.setdefault("output_every", None)
+    out.pop("block_first", None)
+    out.pop("lattice", None)
+    return Scene(source=str(source), raw=data, **out)
+
+
+def load_scene(path):
+    """Load and validate a scene file; raises SceneError with a one-line message."""
+    return scene_from_dict(read_yaml(path), source=str(path))
