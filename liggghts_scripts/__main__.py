@@ -11,10 +11,9 @@ from pathlib import Path
 from .template import base_commands, blade_commands, deck, stl, staged_deck
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "yade_scripts"))
-from adapter_io import fmt, num, refuse  # noqa: E402  (shared with the YADE script)
-from options import option_problem  # noqa: E402
-from placement import base_elements, blade_start, cutting_duration  # noqa: E402  (shared with YADE)
+from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402  (the rules every engine shares)
+from engine_rules.options import option_problem  # noqa: E402
+from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
 
 CAPABILITIES = json.loads((Path(__file__).parent / "capabilities.json").read_text())
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])

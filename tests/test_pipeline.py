@@ -19,7 +19,8 @@ pytestmark = pytest.mark.skipif(not (shutil.which("yade") and shutil.which("ligg
 
 
 def workdir(tmp):
-    for name in ("Snakefile", "workflow", "config", "scenes", "yade_scripts", "liggghts_scripts", "profiles"):
+    for name in ("Snakefile", "workflow", "config", "scenes", "yade_scripts", "liggghts_scripts", "engine_rules",
+                 "profiles"):
         src = ROOT / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, tmp / name)
     return tmp

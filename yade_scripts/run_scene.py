@@ -3,7 +3,8 @@
 #     yade -n -x yade_scripts/run_scene.py SCENE.json --out DIR
 #
 # Writes the common result layout (timeseries.csv, final.csv, meta.json with engine "yade").
-# Runs on the system Python of Debian's yade package: standard library only, no project imports.
+# Runs on the system Python of Debian's yade package: standard library only, and the project's
+# engine_rules package (standard library only too).
 #
 # What it expresses: the conventional DEM (linear spring + dashpot + Coulomb slider) with
 # ViscElMat + Law2_ScGeom_ViscElPhys_Basic, 2D by blockedDOFs = 'zXY' and the scene's own mass and
@@ -35,11 +36,13 @@ from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb,
 _HERE = os.path.dirname(os.path.abspath(next((a for a in [sys.argv[0]] + sys.argv if a.endswith("run_scene.py")),
                                               "yade_scripts/run_scene.py")))
 CAPABILITIES = json.load(open(os.path.join(_HERE, "capabilities.json")))
-sys.path.insert(0, _HERE)
-from bonds import bond_problem  # noqa: E402  (standard library only; the pipeline uses it too)
-from adapter_io import fmt, num, refuse  # noqa: E402  (shared with the LIGGGHTS adapter)
-from options import option_problem  # noqa: E402
-from placement import base_elements, blade_start, cutting_duration  # noqa: E402  (shared with LIGGGHTS)
+# the rules every engine shares (engine_rules/, standard library only): Debian's Python that runs yade
+# is not the project's environment, so the project's root goes on its path here, the one place
+sys.path.insert(0, os.path.dirname(_HERE))
+from engine_rules.bonds import bond_problem  # noqa: E402
+from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402
+from engine_rules.options import option_problem  # noqa: E402
+from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds when bond_problem allows
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",

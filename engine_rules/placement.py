@@ -1,6 +1,7 @@
 """Where the stages put things, computed from element positions (standard library only: the YADE
 script imports it inside yade, the LIGGGHTS adapter in the project's Python).  The same rules as
-the native engine's runner (block_surface, place_blade, fix_base)."""
+the native engine's run (native_model/run/blade.py: block_surface, place_blade, cutting_duration;
+run/boundaries.py: fix_base); tests/test_placement.py holds them equal on every cut scene."""
 import math
 
 

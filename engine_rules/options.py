@@ -1,6 +1,6 @@
 """Whether an engine can run a scene's options (standard library only: the adapters and the pipeline
 use it; capabilities.json says what each engine has)."""
-from adapter_io import num
+from .adapter_io import num
 
 
 def option_problem(scene, caps):

@@ -2,7 +2,7 @@
 imports it inside yade, the pipeline in the project's Python)."""
 import math
 
-from adapter_io import num
+from .adapter_io import num
 
 
 def bond_problem(scene):
