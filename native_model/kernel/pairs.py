@@ -153,52 +153,8 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
                 FC[i] += fm
                 _push_fc_j(FC, SFC, j, split, fm)
         elif use_tension:                                                   # linked, apart
-            shear = P[mi, mj, FS_MAX] > 0.0        # a bond keeps its tangential spring apart
-            if (pairs.flags[k] & TOUCHING) and not shear:
-                diss += open_contact(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
-            sep = dist - sum_r
-            kt = P[mi, mj, KT]
-            # separation grown since the last step (from 0 if it was in contact then):
-            # with eta_t = inf the link force stays exactly k_t * sep
-            dsep = sep - pairs.sep[k]
-            ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
-            if ft < 0.0 and not shear:     # a link only pulls: made across a gap, or relaxed, and
-                dt_loss = maxwell_slack_loss(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])  # closing, it
-                ft = 0.0                   # goes slack instead of pushing the pair apart
-            fs = 0.0
-            es = 0.0
-            ds = 0.0
-            intact = sep <= P[mi, mj, CD] * sum_r and ft <= P[mi, mj, FT_MAX]  # eq. (10), ultimate yield
-            if intact and shear:
-                v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]
-                fs, es, ds, intact = bond_shear(pairs.es[k], v_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
-                                                P[mi, mj, FS_MAX], P[mi, mj, MU], -ft)
-            if not intact:                                                  # cut
-                diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
-                pairs.ft[k] = 0.0
-                pairs.flags[k] = _cut(pairs.flags[k], relink)
-                acc[NBROKEN] += 1.0
-                # a bond's tangential spring goes with it (also one formed across a gap)
-                diss += open_contact(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
-                continue
-            pairs.sep[k] = sep
-            pairs.ft[k] = ft
-            diss += dt_loss + ds
-            fx = ft * nx + fs * ny
-            fy = ft * ny - fs * nx
-            F[i, 0] += fx
-            F[i, 1] += fy
-            if shear:           # the bond's spring is engaged: no new-contact share when they touch
-                pairs.es[k] = es
-                pairs.flags[k] |= TOUCHING
-                T[i] -= ai * fs
-            _push_j(F, T, SF, ST, j, split, fx, fy, aj * fs)      # (fs = 0 without a bond's shear)
-            if measure:
-                elastic += 0.5 * ft * ft / kt
-                if shear:
-                    elastic += 0.5 * es * es / P[mi, mj, KS]
-                FC[i] += math.sqrt(ft * ft + fs * fs)
-                _push_fc_j(FC, SFC, j, split, math.sqrt(ft * ft + fs * fs))
+            diss, elastic = linked_apart(pairs, k, P, i, j, mi, mj, dist, sum_r, dvx, dvy, nx, ny, ai, aj, om, dt,
+                                         relink, measure, acc, F, T, FC, SF, ST, SFC, split, diss, elastic)
         if use_tension and measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
@@ -208,3 +164,59 @@ def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_das
         meas[NLINK] += nlink
         if maxov > meas[MAXOVERLAP]:
             meas[MAXOVERLAP] = maxov
+
+
+@njit_inline
+def linked_apart(pairs, k, P, i, j, mi, mj, dist, sum_r, dvx, dvy, nx, ny, ai, aj, om, dt, relink, measure, acc,
+                 F, T, FC, SF, ST, SFC, split, diss, elastic):
+    """A linked pair k apart (r_i + r_j < D): the tensile Maxwell link (sec. 2.3), cut past the
+    reach (1 + c_d)(r_i + r_j) or its strength (eq. 10), and a bond's shear.  Forces into F, T
+    (element j's share past ``split`` into SF, ST, as pair_forces); returns the running sums
+    (diss, elastic) with this pair's added."""
+    shear = P[mi, mj, FS_MAX] > 0.0        # a bond keeps its tangential spring apart
+    if (pairs.flags[k] & TOUCHING) and not shear:
+        diss += open_contact(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
+    sep = dist - sum_r
+    kt = P[mi, mj, KT]
+    # separation grown since the last step (from 0 if it was in contact then):
+    # with eta_t = inf the link force stays exactly k_t * sep
+    dsep = sep - pairs.sep[k]
+    ft, dt_loss = maxwell_link(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])
+    if ft < 0.0 and not shear:     # a link only pulls: made across a gap, or relaxed, and
+        dt_loss = maxwell_slack_loss(pairs.ft[k], dsep, dt, kt, P[mi, mj, ETA_T])  # closing, it
+        ft = 0.0                   # goes slack instead of pushing the pair apart
+    fs = 0.0
+    es = 0.0
+    ds = 0.0
+    intact = sep <= P[mi, mj, CD] * sum_r and ft <= P[mi, mj, FT_MAX]  # eq. (10), ultimate yield
+    if intact and shear:
+        v_s = -dvx * ny + dvy * nx + ai * om[i] + aj * om[j]
+        fs, es, ds, intact = bond_shear(pairs.es[k], v_s, dt, P[mi, mj, KS], P[mi, mj, ETA_S],
+                                        P[mi, mj, FS_MAX], P[mi, mj, MU], -ft)
+    if not intact:                                                  # cut
+        diss += 0.5 * pairs.ft[k] * pairs.ft[k] / kt
+        pairs.ft[k] = 0.0
+        pairs.flags[k] = _cut(pairs.flags[k], relink)
+        acc[NBROKEN] += 1.0
+        # a bond's tangential spring goes with it (also one formed across a gap)
+        diss += open_contact(pairs, k, P[mi, mj, KS], P[mi, mj, KR])
+        return diss, elastic
+    pairs.sep[k] = sep
+    pairs.ft[k] = ft
+    diss += dt_loss + ds
+    fx = ft * nx + fs * ny
+    fy = ft * ny - fs * nx
+    F[i, 0] += fx
+    F[i, 1] += fy
+    if shear:           # the bond's spring is engaged: no new-contact share when they touch
+        pairs.es[k] = es
+        pairs.flags[k] |= TOUCHING
+        T[i] -= ai * fs
+    _push_j(F, T, SF, ST, j, split, fx, fy, aj * fs)      # (fs = 0 without a bond's shear)
+    if measure:
+        elastic += 0.5 * ft * ft / kt
+        if shear:
+            elastic += 0.5 * es * es / P[mi, mj, KS]
+        FC[i] += math.sqrt(ft * ft + fs * fs)
+        _push_fc_j(FC, SFC, j, split, math.sqrt(ft * ft + fs * fs))
+    return diss, elastic
