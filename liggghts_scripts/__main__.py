@@ -14,6 +14,7 @@ ROOT = Path(__file__).resolve().parent.parent
 from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402  (the rules every engine shares)
 from engine_rules.options import option_problem  # noqa: E402
 from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
+from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block  # noqa: E402
 
 CAPABILITIES = json.loads((Path(__file__).parent / "capabilities.json").read_text())
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
@@ -216,7 +217,9 @@ def run(args):
         (work / name).write_text(text)
     meta = {"engine": "liggghts", "engine_version": "3.8.0", "scene": scene["name"], "dt": dt, "steps": 0,
             "wall_seconds": 0.0, "n_particles": len(scene["particles"]), "status": "running",
-            "laws": scene["laws"], "mass_model": "sphere", "threads": 1}
+            "laws": scene["laws"], "mass_model": "sphere", "threads": 1,
+            "units": units_block(COLUMNS + (BLADE_COLUMNS if scene.get("blade") else ()) + FINAL_COLUMNS,
+                                 out_of_plane_depth("sphere", None, [p["r"] for p in scene["particles"]]))}
     (out / "meta.json").write_text(json.dumps(meta, indent=2))
     t0 = time.time()
     # LIGGGHTS runs as a singleton MPI process: inside a SLURM job, Open MPI would try to join the

@@ -8,14 +8,14 @@ Public API (``__all__``; the soil lab, the studies, the benchmarks and the pipel
     signature(scene)                   the hash a saved state is keyed on (what shapes it before the cut)
     form_links(sim, tol), remove_walls(sim, walls)   the stage actions a driver outside the engine uses
     energy_residual(...)               the energy budget's residual of a run's rows
-and the modules ``builders`` (block, root and blade geometry) and ``params`` (the parameter tables'
-columns, ``sim.P[mi, mj, params.KN]``).  The kernel's rooms (``kernel``, ``jit``, ``state``,
+and the modules ``builders`` (block, root and blade geometry), ``params`` (the parameter tables'
+columns, ``sim.P[mi, mj, params.KN]``) and ``scene_keys`` (the scene format as a table: keys, units, defaults).  The kernel's rooms (``kernel``, ``jit``, ``state``,
 ``stability``) are the engine's own; the benchmarks that time them (benchmarks/ceiling.py,
 ablation.py, machine.py, probes.py) may reach them, listed in ``INTERNAL_FOR_BENCHMARKS``.
 """
 __version__ = "0.1.0"
 
-from . import builders, params  # noqa: E402
+from . import builders, params, scene_keys  # noqa: E402
 from .errors import SceneError, UnstableRun  # noqa: E402
 from .resolve import resolved_scene  # noqa: E402
 from .result import RunResult  # noqa: E402
@@ -26,7 +26,7 @@ from .simulation import Simulation  # noqa: E402
 
 __all__ = ["SceneError", "UnstableRun", "Scene", "load_scene", "scene_from_dict", "read_yaml",
            "Simulation", "RunResult", "resolved_scene", "signature", "form_links", "remove_walls",
-           "energy_residual", "builders", "params", "__version__"]
+           "energy_residual", "builders", "params", "scene_keys", "__version__"]
 
 # the engine's own rooms that the benchmarks time directly (nothing else outside the engine uses them)
 INTERNAL_FOR_BENCHMARKS = ("kernel", "jit", "state", "stability", "params")

@@ -181,6 +181,23 @@ SECTIONS = (
 BY_NAME = {s.name: s for s in SECTIONS}
 
 
+def dotted_key(dotted):
+    """The Key of a dotted scene key (blade.depth, materials.soil.kt, block.container.height), or None."""
+    parts = dotted.split(".")
+    if parts[0] not in BY_NAME or len(parts) < 2:
+        return None
+    keys = BY_NAME[parts[0]].keys
+    rest = parts[2:] if BY_NAME[parts[0]].shape == "named" else parts[1:]
+    for k, name in enumerate(rest):
+        key = next((x for x in keys if x.name == name), None)
+        if key is None:
+            return None
+        if k == len(rest) - 1:
+            return key
+        keys = {"container": CONTAINER, "plants": PLANTS}.get(name, ())
+    return None
+
+
 def names(keys):
     """The key names of a tuple of Keys, in order."""
     return tuple(k.name for k in keys)

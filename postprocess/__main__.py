@@ -1,10 +1,10 @@
-"""python -m postprocess {figures,summary} ..."""
+"""python -m postprocess {figures,summary,compare,measures} ..."""
 import argparse
 import json
 import sys
 from pathlib import Path
 
-from . import analysis, plots
+from . import analysis, measures, plots
 from .io import load_run
 
 
@@ -25,7 +25,7 @@ def cmd_figures(args):
     if run.links is not None:
         plots.clod_histogram(run, out / "clods.png")
         made.append("clods.png")
-    s = analysis.summary(run)
+    s = with_units(analysis.summary(run), run)
     (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
     print(f"[postprocess] {args.run}: wrote {', '.join(made)}, summary.json -> {out}", file=sys.stderr)
     return 0
@@ -41,8 +41,30 @@ def cmd_compare(args):
     return 0
 
 
+def with_units(s, run):
+    """The summary with a "units" entry: each measure's unit (a 2D force per the run's out-of-plane
+    depth, postprocess/measures.py)."""
+    depth = (run.meta.get("units") or {}).get("out_of_plane_depth")
+    units = {}
+    for k in s:
+        m = measures.lookup(k)
+        if m is not None and m.unit:
+            units[k] = m.unit + (f" per {1e3 * depth:.3g} mm of depth" if m.per_depth and depth else "")
+    return {**s, "units": units}
+
+
 def cmd_summary(args):
-    print(json.dumps(analysis.summary(load_run(args.run)), indent=2))
+    run = load_run(args.run)
+    print(json.dumps(with_units(analysis.summary(run), run), indent=2))
+    return 0
+
+
+def cmd_measures(args):
+    text = measures.markdown()
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        sys.stdout.write(text)
     return 0
 
 
@@ -54,6 +76,9 @@ def main(argv=None):
     f.add_argument("--out", required=True)
     f.add_argument("--no-animation", action="store_true")
     f.set_defaults(fn=cmd_figures)
+    m = sub.add_parser("measures", help="every summary measure with its unit and definition (Markdown)")
+    m.add_argument("--out", help="write it here (docs/measures.md) instead of stdout")
+    m.set_defaults(fn=cmd_measures)
     c = sub.add_parser("compare", help="overlay several runs")
     c.add_argument("runs", nargs="+")
     c.add_argument("--out", required=True)

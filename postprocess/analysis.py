@@ -1,8 +1,6 @@
 """What a soil-tillage engineer reads off a cut: draft, clods, loosening, rotation."""
-import math
 
 import numpy as np
-import pandas as pd
 
 
 def smooth(y, window):
@@ -107,7 +105,7 @@ def occupied_porosity(df, reach=2.0, resolution=None):
 def loosening(run):
     """Loosening of the disturbed zone: the elements that sat in the cut band (block
     length x [tip, surface]) before the cut, and the porosity of the ground they
-    cover before and after it (``occupied_porosity``); the links broken in the cut."""
+    cover before and after it (``occupied_porosity``)."""
     st = run.stage("cutting")
     if st is None or run.snapshots is None:
         return {}
@@ -120,15 +118,19 @@ def loosening(run):
     before = run.snapshot(cut["index"].iloc[0])
     zone = ((before["x"] >= x0) & (before["x"] <= x0 + L) & (before["y"] >= st["tip_y"])
             & (before["y"] <= st["surface"])).to_numpy()
-    ts = run.timeseries
-    c = ts[ts["stage"] == "cutting"]
     phi0, phi1 = occupied_porosity(before[zone]), occupied_porosity(run.final[zone])
     out = {"zone_elements": int(zone.sum()), "porosity_before": phi0, "porosity_after": phi1}
     rho = (run.meta.get("soil_density") or 0.0)
     if rho:            # bulk density of the zone in the 2D sense: solid fraction x particle density
         out.update(bulk_density_before=(1.0 - phi0) * rho, bulk_density_after=(1.0 - phi1) * rho)
-    return {**out,
-            "links_broken_in_cut": int(c["n_links_broken"].iloc[-1] - c["n_links_broken"].iloc[0])}
+    return out
+
+
+def links_broken_in_rows(run):
+    """The rise of timeseries.csv's n_links_broken over the cutting stage's rows."""
+    ts = run.timeseries
+    c = ts[ts["stage"] == "cutting"]
+    return int(c["n_links_broken"].iloc[-1] - c["n_links_broken"].iloc[0]) if len(c) else 0
 
 
 def blade_polygon_at(run, blade_x):
@@ -216,14 +218,15 @@ def summary(run):
     if "max_pair_overlap_ratio" in run.meta:
         out["max_pair_overlap_ratio"] = run.meta["max_pair_overlap_ratio"]
     cut = run.stage("cutting") or {}
-    for k in ("link_breaks", "cracks_open", "links_reformed", "links_new"):   # native engine's meta
+    for k in ("cracks_open", "links_reformed", "links_new"):   # native engine's meta
         if k in cut:
             out[k] = cut[k]
     if run.has_blade:
         out.update(draft(run))
         out.update(loosening(run))
-        # links broken by the cut: every break (the native engine counts them), else the counter's rise
-        out["links_broken"] = out.get("link_breaks", out.get("links_broken_in_cut", out["n_links_broken"]))
+        # links broken by the cut: every break (the native engine's count of the stage), else the counter's
+        # rise over the cut's rows (postprocess/measures.py: one name, one definition)
+        out["links_broken"] = cut["links_broken"] if "links_broken" in cut else links_broken_in_rows(run)
         rot = blade_rotation(run)
         rot.pop("touched", None)
         out.update(rot)

@@ -15,9 +15,30 @@ from . import analysis  # noqa: E402
 SOIL_COLOUR, ROOT_COLOUR = "#d9b38c", "#4a2f1b"
 
 
+def per_depth(run):
+    """" per 42 mm of depth" for a 2D run's forces (the out-of-plane depth its mass model stands for), or ""."""
+    depth = (run.meta.get("units") or {}).get("out_of_plane_depth") or run.meta.get("mass_thickness")
+    return f" per {1e3 * depth:.3g} mm of depth" if depth else ""
+
+
+def draft_window(ax, run, colour="0.85", label=True):
+    """Shade the draft window (the rows analysis.draft averages: the front face from a quarter of the
+    block's length to its far edge) on a force-displacement axis, and draw the mean draft across it."""
+    cut = run.timeseries[run.timeseries["stage"] == "cutting"]
+    w = analysis.cutting_window(run)
+    if cut.empty or w.empty:
+        return
+    x0 = cut["blade_x"].iloc[0]
+    lo, hi = (w["blade_x"].min() - x0) * 1e3, (w["blade_x"].max() - x0) * 1e3
+    ax.axvspan(lo, hi, color=colour, alpha=0.35, zorder=0,
+               label="draft window (mean_draft, peak_draft)" if label else None)
+    ax.hlines(-w["blade_fx"].mean(), lo, hi, colors="k", linestyles="--", lw=0.9,
+              label="mean draft over the window" if label else None)
+
+
 def force_curve(runs, out, labels=None, window=15):
-    """Blade draft against blade displacement (the paper's Fig. 11b): raw and smoothed.
-    ``runs``: one or several loaded runs overlaid."""
+    """Blade draft against blade displacement (the paper's Fig. 11b): raw and smoothed, the draft
+    window shaded.  ``runs``: one or several loaded runs overlaid."""
     fig, ax = plt.subplots(figsize=(7, 4))
     for k, run in enumerate(runs):
         cut = run.timeseries[run.timeseries["stage"] == "cutting"]
@@ -29,11 +50,13 @@ def force_curve(runs, out, labels=None, window=15):
         line, = ax.plot(disp, draft, lw=0.6, alpha=0.35)
         ax.plot(disp, analysis.smooth(draft, window), lw=1.8, color=line.get_color(),
                 label=f"{lab} (smoothed, {window} rows)")
+        if k == 0:
+            draft_window(ax, run)
     ax.set_xlabel("blade displacement (mm)")
-    ax.set_ylabel("draft: soil resistance to the blade (N)")
+    ax.set_ylabel(f"draft: soil resistance to the blade (N{per_depth(runs[0]) if runs else ''})")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title("Cutting resistance (raw: thin, smoothed: thick)")
+    ax.set_title("Cutting resistance (raw: thin, smoothed: thick; shaded: the draft window)")
     fig.tight_layout()
     fig.savefig(out, dpi=150)
     plt.close(fig)

@@ -2,6 +2,7 @@
 
 Each test runs in a copy of the repository's workflow files, on config/tiny.yaml.
 """
+import json
 import os
 import shutil
 import subprocess
@@ -216,6 +217,25 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
     assert len(list((wd / "results/states").glob("*.npz"))) == 3
     assert all((out / f"{m}.png").stat().st_size > 10_000 for m in ("mean_draft", "peak_draft", "links_broken"))
     assert not (wd / "results/bench").exists() and not (wd / "results/studies/work_precision").exists()
+    # each variant against the reference (11.3 deg, 12 mm): paired differences over the packings, Holm
+    comp = pd.read_csv(out / "comparison.csv")
+    assert len(comp) == 5 * 3 and set(comp["measure"]) == {"mean_draft", "peak_draft", "links_broken"}
+    assert (comp["p_holm"] >= comp["p"] - 1e-15).all() and set(comp["verdict"]) <= {"higher", "lower", "inconclusive"}
+    c = comp[(comp["measure"] == "mean_draft") & (comp["blade.tip_angle"] == 30.0) & (comp["blade.depth"] == 0.01)].iloc[0]
+    ref = table[(table["blade.tip_angle"] == 11.3) & (table["blade.depth"] == 0.012)].set_index("packing")["mean_draft"]
+    var = table[(table["blade.tip_angle"] == 30.0) & (table["blade.depth"] == 0.01)].set_index("packing")["mean_draft"]
+    m, h, _ = mean_ci((var - ref).tolist())
+    assert c["diff_mean"] == pytest.approx(m, rel=1e-12) and c["diff_ci95"] == pytest.approx(h, rel=1e-9)
+    # units beside the summary and in every run's meta.json
+    units = pd.read_csv(out / "summary.units.csv").set_index("column")["unit"]
+    assert units["blade.depth"] == "m" and units["mean_draft_mean"] == "N per 42 mm of depth"
+    meta = json.loads((wd / "results" / table["scene"].iloc[0] / "native" / "meta.json").read_text())
+    assert meta["units"]["columns"]["blade_fx"] == "N" and meta["units"]["out_of_plane_depth"] == pytest.approx(0.042)
+    # the report of the study: asked for without its config, the command that builds it is said
+    p = smk(wd, "--report", "report.zip", check=False)
+    assert "--report report.zip --configfile config/study_example.yaml" in p.stderr
+    smk(wd, "--report", "report.zip", "--configfile", "config/study_example.yaml")
+    assert (wd / "report.zip").stat().st_size > 10_000
     # a scene id two files share is refused, naming both
     (wd / "mine/small").mkdir(parents=True)
     shutil.copy(wd / "scenes/small/fig09_root12_v04.yaml", wd / "mine/small/fig09_root12_v04.yaml")
@@ -223,8 +243,30 @@ def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path)
     cfg["scenes"] = ["scenes/small/fig09_root12_v04.yaml", "mine/small/fig09_root12_v04.yaml"]
     (wd / "config/twice.yaml").write_text(yaml.safe_dump(cfg))
     p = smk(wd, "--configfile", "config/twice.yaml", "-n", check=False)
-    assert p.returncode != 0
-    assert "scenes/small/fig09_root12_v04.yaml and mine/small/fig09_root12_v04.yaml are both scene" in p.stdout + p.stderr
+    assert p.returncode == 2 and "Traceback" not in p.stderr and 'File "' not in p.stderr
+    assert "scenes/small/fig09_root12_v04.yaml and mine/small/fig09_root12_v04.yaml are both scene" in p.stderr
+
+
+@pytest.mark.parametrize("change,expect", [
+    ({"measures": ["mean_drafts"]}, "'mean_drafts' is not a measure; use some of: mean_draft"),
+    ({"vary": {"depth": [0.01]}}, "'depth' is not a dotted scene key (section.key); did you mean blade.depth?"),
+    ({"vary": {"materials.roots.kt": [1.0]}}, "materials has no 'roots'; it has: soil, root, wall (closest: root)"),
+    ({"vary": {"blade.dept": [0.01]}}, "(closest: depth)"),
+    ({"reference": {"blade.depth": 0.02}}, "give one value of each varied key"),
+])
+def test_a_config_mistake_is_one_line_at_the_dry_run(tmp_path, change, expect):
+    """Every name a sweep uses is checked before a rule is built: one line, exit 2, no traceback."""
+    wd = workdir(tmp_path)
+    cfg = yaml.safe_load((wd / "config/study_example.yaml").read_text())
+    cfg["studies"]["sweeps"]["tip-depth"].update(change)
+    if "vary" in change:
+        cfg["studies"]["sweeps"]["tip-depth"].pop("reference")
+    cfg["scenes"] = []                          # a config of studies alone needs no scene list
+    (wd / "config/mistake.yaml").write_text(yaml.safe_dump(cfg))
+    p = smk(wd, "--configfile", "config/mistake.yaml", "-n", check=False)
+    assert p.returncode == 2, p.stderr
+    errors = [ln for ln in p.stderr.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and expect in errors[0] and "Traceback" not in p.stderr, p.stderr
 
 
 def test_the_cut_against_theory_study(tmp_path):

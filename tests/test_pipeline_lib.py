@@ -128,3 +128,103 @@ def test_the_work_precision_runs_and_the_targets_of_the_default_config():
         "paper_fig12_simple_soil", "paper_fig12_simple_soil__p1", "paper_fig12_simple_soil__p2"]
     assert studies.bench_options({"full": True, "repeat_external": 3}) == " --full --repeat-external 3"
     assert studies.bench_options(True) == ""
+
+
+# ------------------------------------------------------------------ the config's names (issue: new users)
+from native_model.scene_keys import dotted_key  # noqa: E402
+from pipeline import checks, report_hint  # noqa: E402
+from postprocess import measures as pm  # noqa: E402
+
+
+def _sweep(**change):
+    st = {"base": str(SMALL / "fig09_root12_v04.yaml"), "vary": {"blade.depth": [0.01, 0.012]},
+          "measures": ["mean_draft"]}
+    st.update(change)
+    return {"s": st}
+
+
+@pytest.mark.parametrize("change,expect", [
+    ({"measures": ["mean_drafts"]}, "'mean_drafts' is not a measure; use some of: mean_draft"),
+    ({"vary": {"depth": [0.01]}}, "did you mean blade.depth?"),
+    ({"vary": {"radius": [0.01]}}, "did you mean block.radius?"),
+    ({"vary": {"materials.roots.kt": [1.0]}}, "materials has no 'roots'; it has: soil, root, wall (closest: root)"),
+    ({"vary": {"blade.dept": [0.01]}}, "blade has no key 'dept' the scene format knows (docs/scene_reference.md) (closest: depth)"),
+    ({"vary": {"blades.depth": [0.01]}}, "the base scene has no 'blades'"),
+    ({"reference": {"blade.depth": 0.02}}, "reference.blade.depth: 0.02 is not a value the sweep runs; use one of: 0.01, 0.012"),
+    ({"reference": {"blade.speed": 0.4}}, "give one value of each varied key (blade.depth)"),
+    ({"base": "scenes/small/fig09_root12_v4.yaml"}, "no such scene file (closest: scenes/small/fig09_root12_v04.yaml)"),
+])
+def test_every_name_a_sweep_uses_is_checked_with_the_closest(change, expect, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    with pytest.raises(ConfigError) as err:
+        checks.check_sweeps(_sweep(**change), pm.numeric(), dotted_key)
+    assert expect in str(err.value)
+    checks.check_sweeps(_sweep(), pm.numeric(), dotted_key)                 # the sweep as written is fine
+    checks.check_sweeps(_sweep(vary={"blade.ramp": [0.0]}), pm.numeric(), dotted_key)   # a key the base omits
+
+
+def test_engines_and_scene_files_are_checked_with_the_closest(monkeypatch):
+    monkeypatch.chdir(ROOT)
+    with pytest.raises(ConfigError, match=r"'ligghts' is not an engine.*\(closest: liggghts\)"):
+        checks.check_config({"engines": ["native", "ligghts"], "scenes": []}, pm.numeric(), dotted_key)
+    with pytest.raises(ConfigError, match="scenes: scenes/small/fig07.yaml: no such scene file"):
+        checks.check_config({"engines": ["native"], "scenes": ["scenes/small/fig07.yaml"]}, pm.numeric(), dotted_key)
+    checks.check_config(yaml.safe_load((ROOT / "config/study_example.yaml").read_text()), pm.numeric(), dotted_key)
+
+
+def test_the_report_hint_names_the_last_runs_config(tmp_path):
+    last = tmp_path / "last.json"
+    assert report_hint.hint(last, [], ["snakemake", "--report", "r.zip"]) == ""          # no run recorded
+    last.write_text(json.dumps(["config/my_depth.yaml"]))
+    h = report_hint.hint(last, [], ["snakemake", "--report", "r.zip"])
+    assert h.endswith("its report is: snakemake --report r.zip --configfile config/my_depth.yaml")
+    assert report_hint.hint(last, ["config/my_depth.yaml"], ["--report", "r.zip"]) == ""
+
+
+def test_a_sweep_compares_each_variant_with_its_reference_over_the_packings():
+    """Paired differences on synthetic packings with known effects: +2 everywhere (each packing's own
+    noise cancels), 0 on average; Holm's adjusted p over all comparisons."""
+    import numpy as np
+    import pandas as pd
+    from postprocess.stats import holm
+    from postprocess.sweeps import compare_to_reference
+    rng = np.random.default_rng(3)
+    noise = rng.normal(0, 1.0, 6)            # one value per packing, shared by the variants
+    rows = []
+    for depth, shift in ((0.01, 0.0), (0.02, 2.0), (0.03, 0.0)):
+        for k in range(1, 7):
+            rows.append({"blade.depth": depth, "packing": k, "status": "ok",
+                         "mean_draft": 5.0 + noise[k - 1] + shift + (rng.normal(0, 0.05) if depth == 0.03 else 0.0)})
+    table = pd.DataFrame(rows)
+    comp = compare_to_reference(table, ["blade.depth"], ["mean_draft"], {"blade.depth": 0.01})
+    assert list(comp["blade.depth"]) == [0.02, 0.03]
+    two = comp.iloc[0]
+    assert two["diff_mean"] == pytest.approx(2.0, abs=1e-12) and two["verdict"] == "higher" and two["n"] == 6
+    assert comp.iloc[1]["verdict"] == "inconclusive" and abs(comp.iloc[1]["diff_mean"]) < 0.1
+    np.testing.assert_allclose(comp["p_holm"], holm(comp["p"].to_numpy()))
+    assert compare_to_reference(table, ["blade.depth"], ["mean_draft"], None).empty
+
+
+def test_every_summary_measure_has_one_name_a_unit_and_a_definition(tmp_path):
+    """The measures table covers every key a cut's and a slump's summary give (run on the small cut
+    and the small slump here), and docs/measures.md is what it writes."""
+    import subprocess
+    import sys
+    from native_model import Simulation
+    from postprocess.analysis import summary
+    from postprocess.io import load_run
+    assert (ROOT / "docs/measures.md").read_text() == pm.markdown(), \
+        "docs/measures.md is stale: python -m postprocess measures --out docs/measures.md"
+    p = subprocess.run([sys.executable, "-m", "postprocess", "measures"], capture_output=True, text=True, cwd=ROOT)
+    assert p.returncode == 0 and p.stdout == pm.markdown()
+    for name in ("fig12_simple_soil", "fig07_tension"):
+        out = tmp_path / name
+        Simulation(load_scene(SMALL / f"{name}.yaml")).run(out)
+        s = summary(load_run(out))
+        missing = [k for k in s if pm.lookup(k) is None]
+        assert not missing, missing
+        meta = json.loads((out / "meta.json").read_text())
+        assert set(meta["units"]["columns"]) == set(meta["columns"]) | {"id", "material", "x", "y", "r", "vx", "vy",
+                                                                         "omega", "theta", "fixed"}
+    for old in ("link_breaks", "links_broken_in_cut"):           # one name per quantity
+        assert old not in pm.MEASURES

@@ -193,9 +193,9 @@ def test_resume_from_the_consolidated_state_is_bit_identical(tmp_path):
     mb, mc = (json.loads((x / "meta.json").read_text()) for x in (b, c))
     assert mb["packing"] == mc["packing"] and mb["packing"]["at"] == "before the cut"
     cuts = [next(st for st in m["stages"] if st["kind"] == "cutting") for m in (mb, mc)]
-    for key in ("link_breaks", "cracks_open", "links_reformed", "links_new", "links_at_start"):
+    for key in ("links_broken", "cracks_open", "links_reformed", "links_new", "links_at_start"):
         assert cuts[0][key] == cuts[1][key]
-    assert cuts[0]["link_breaks"] == cuts[0]["cracks_open"] + cuts[0]["links_reformed"] > 0
+    assert cuts[0]["links_broken"] == cuts[0]["cracks_open"] + cuts[0]["links_reformed"] > 0
     with pytest.raises(SceneError, match="consolidated from a different scene"):
         Simulation(load_scene(SMALL / "fig14_root08.yaml")).run(tmp_path / "d", resume=state)
     # a blade of another tip angle and depth (a sweep's variants) resumes from the same state, bit-identical

@@ -43,6 +43,7 @@ from engine_rules.bonds import bond_problem  # noqa: E402
 from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402
 from engine_rules.options import option_problem  # noqa: E402
 from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
+from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block  # noqa: E402
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds when bond_problem allows
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
@@ -267,7 +268,9 @@ def main():
     meta = {"engine": "yade", "engine_version": "2023.02a", "scene": scene["name"], "dt": dt,
             "steps": 0, "wall_seconds": 0.0, "n_particles": len(particles), "status": "running",
             "laws": scene["laws"], "mass_model": scene["mass"]["model"], "threads": 1,
-            "block": scene.get("block"), "blade": scene.get("blade"), "stages": []}
+            "block": scene.get("block"), "blade": scene.get("blade"), "stages": [],
+            "units": units_block(cols + FINAL_COLUMNS, out_of_plane_depth(
+                scene["mass"]["model"], scene["mass"].get("thickness"), [p["r"] for p in particles]))}
 
     def write_meta():
         tmp = os.path.join(out, "meta.json.tmp")

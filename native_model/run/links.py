@@ -29,12 +29,12 @@ def link_keys(sim):
 
 
 def crack_count(before, after, breaks):
-    """What the cut did to the links: breaks counts every cut (a pair that breaks, touches, re-links
+    """What the cut did to the links: links_broken counts every cut (a pair that breaks, touches, re-links
     and breaks again counts twice); cracks_open are links of the cut's start that are gone at its
     end; links_reformed the breaks that did not leave a crack (re-linked since)."""
     breaks = int(round(breaks))
     open_ = len(before - after)
-    return {"links_at_start": len(before), "links_at_end": len(after), "link_breaks": breaks,
+    return {"links_at_start": len(before), "links_at_end": len(after), "links_broken": breaks,
             "cracks_open": open_, "links_new": len(after - before), "links_reformed": max(breaks - open_, 0)}
 
 

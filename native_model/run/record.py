@@ -91,8 +91,11 @@ class Recorder:
         if ov > OVERLAP_LIMIT and not self.overlap_warned:
             self.overlap_warned = True
             warn_during_run(self.sim, f"elements overlap by {ov:.2f} of their radius at t = {row['t']:.4g} s "
-                            f"({row['stage']}), past {OVERLAP_LIMIT:g}: a linear spring means little there "
-                            "(the mass, gravity or speed press the packing too hard)")
+                            f"({row['stage']}), past {OVERLAP_LIMIT:g}: the packing is denser and its contacts "
+                            "stiffer than grains of that size would be, so forces and densities are the model's "
+                            "own; stiffer springs (kn, ks, kt scaled together, dt shorter by their square root) "
+                            "or a lighter element lower it (Table 3's soft springs press the paper's scenes "
+                            "0.3-1.8 r: docs/findings.md)")
 
     def _progress(self, stage, row):
         sim = self.sim

@@ -16,6 +16,7 @@ from ..output import TIMESERIES_COLUMNS, ResultDir, write_final, write_meta
 from ..result import RunResult
 from ..sanity import energy_residual, energy_warning, packing_state
 from ..snapshots import write_links
+from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block
 from .blade import BLADE_COLUMNS, BlockGone, block_surface, cutting_duration, place_blade, set_blade_speed
 from .boundaries import fix_base, remove_walls
 from .limits import stages_of
@@ -227,6 +228,8 @@ def _finish(sim, out, rec, stage_info, columns, wall, step_seconds):
     meta["step_seconds"] = step_seconds
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
+    meta["units"] = units_block(columns + FINAL_COLUMNS, out_of_plane_depth(scene.mass_model, scene.thickness,
+                                                                            scene.r[~scene.fixed]))
     cut = [st for st in stage_info if st["kind"] == "cutting" and "packing_before" in st]
     meta["packing"] = dict(cut[0].pop("packing_before") if cut else packing_state(sim, block_height(sim)),
                            at="before the cut" if cut else "end")

@@ -6,6 +6,7 @@ import json
 import re
 import math
 import os
+import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
@@ -35,6 +36,13 @@ scene_id = _scenes.scene_id
 with_packing = _scenes.with_packing
 SWEEP_MEASURES = _studies.SWEEP_MEASURES
 LAB_OPTIONS = _studies.LAB_OPTIONS
+
+
+def config_error(exc):
+    """A mistake in the configuration: one line on stderr and exit code 2, no traceback (raised as a
+    WorkflowError, Snakemake would print a header and the line of this file above it)."""
+    print(f"error: {exc}", file=sys.stderr)
+    sys.exit(2)
 
 
 def _validated(d, where):
@@ -71,7 +79,7 @@ try:
     THEORY = STUDIES.get("theory") or {}
     _studies.check_theory(THEORY, SWEEPS)
 except ConfigError as exc:
-    raise WorkflowError(str(exc)) from None
+    config_error(exc)
 # the {study} of the sweeps' rules is one of the configured sweeps' names, so that their outputs
 # (results/studies/{study}/table.csv, {measure}.png) never claim another study's files (the findings')
 SWEEP_NAME = "|".join(re.escape(n) for n in SWEEPS) or "(?!)"
@@ -168,8 +176,11 @@ def bench_options():
 
 
 def all_targets():
-    return ([f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
-            + ["results/compare/summary.html", "results/compare/runs_ok.txt"] + study_targets())
+    """The comparisons of the configured scenes (none for a config of studies alone) and the studies."""
+    compare = [f"results/compare/{sid}/metrics.csv" for sid in SCENES if engines_for(sid)]
+    if compare:
+        compare += ["results/compare/summary.html", "results/compare/runs_ok.txt"]
+    return compare + study_targets()
 
 
 @functools.lru_cache(maxsize=None)

@@ -252,6 +252,8 @@ rule sweep_summary:
         table="results/studies/{study}/table.csv",
         summary=report("results/studies/{study}/summary.csv", caption="../report/sweep.rst",
                        category="Studies", subcategory="{study}", labels={"study": "{study}", "table": "summary"}),
+        units="results/studies/{study}/summary.units.csv",
+        comparison="results/studies/{study}/comparison.csv",
     log:
         "results/logs/sweep_summary_{study}.log",
     wildcard_constraints:
@@ -260,6 +262,7 @@ rule sweep_summary:
         variants=lambda wc: {sid: {k: v for k, v in spec.items() if k != "yaml"}
                              for sid, spec in SWEEP_VARIANTS[wc.study].items()},
         measures=lambda wc: sweep_measures(wc.study),
+        reference=lambda wc: SWEEPS[wc.study].get("reference"),
     conda:
         "../envs/python.yaml"
     script:
@@ -271,6 +274,8 @@ rule sweep_plot:
     input:
         table="results/studies/{study}/table.csv",
         summary="results/studies/{study}/summary.csv",
+        units="results/studies/{study}/summary.units.csv",
+        comparison="results/studies/{study}/comparison.csv",
     output:
         report("results/studies/{study}/{measure}.png", caption="../report/sweep.rst", category="Studies",
                subcategory="{study}", labels={"study": "{study}", "figure": "{measure}"}),
@@ -281,6 +286,7 @@ rule sweep_plot:
         measure=r"[a-z_0-9]+",
     params:
         varied=lambda wc: list(SWEEPS[wc.study]["vary"]),
+        reference=lambda wc: SWEEPS[wc.study].get("reference"),
     conda:
         "../envs/python.yaml"
     script:

@@ -10,9 +10,9 @@ properties:
     minItems: 1
     uniqueItems: true
   scenes:
+    description: the scenes every engine runs and compares (empty for a config of studies alone)
     type: array
     items: {type: string, pattern: "\\.ya?ml$"}
-    minItems: 1
   expected: {type: string}
   studies:
     type: object
@@ -114,11 +114,14 @@ properties:
             vary:
               type: object
               minProperties: 1
-              propertyNames: {pattern: "^[a-z_]+(\\.[a-z_0-9]+)+$"}
+              propertyNames: {type: string, description: "dotted scene keys (blade.depth), checked by workflow/lib/checks.py"}
               additionalProperties: {type: array, minItems: 1}
             packings: {type: integer, minimum: 1}
             jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
             measures: {type: array, items: {type: string, pattern: "^[a-z_0-9]+$"}, minItems: 1}
+            reference:
+              description: one value of each varied key; the summary then compares every variant with it
+              type: object
       theory:
         type: ["object", "null"]
         propertyNames: {pattern: "^[A-Za-z0-9][A-Za-z0-9-]*$"}

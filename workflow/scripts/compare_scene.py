@@ -80,8 +80,10 @@ if any(r.has_blade for r in runs.values()):
         if len(cut):
             d = (cut["blade_x"] - cut["blade_x"].iloc[0]) * 1e3
             ax.plot(d, analysis.smooth(-cut["blade_fx"].to_numpy(), 15), label=f"{e}")
+    first = next(iter(runs.values()))
+    plots.draft_window(ax, first)
     ax.set_xlabel("blade displacement (mm)")
-    ax.set_ylabel("draft, smoothed (N)")
+    ax.set_ylabel(f"draft, smoothed (N{plots.per_depth(first)})")
     ax.set_title("force curves")
 else:
     for e, run in runs.items():

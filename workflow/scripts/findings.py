@@ -134,7 +134,7 @@ SCENE_COLUMNS = [("n_particles", "elements"), ("packing_consolidated_height", "c
                  ("packing_max_overlap_ratio", "max overlap / r before cut"),
                  ("max_pair_overlap_ratio", "max overlap / r in run"),
                  ("mean_draft", "mean draft (N)"), ("peak_draft", "peak draft (N)"),
-                 ("link_breaks", "link breaks in cut"), ("cracks_open", "cracks open after"),
+                 ("links_broken", "links broken in the cut"), ("cracks_open", "cracks open after"),
                  ("links_reformed", "re-formed"), ("clods", "clods"),
                  ("detached_elements", "detached"), ("porosity_before", "porosity before"),
                  ("porosity_after", "porosity after"), ("slump", "slump"), ("spread", "spread (m)"),

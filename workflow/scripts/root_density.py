@@ -21,7 +21,7 @@ S = snakemake.params.study
 IDS = snakemake.params.scene_ids
 P = int(S["packings"])
 GROWN = {IDS[f] for f in S.get("grown", [])}
-MEASURES = (("mean_draft", "mean draft (N per 42 mm)"), ("links_broken_in_cut", "links broken in the cut"),
+MEASURES = (("mean_draft", "mean draft (N per 42 mm)"), ("links_broken", "links broken in the cut"),
             ("porosity_after", "porosity of the cut zone after the cut"))
 
 rows = []
@@ -61,7 +61,7 @@ lines = ["| scene | kind | root length density (cm/cm^3) | root elements | mean 
 for _, r in summ.iterrows():
     lines.append(f"| {r['scene']} | {r['kind']} | {r['root_length_density_mean']:.3g} | "
                  f"{r['root_elements_mean']:.0f} | {r['mean_draft_mean']:.3g} ± {r['mean_draft_ci95']:.2g} | "
-                 f"{r['links_broken_in_cut_mean']:.0f} ± {r['links_broken_in_cut_ci95']:.2g} | "
+                 f"{r['links_broken_mean']:.0f} ± {r['links_broken_ci95']:.2g} | "
                  f"{r['porosity_after_mean']:.3f} ± {r['porosity_after_ci95']:.2g} |")
 lines.append(f"\n(mean ± 95 % interval over {P} packings of one kind, seeds 1-{P}: the hex lattice jittered, the grown "
              "mats regrown from another seed on each; the scene as written, packing 0, is in runs.csv, not pooled)")
