@@ -210,7 +210,7 @@ def blade_sides(runs, labels, out, window=15):
     ax0.set_ylabel("height above the tip (mm)")
     ax0.set_title("blade, side view (tip at the bottom)", fontsize=9)
     ax1.set_xlabel("blade displacement (mm)")
-    ax1.set_ylabel(f"draft (N), smoothed over {window} rows")
+    ax1.set_ylabel(f"draft (N{per_depth(runs[0]) if runs else ''}), smoothed over {window} rows")
     ax1.grid(alpha=0.3)
     ax1.legend(fontsize=8)
     fig.tight_layout()

@@ -133,7 +133,7 @@ def findings_markdown(table):
 SCENE_COLUMNS = [("n_particles", "elements"), ("packing_consolidated_height", "consolidated height (m)"),
                  ("packing_max_overlap_ratio", "max overlap / r before cut"),
                  ("max_pair_overlap_ratio", "max overlap / r in run"),
-                 ("mean_draft", "mean draft (N)"), ("peak_draft", "peak draft (N)"),
+                 ("mean_draft", "mean draft (N per 42 mm of depth)"), ("peak_draft", "peak draft (N per 42 mm of depth)"),
                  ("links_broken", "links broken in the cut"), ("cracks_open", "cracks open after"),
                  ("links_reformed", "re-formed"), ("clods", "clods"),
                  ("detached_elements", "detached"), ("porosity_before", "porosity before"),

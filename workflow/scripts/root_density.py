@@ -56,7 +56,7 @@ for sid, g in runs[runs["packing"] > 0].groupby("scene", sort=False):
     out.append(r)
 summ = pd.DataFrame(out).sort_values(["kind", "root_length_density_mean"])
 summ.to_csv(snakemake.output.summary, index=False)
-lines = ["| scene | kind | root length density (cm/cm^3) | root elements | mean draft (N) | links broken | "
+lines = ["| scene | kind | root length density (cm/cm^3) | root elements | mean draft (N per 42 mm of depth) | links broken | "
          "porosity after |", "|---|---|---|---|---|---|---|"]
 for _, r in summ.iterrows():
     lines.append(f"| {r['scene']} | {r['kind']} | {r['root_length_density_mean']:.3g} | "
