@@ -1,4 +1,4 @@
-"""The tiny config through the SLURM profile on a one-node cluster started here, against a
+"""The tiny config's scenes through the SLURM profile on a one-node cluster started here, against a
 local run of the same config: the outputs must be equal.
 
 Needs Debian's slurm-wlm and munge (`apt-get install slurm-wlm munge`; .ci/run installs them)
@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from test_pipeline import ROOT, SNAKEMAKE, workdir
 
@@ -91,12 +92,20 @@ def test_tiny_config_through_the_slurm_profile_equals_a_local_run(tmp_path):
         (tmp_path / "local").mkdir()
         (tmp_path / "cluster").mkdir()
         local, cluster = workdir(tmp_path / "local"), workdir(tmp_path / "cluster")
+        # the tiny config's scenes on every engine, without its studies (the same jobs, fewer of them:
+        # every rule kind a scene needs goes through the cluster; the studies' rules are the pipeline
+        # tests' own)
+        cfg = yaml.safe_load((local / "config/tiny.yaml").read_text())
+        cfg["scenes"] = ["scenes/verification/oblique_sliding.yaml", "scenes/small/fig09_root12_v04.yaml"]
+        cfg["studies"] = {}
+        for wd in (local, cluster):
+            (wd / "config/slurm_test.yaml").write_text(yaml.safe_dump(cfg))
         env = {**os.environ, "PYTHONPATH": str(ROOT)}
-        p = subprocess.run([SNAKEMAKE, "--cores", "2", "--configfile", "config/tiny.yaml", "-q"], cwd=local,
+        p = subprocess.run([SNAKEMAKE, "--cores", "2", "--configfile", "config/slurm_test.yaml", "-q"], cwd=local,
                            env=env, capture_output=True, text=True)
         assert p.returncode == 0, p.stderr[-2000:]
         # no accounting database on the test cluster: ask squeue, and soon
-        p = subprocess.run([SNAKEMAKE, "--profile", "profiles/slurm", "--configfile", "config/tiny.yaml",
+        p = subprocess.run([SNAKEMAKE, "--profile", "profiles/slurm", "--configfile", "config/slurm_test.yaml",
                             "--slurm-status-command", "squeue", "--slurm-init-seconds-before-status-checks", "2"],
                            cwd=cluster, env=env, capture_output=True, text=True, timeout=1200)
         assert p.returncode == 0, p.stderr[-3000:]
@@ -108,7 +117,7 @@ def test_tiny_config_through_the_slurm_profile_equals_a_local_run(tmp_path):
                     and "compare" not in rel.parts:
                 assert (cluster / rel).read_bytes() == f.read_bytes(), rel
                 compared += 1
-        assert compared >= 10
+        assert compared >= 6
     finally:
         subprocess.run(["pkill", "-x", "slurmd"], check=False)
         subprocess.run(["pkill", "-x", "slurmctld"], check=False)
