@@ -8,6 +8,7 @@ Public API (``__all__``; the soil lab, the studies, the benchmarks and the pipel
     signature(scene)                   the hash a saved state is keyed on (what shapes it before the cut)
     form_links(sim, tol), remove_walls(sim, walls)   the stage actions a driver outside the engine uses
     energy_residual(...)               the energy budget's residual of a run's rows
+    packing_state(sim)                 overlaps (over the smaller radius) and coordination of the state now
 and the modules ``builders`` (block, root and blade geometry), ``params`` (the parameter tables'
 columns, ``sim.P[mi, mj, params.KN]``) and ``scene_keys`` (the scene format as a table: keys, units, defaults).  The kernel's rooms (``kernel``, ``jit``, ``state``,
 ``stability``) are the engine's own; the benchmarks that time them (benchmarks/ceiling.py,
@@ -20,13 +21,13 @@ from .errors import SceneError, UnstableRun  # noqa: E402
 from .resolve import resolved_scene  # noqa: E402
 from .result import RunResult  # noqa: E402
 from .run import form_links, remove_walls, signature  # noqa: E402
-from .sanity import energy_residual  # noqa: E402
+from .sanity import energy_residual, packing_state  # noqa: E402
 from .scene import Scene, load_scene, read_yaml, scene_from_dict  # noqa: E402
 from .simulation import Simulation  # noqa: E402
 
 __all__ = ["SceneError", "UnstableRun", "Scene", "load_scene", "scene_from_dict", "read_yaml",
            "Simulation", "RunResult", "resolved_scene", "signature", "form_links", "remove_walls",
-           "energy_residual", "builders", "params", "scene_keys", "__version__"]
+           "energy_residual", "packing_state", "builders", "params", "scene_keys", "__version__"]
 
 # the engine's own rooms that the benchmarks time directly (nothing else outside the engine uses them)
 INTERNAL_FOR_BENCHMARKS = ("kernel", "jit", "state", "stability", "params")

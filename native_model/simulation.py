@@ -207,7 +207,7 @@ class Simulation:
     def _rebuild_now(self):
         while True:
             status = kernel.rebuild_lists(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
-                                    self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
+                                          self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
             if status == kernel.OK:
                 return
             if status == kernel.NONFINITE:

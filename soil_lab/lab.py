@@ -123,6 +123,10 @@ def run_biaxial(scene, plan, progress):
         test = {"test": k, "pressure": p, "seed": seed, "rate": rate, "sigma3_peak": rows[i]["sigma3"],
                 "sigma1_peak": rows[i]["sigma3"] + q[i], "q_peak": float(q[i]),
                 "axial_strain_at_peak": rows[i]["axial_strain"],
+                # element-element overlaps at the peak, over the smaller radius (a calibrated soil keeps
+                # them below 0.1 mean and 0.3 max: the linear springs' range)
+                "mean_overlap_at_peak": rows[i]["mean_overlap_ratio"],
+                "max_overlap_at_peak": rows[i]["max_overlap_ratio"],
                 "sigma3_residual": float(np.mean([r["sigma3"] for r in tail])),
                 "sigma1_residual": float(np.mean([r["sigma1"] for r in tail])),
                 "young_modulus_e50": fit.secant_modulus([r["axial_strain"] for r in rows], q),

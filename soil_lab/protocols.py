@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from native_model import packing_state
+
 from .servo import servo_gain, servo_speed
 
 INWARD = {"bottom": (0.0, 1.0), "top": (0.0, -1.0), "left": (1.0, 0.0), "right": (-1.0, 0.0)}
@@ -116,8 +118,11 @@ def biaxial(cell, sigma3, rate, strain_max, modulus, st):
             W, H = cell.box()
             s1, s3 = acc / k
             ea = (H0 - H) / H0
+            pack = packing_state(cell.sim)
             rows.append({"t": cell.t - t0, "axial_strain": ea, "volumetric_strain": (A0 - W * H) / A0,
-                         "sigma1": s1, "sigma3": s3, "q": s1 - s3, "n_links": cell.n_links()})
+                         "sigma1": s1, "sigma3": s3, "q": s1 - s3, "n_links": cell.n_links(),
+                         "mean_overlap_ratio": pack["mean_overlap_ratio"],
+                         "max_overlap_ratio": pack["max_overlap_ratio"]})
             acc[:], k = 0.0, 0
             if ea >= strain_max:
                 break
