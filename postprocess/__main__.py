@@ -44,12 +44,12 @@ def cmd_compare(args):
 def with_units(s, run):
     """The summary with a "units" entry: each measure's unit (a 2D force per the run's out-of-plane
     depth, postprocess/measures.py)."""
-    depth = (run.meta.get("units") or {}).get("out_of_plane_depth")
+    depth = measures.run_depth(run.meta)
     units = {}
     for k in s:
         m = measures.lookup(k)
         if m is not None and m.unit:
-            units[k] = m.unit + (f" per {1e3 * depth:.3g} mm of depth" if m.per_depth and depth else "")
+            units[k] = measures.unit_of(m, depth)
     return {**s, "units": units}
 
 

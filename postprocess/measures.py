@@ -73,15 +73,19 @@ def numeric():
     return [n for n, m in MEASURES.items() if m.unit and "<" not in n]
 
 
-def unit_label(name, depth=None):
-    """An axis label: "mean_draft (N per 42 mm of depth)"; ``depth`` the run's out-of-plane depth (m)."""
-    m = lookup(name)
-    if m is None or not m.unit:
-        return name
-    unit = "-" if m.unit == "1" else m.unit
-    if m.per_depth and depth:
-        unit = f"{unit} per {1e3 * depth:.3g} mm of depth"
-    return f"{name} ({unit})"
+def run_depth(meta):
+    """The out-of-plane depth (m) a run's 2D forces are per (meta.json's units), or None."""
+    return (meta.get("units") or {}).get("out_of_plane_depth")
+
+
+def per_depth(depth):
+    """" per 42 mm of depth" for a depth in m, or "" without one."""
+    return f" per {1e3 * depth:.3g} mm of depth" if depth else ""
+
+
+def unit_of(m, depth=None):
+    """A Measure's unit, per the run's depth where it is a 2D force."""
+    return m.unit + (per_depth(depth) if m.per_depth else "")
 
 
 def units_table(columns, depth=None):
@@ -93,7 +97,7 @@ def units_table(columns, depth=None):
         m = lookup(base)
         if m is None:
             continue
-        unit = m.unit + (f" per {1e3 * depth:.3g} mm of depth" if m.per_depth and depth else "")
+        unit = unit_of(m, depth)
         what = m.definition if base == c else (("mean over the packings of: " if c.endswith("_mean") else
                                                 "95 % half-width (Student t over the packings) of: ") + m.definition)
         rows.append((c, unit, what))

@@ -10,15 +10,14 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from . import analysis  # noqa: E402
+from . import analysis, measures  # noqa: E402
 
 SOIL_COLOUR, ROOT_COLOUR = "#d9b38c", "#4a2f1b"
 
 
 def per_depth(run):
     """" per 42 mm of depth" for a 2D run's forces (the out-of-plane depth its mass model stands for), or ""."""
-    depth = (run.meta.get("units") or {}).get("out_of_plane_depth") or run.meta.get("mass_thickness")
-    return f" per {1e3 * depth:.3g} mm of depth" if depth else ""
+    return measures.per_depth(measures.run_depth(run.meta) or run.meta.get("mass_thickness"))
 
 
 def draft_window(ax, run, colour="0.85", label=True):

@@ -127,8 +127,8 @@ def wp_cut_runs(cut, engines):
     return out
 
 
-def wp_yaml(src, base, spec, wp, scene_spec, bound):
-    """The YAML of a work-precision variant {base}__{spec} of scene file src: wp{fraction}[_r{k}]
+def wp_yaml(src, spec, wp, scene_spec, bound):
+    """The YAML of a work-precision variant (spec) of scene file src: wp{fraction}[_r{k}]
     (phase copies at dt = fraction x bound, ``bound`` the scene's stable step), wc{factor}_p{k}
     (the cut on packing k at dt x factor)."""
     from studies import work_precision as wpstudy

@@ -201,7 +201,7 @@ def wp_cut_runs():
 
 def wp_yaml(base, spec):
     try:
-        return _studies.wp_yaml(BASE_FILES[base], base, spec, WP, WP_SCENES.get(base, {}),
+        return _studies.wp_yaml(BASE_FILES[base], spec, WP, WP_SCENES.get(base, {}),
                                 wp_bound(base) if spec.startswith("wp") else None)
     except ConfigError as exc:
         raise WorkflowError(str(exc)) from None

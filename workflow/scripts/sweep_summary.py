@@ -14,7 +14,7 @@ import pandas as pd
 from native_model import scene_keys
 from postprocess.analysis import summary
 from postprocess.io import load_run
-from postprocess.measures import write_units
+from postprocess.measures import run_depth, write_units
 from postprocess.stats import mean_ci
 from postprocess.sweeps import compare_to_reference
 
@@ -25,7 +25,7 @@ depth = None
 for sid, spec in variants.items():
     path = Path("results") / sid / "native"
     meta = json.loads((path / "meta.json").read_text())
-    depth = depth or (meta.get("units") or {}).get("out_of_plane_depth")
+    depth = depth or run_depth(meta)
     row = {"scene": sid, **spec["values"], "packing": spec["packing"], "status": meta.get("status")}
     s = summary(load_run(path)) if meta.get("status") == "ok" else {}
     missing = [m for m in measures if s and m not in s]
