@@ -32,7 +32,8 @@ FINAL_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", 
 
 def out_of_plane_depth(mass_model, thickness, radii):
     """The depth (m) a 2D run's forces are per: the disk thickness, or the mean element diameter
-    for sphere mass (the slab one layer of spheres makes)."""
+    for sphere mass (the slab one layer of spheres makes); soil_lab/cell.py: depth is the same rule on a
+    scene's arrays."""
     if mass_model == "disk" and thickness:
         return float(thickness)
     radii = list(radii)

@@ -21,7 +21,8 @@ KEEP = ("mass", "links", "integrator", "tangential", "neighbor")
 
 
 def depth(scene):
-    """The out-of-plane depth (m) a 2D force is spread over: what the mass model stands for."""
+    """The out-of-plane depth (m) a 2D force is spread over: what the mass model stands for (the rule
+    engine_rules/units.py: out_of_plane_depth writes into meta.json, on the scene's NumPy arrays)."""
     if scene.mass_model == "disk":
         return float(scene.thickness)
     return 2.0 * float(np.mean(scene.r))
