@@ -1,71 +1,138 @@
-"""Calibration: the element parameters that give a soil's friction angle and cohesion.
+"""Calibration: the element parameters that give a measured soil's friction angle, cohesion and
+soil-tool friction, with the contact springs stiff enough to keep the elements' overlaps small.
 
-What a user brings is a soil (phi, c), not a DEM parameter set.  The search runs the lab's biaxial
-tests in a loop on the scene's material with k_t (the link stiffness, which with c_d sets the
-link's strength k_t c_d (r_i + r_j)) and mu (the element friction) as the knobs, c_d kept (it sets
-the strain at which a link lets go, a property of its own):
+What a user brings is a soil (phi, c, and a band for the soil-tool friction angle delta), not a DEM
+parameter set.  The search runs the lab's tests in a loop on the scene's material:
 
-1. the scene's values, then k_t x 2, then mu x 2: three lab runs give a local power-law model
+1. **the springs' range first** (``stiffness``): every contact spring of every material (kn, ks, kr)
+   x s, every dashpot x sqrt(s) (each contact keeps its fraction of critical damping; its period
+   falls by sqrt(s), and the scene's time step becomes ``dt: auto``).  Every lab run reads the
+   element-element overlaps at each biaxial peak (over the smaller radius); a run whose mean
+   exceeds ``bound.mean`` or whose max exceeds ``bound.max`` raises s by what it missed by (x 1.1)
+   and the search starts again at that stiffness (the runs before stay in the record);
+2. **the soil** (knobs k_t, the link stiffness, whose strength k_t c_d (r_i + r_j) follows it with
+   c_d held, and mu, the element friction): the start, then k_t x 2, then mu x 2: three lab runs
+   give a local power-law model
        log c = a0 + a1 log k_t + a2 log mu,   log tan(phi) = b0 + b1 log k_t + b2 log mu
-   (least squares over every run so far);
-2. a Newton step of that model toward the target, the knobs held within [1/8, 8] of their start and
-   each step within a factor of 4; the model is refitted after every run;
-3. stop when the run's phi is within 1 deg and its c within 5 % of the target (``tolerance`` 0.05;
-   the run's 95 % intervals are kept beside), or after ``max_runs``: the result is the run nearest to the target, with its status
-   ("reached" or "not reached", and why: a soil the lattice cannot be, e.g. a high peak friction
-   angle with a large cohesion, is said so rather than forced).
+   (least squares over every run at the present stiffness); a Newton step of that model toward the
+   target, the knobs held within [1/8, 8] of their start and each step within a factor of 4; stop
+   when the run's phi is within 20 x ``tolerance`` deg and its c within ``tolerance`` of the target
+   (2 deg and 10 % at the default 0.1), or after ``max_runs``: the result is the run nearest the
+   target, with its status ("reached" or "not reached", and why);
+3. **the tool** (``target.delta_band``): the interface test of the soil found on the tool's
+   material; the tool's mu is stepped (tan delta taken proportional to mu, then the secant through
+   the runs) until delta lies in the band.
 
-A material without links has no cohesion to set: ``calibrate_friction`` searches mu alone for the
-friction angle of the line through the origin.
+Every lab run is kept in the record (``history``: its knobs, stiffness, readings with their 95 %
+intervals, overlaps, and each test's row).  A material without links has no cohesion to set:
+``calibrate_friction`` searches mu alone for the friction angle of the line through the origin.
 """
 import copy
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Optional, Tuple
 
 import numpy as np
 
 from native_model import scene_from_dict
 
-from .lab import resolved, run_biaxial, readings
+from .lab import resolved, run_biaxial, run_interface, readings
+from .cell import wall_material
+
+SPRINGS = ("kn", "ks", "kr")             # contact springs, scaled together (k_t is a knob of its own)
+DASHPOTS = ("eta_n", "eta_s", "eta_r")   # x sqrt(s): each contact's fraction of critical kept
 
 
 @dataclass(frozen=True)
 class Target:
     phi_deg: float
     c_pa: float
+    delta_band: Optional[Tuple[float, float]] = None     # deg: the soil-tool friction angle's band
 
 
-def with_knobs(scene, material, kt, mu):
-    """The scene with the material's k_t and mu set (validated as any scene)."""
+@dataclass(frozen=True)
+class OverlapBound:
+    """The linear springs' range: element-element overlap over the smaller radius at the biaxial peaks."""
+    mean: float = 0.1
+    max: float = 0.3
+
+
+def stiffened_materials(materials, s):
+    """The materials with every contact spring x s and every dashpot x sqrt(s)."""
+    out = copy.deepcopy(materials)
+    for m in out.values():
+        for k in SPRINGS:
+            if k in m:
+                m[k] = float(m[k]) * s
+        for k in DASHPOTS:
+            if k in m:
+                m[k] = float(m[k]) * math.sqrt(s)
+    return out
+
+
+def with_knobs(scene, material, kt, mu, stiffness=1.0, tool_mu=None, friction_knob="mu"):
+    """The scene with its springs stiffened by ``stiffness`` (dt: auto when stiffened), the material's
+    k_t and friction knob (``mu``, or ``mu_r`` the rolling friction) set, and the tool's mu (validated
+    as any scene)."""
     d = copy.deepcopy(scene.raw)
-    d["materials"][material]["mu"] = float(mu)
+    if stiffness != 1.0:
+        d["materials"] = stiffened_materials(d["materials"], stiffness)
+        d["time"] = {**d.get("time", {}), "dt": "auto"}
+    d["materials"][material][friction_knob] = float(mu)
     if kt > 0:                             # a material without links stays without
         d["materials"][material]["kt"] = float(kt)
-    return scene_from_dict(d, f"{scene.source} (calibration: {material} kt {kt:.4g}, mu {mu:.4g})")
+    if tool_mu is not None:
+        d["materials"][wall_material(scene)]["mu"] = float(tool_mu)
+    label = f"kt {kt:.4g}, {friction_knob} {mu:.4g}" + (f", springs x {stiffness:.3g}" if stiffness != 1.0 else "")
+    return scene_from_dict(d, f"{scene.source} (calibration: {material} {label})")
 
 
-def evaluate(scene, material, kt, mu, plan):
-    """One lab run (biaxial tests only): phi and c with their intervals."""
-    sc = with_knobs(scene, material, kt, mu)
+def overlaps(tests):
+    """The largest mean and max element-element overlap (over the smaller radius) at the tests' peaks."""
+    if not tests or "mean_overlap_at_peak" not in tests[0]:
+        return {"mean": math.nan, "max": math.nan}
+    return {"mean": float(max(t["mean_overlap_at_peak"] for t in tests)),
+            "max": float(max(t["max_overlap_at_peak"] for t in tests))}
+
+
+TEST_KEYS = ("pressure", "seed", "sigma3_peak", "sigma1_peak", "axial_strain_at_peak", "mean_overlap_at_peak",
+             "max_overlap_at_peak", "links_at_start", "links_at_end", "seconds")
+
+
+def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
+    """One lab run (biaxial tests only): phi and c with their intervals, the overlaps at the peaks
+    (``mu`` is the value of the friction knob)."""
+    sc = with_knobs(scene, material, kt, mu, stiffness, friction_knob=friction_knob)
     p = resolved(sc, plan)
     tests, _ = run_biaxial(sc, p, progress=False)
     r = readings(sc, p, tests, None, [])
-    return {"kt": kt, "mu": mu, "phi": r["friction_angle_deg"], "c": r["cohesion_pa"],
-            "phi_c0": r["friction_angle_c0_deg"], "lab_seconds": sum(t["seconds"] for t in tests)}
+    return {"kt": kt, friction_knob: mu, "friction_knob": friction_knob, "stiffness_scale": stiffness, "phi": r["friction_angle_deg"], "c": r["cohesion_pa"],
+            "phi_c0": r["friction_angle_c0_deg"], "overlap": overlaps(tests), "samples": len(p.pressures) and
+            len(tests) // len(p.pressures), "pressures": list(p.pressures),
+            "tests": [{k: t[k] for k in TEST_KEYS if k in t} for t in tests],
+            "lab_seconds": sum(t["seconds"] for t in tests)}
 
 
 def inside(run, target, tolerance):
-    """The run's point estimates within ``tolerance``: phi within tolerance x 20 deg (1 deg at 0.05),
+    """The run's point estimates within ``tolerance``: phi within tolerance x 20 deg (2 deg at 0.1),
     c within tolerance of the target."""
     return (phi_within(run["phi"]["value"], target.phi_deg, tolerance)
             and abs(run["c"]["value"] - target.c_pa) <= tolerance * target.c_pa)
 
 
 def phi_within(phi, target, tolerance):
-    """phi (deg) within tolerance x 20 deg of the target (1 deg at 0.05)."""
+    """phi (deg) within tolerance x 20 deg of the target (2 deg at 0.1)."""
     return abs(phi - target) <= 20.0 * tolerance
+
+
+def over_bound(run, bound):
+    """How far the run's overlaps exceed the bound (> 1: by that factor; nan overlaps: not judged)."""
+    o = run.get("overlap", {})
+    ratios = [o.get("mean", math.nan) / bound.mean, o.get("max", math.nan) / bound.max]
+    ratios = [x for x in ratios if math.isfinite(x)]
+    return max(ratios) if ratios else 0.0
 
 
 def miss(run, target):
@@ -78,16 +145,17 @@ def miss(run, target):
     return math.hypot(dp, dc)
 
 
-def model_step(history, target, start):
-    """The next (k_t, mu): a Newton step of the least-squares power-law model toward the target."""
+def model_step(history, target, start, fk="mu"):
+    """The next (k_t, friction knob ``fk``): a Newton step of the least-squares power-law model toward
+    the target."""
     ok = [h for h in history if h["c"]["value"] > 0 and 0 < h["phi"]["value"] < 89]
-    X = np.array([[1.0, math.log(h["kt"]), math.log(h["mu"])] for h in ok])
+    X = np.array([[1.0, math.log(h["kt"]), math.log(h[fk])] for h in ok])
     yc = np.array([math.log(h["c"]["value"]) for h in ok])
     yp = np.array([math.log(math.tan(math.radians(h["phi"]["value"]))) for h in ok])
     a, *_ = np.linalg.lstsq(X, yc, rcond=None)
     b, *_ = np.linalg.lstsq(X, yp, rcond=None)
     last = history[-1]
-    x0 = np.array([math.log(last["kt"]), math.log(last["mu"])])
+    x0 = np.array([math.log(last["kt"]), math.log(last[fk])])
     J = np.array([a[1:], b[1:]])
     want = np.array([math.log(max(target.c_pa, 1e-9)), math.log(math.tan(math.radians(target.phi_deg)))])
     now = np.array([a[0] + a[1:] @ x0, b[0] + b[1:] @ x0])
@@ -97,49 +165,136 @@ def model_step(history, target, start):
         dx = np.linalg.lstsq(J, want - now, rcond=None)[0]
     dx = np.clip(dx, -math.log(4.0), math.log(4.0))
     x = np.clip(x0 + dx, [math.log(start[0] / 8), math.log(start[1] / 8)], [math.log(start[0] * 8), math.log(start[1] * 8)])
-    return float(math.exp(x[0])), float(math.exp(x[1])), {"dlogc_dlogkt": a[1], "dlogc_dlogmu": a[2],
-                                                          "dlogtanphi_dlogkt": b[1], "dlogtanphi_dlogmu": b[2]}
+    return float(math.exp(x[0])), float(math.exp(x[1])), {"dlogc_dlogkt": a[1], f"dlogc_dlog{fk}": a[2],
+                                                          "dlogtanphi_dlogkt": b[1], f"dlogtanphi_dlog{fk}": b[2]}
 
 
-def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.05, progress=False):
-    """Search k_t and mu for the target phi and c; returns the record (history, result, status)."""
+def _say(progress, run, k):
+    if progress:
+        o = run["overlap"]
+        print(f"[calibrate] run {k}: springs x {run['stiffness_scale']:.3g}, kt {run['kt']:.4g} N/m, "
+              f"{run['friction_knob']} {run[run['friction_knob']]:.4g}: phi {run['phi']['value']:.1f} deg [{run['phi']['ci95'][0]:.1f}, "
+              f"{run['phi']['ci95'][1]:.1f}], c {run['c']['value']:.0f} Pa [{run['c']['ci95'][0]:.0f}, "
+              f"{run['c']['ci95'][1]:.0f}], overlap mean {o['mean']:.3f} max {o['max']:.3f} "
+              f"({run['lab_seconds']:.0f} s)", file=sys.stderr, flush=True)
+
+
+def probes(kt, mu):
+    """The three runs a model starts from: the start, k_t x 2, mu x 2."""
+    return [(kt, mu), (2 * kt, mu), (kt, 2 * mu)]
+
+
+def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progress=False, stiffness=1.0,
+              bound=OverlapBound(), start=None, tool_runs=4, friction_knob="mu"):
+    """Search the springs' stiffness (for the overlap bound), k_t and the friction knob (mu, or mu_r:
+    for phi and c) and the tool's mu (for delta in its band); returns the record (history, result,
+    status)."""
     t0 = time.perf_counter()
     m = scene.materials[material]
-    start = (float(m["kt"]), float(m["mu"]))
-    history, sens = [], None
-    tries = [start, (2 * start[0], start[1]), (start[0], 2 * start[1])]
+    start = start or (float(m["kt"]), float(m[friction_knob]))
+    history, sens, s = [], None, float(stiffness)
+    tries, here = probes(*start), []          # here: the runs at the present stiffness (the model's)
     while len(history) < max_runs:
         if tries:
             kt, mu = tries.pop(0)
         else:
-            kt, mu, sens = model_step(history, target, start)
-            last = history[-1]
-            if abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last["mu"])) < 1e-3:
+            kt, mu, sens = model_step(here, target, start, friction_knob)
+            last = here[-1]
+            if abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last[friction_knob])) < 1e-3:
                 break                          # held at a bound: the model asks for more than the knobs give
-        run = evaluate(scene, material, kt, mu, plan)
+        run = evaluate(scene, material, kt, mu, plan, s, friction_knob)
         history.append(run)
-        if progress:
-            print(f"[calibrate] run {len(history)}: kt {kt:.4g} N/m, mu {mu:.4g}: phi {run['phi']['value']:.1f} deg "
-                  f"[{run['phi']['ci95'][0]:.1f}, {run['phi']['ci95'][1]:.1f}], c {run['c']['value']:.0f} Pa "
-                  f"[{run['c']['ci95'][0]:.0f}, {run['c']['ci95'][1]:.0f}]", file=sys.stderr, flush=True)
+        here.append(run)
+        _say(progress, run, len(history))
+        over = over_bound(run, bound)
+        if over > 1.0:
+            s *= 1.1 * over                    # the springs' range first: stiffer, and the model starts again
+            tries, here = probes(kt, mu), []
+            continue
         if inside(run, target, tolerance):
             break
-    best = min(history, key=lambda h: miss(h, target))
-    reached = inside(best, target, tolerance)
+    admissible = [h for h in history if over_bound(h, bound) <= 1.0] or history
+    best = min(admissible, key=lambda h: miss(h, target))
+    reached = inside(best, target, tolerance) and over_bound(best, bound) <= 1.0
     why = None
     if not reached:
-        why = ("the nearest run misses the target: with links that carry the peak, the peak friction angle "
-               "hardly follows mu (sensitivities below), so phi and c cannot both be set at will here")
+        why = (f"the nearest run (phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa, overlaps "
+               f"{best['overlap']['mean']:.3f} / {best['overlap']['max']:.3f}) misses the target within "
+               f"{len(history)} lab runs; the sensitivities below say which knob does not move what")
     in_ci = all(v["ci95"][0] <= want <= v["ci95"][1]
                 for v, want in ((best["phi"], target.phi_deg), (best["c"], target.c_pa)))
-    return {"target": {"friction_angle_deg": target.phi_deg, "cohesion_pa": target.c_pa},
-            "material": material, "knobs": ["kt", "mu"], "kept": {"cd": m.get("cd")},
-            "lab_runs": len(history), "status": "reached" if reached else "not reached", "why": why,
-            "target_within_95_percent_interval": in_ci,
-            "result": {"kt": best["kt"], "mu": best["mu"], "friction_angle_deg": best["phi"], "cohesion_pa": best["c"]},
-            "material_yaml": {material: {**{k: v for k, v in scene.raw["materials"][material].items()},
-                                         "kt": round(best["kt"], 6), "mu": round(best["mu"], 6)}},
-            "sensitivities": sens, "history": history, "wall_seconds": time.perf_counter() - t0}
+    materials = stiffened_materials(scene.raw["materials"], best["stiffness_scale"])
+    materials[material].update({"kt": best["kt"], friction_knob: best[friction_knob]})
+    rec = {"target": {"friction_angle_deg": target.phi_deg, "cohesion_pa": target.c_pa,
+                      "wall_friction_angle_band_deg": list(target.delta_band) if target.delta_band else None},
+           "material": material, "knobs": ["stiffness_scale", "kt", friction_knob], "kept": {"cd": m.get("cd")},
+           "tolerance": {"friction_angle_deg": 20.0 * tolerance, "cohesion_fraction": tolerance},
+           "overlap_bound": {"mean": bound.mean, "max": bound.max},
+           "plan": {"pressures": list(resolved(scene, plan).pressures), "samples": plan.samples,
+                    "size": list(plan.size), "strain_max": plan.strain_max, "rate": plan.rate},
+           "lab_runs": len(history), "status": "reached" if reached else "not reached", "why": why,
+           "target_within_95_percent_interval": in_ci,
+           "result": {"stiffness_scale": best["stiffness_scale"], "kt": best["kt"], friction_knob: best[friction_knob],
+                      "friction_angle_deg": best["phi"], "cohesion_pa": best["c"], "overlap": best["overlap"]},
+           "sensitivities": sens, "history": history}
+    if target.delta_band:
+        tool = calibrate_tool(scene, material, best, target.delta_band, plan, tool_runs, progress, friction_knob)
+        rec["tool"] = tool
+        materials[wall_material(scene)]["mu"] = tool["result"]["mu"]
+        if tool["status"] != "reached":
+            rec["status"] = "not reached"
+            rec["why"] = (rec["why"] + "; " if rec["why"] else "") + tool["why"]
+    rec["materials"] = _rounded(materials)
+    rec["time"] = {"dt": "auto"} if best["stiffness_scale"] != 1.0 else dict(scene.raw.get("time", {}))
+    rec["wall_seconds"] = time.perf_counter() - t0
+    return rec
+
+
+def _rounded(materials):
+    return {n: {k: (float(f"{v:.6g}") if isinstance(v, float) else v) for k, v in m.items()} for n, m in materials.items()}
+
+
+def evaluate_tool(scene, material, soil, tool_mu, plan, friction_knob="mu"):
+    """One interface run: the soil found (its knobs and stiffness) sliding on the tool's material."""
+    sc = with_knobs(scene, material, soil["kt"], soil[friction_knob], soil["stiffness_scale"], tool_mu, friction_knob)
+    p = resolved(sc, replace(plan, tests=("interface",)))
+    tests, _ = run_interface(sc, p, progress=False)
+    r = readings(sc, p, [], None, tests)
+    return {"mu": tool_mu, "delta": r["wall_friction_angle_deg"], "adhesion": r["wall_adhesion_pa"],
+            "tests": [{k: t[k] for k in ("pressure", "seed", "tau", "sigma_n", "ratio", "seconds")} for t in tests],
+            "lab_seconds": sum(t["seconds"] for t in tests)}
+
+
+def calibrate_tool(scene, material, soil, band, plan, max_runs=4, progress=False, friction_knob="mu"):
+    """The tool's mu for a soil-tool friction angle delta within ``band`` (deg): the scene's tool mu,
+    then steps toward the band's middle (tan delta proportional to mu first, the secant after)."""
+    lo, hi = band
+    mid = math.tan(math.radians(0.5 * (lo + hi)))
+    mu = float(scene.materials[wall_material(scene)]["mu"])
+    history = []
+    while len(history) < max_runs:
+        run = evaluate_tool(scene, material, soil, mu, plan, friction_knob)
+        history.append(run)
+        d = run["delta"]["value"]
+        if progress:
+            print(f"[calibrate] tool run {len(history)}: mu {mu:.4g}: delta {d:.1f} deg "
+                  f"[{run['delta']['ci95'][0]:.1f}, {run['delta']['ci95'][1]:.1f}], adhesion "
+                  f"{run['adhesion']['value']:.0f} Pa", file=sys.stderr, flush=True)
+        if lo <= d <= hi:
+            break
+        t = [(h["mu"], math.tan(math.radians(h["delta"]["value"]))) for h in history]
+        if len(t) >= 2 and t[-1][1] != t[-2][1] and t[-1][0] != t[-2][0]:
+            slope = (t[-1][1] - t[-2][1]) / (t[-1][0] - t[-2][0])
+            nxt = t[-1][0] + (mid - t[-1][1]) / slope if slope > 0 else t[-1][0] * mid / max(t[-1][1], 1e-6)
+        else:
+            nxt = mu * mid / max(math.tan(math.radians(d)), 1e-6)
+        mu = float(min(max(nxt, mu / 4.0, 1e-3), mu * 4.0))
+    best = min(history, key=lambda h: abs(math.tan(math.radians(h["delta"]["value"])) - mid))
+    ok = lo <= best["delta"]["value"] <= hi
+    return {"band_deg": [lo, hi], "status": "reached" if ok else "not reached",
+            "why": None if ok else f"the tool's delta {best['delta']['value']:.1f} deg stays outside {lo:g}-{hi:g} deg",
+            "result": {"mu": best["mu"], "wall_friction_angle_deg": best["delta"], "wall_adhesion_pa": best["adhesion"]},
+            "history": history}
 
 
 def friction_step(history, phi_target, start):

@@ -1,5 +1,6 @@
 """python -m soil_lab SCENE.yaml --material soil --out DIR  (also: python -m native_model lab ...)
-   python -m soil_lab calibrate SCENE.yaml --phi 20 --c 1500 --out DIR   (k_t and mu for a soil)
+   python -m soil_lab calibrate SCENE.yaml --phi 28 --c 12000 --delta 11,21 --out DIR
+       (the springs' stiffness, k_t and mu for a soil, the tool's mu for its delta)
 
 The scene's material in a virtual soil laboratory: biaxial tests at three confining stresses and a
 second rate, direct tension (when the material has links), the soil sliding on the tool's
@@ -116,28 +117,45 @@ def _run(fn, scene_path):
 
 
 def calibrate_main(argv, prog):
-    ap = argparse.ArgumentParser(prog=f"{prog} calibrate", description="k_t and mu of a material for a target "
-                                 "friction angle and cohesion (the lab's biaxial tests in a loop)")
+    ap = argparse.ArgumentParser(prog=f"{prog} calibrate", description="the springs' stiffness, k_t and mu of a "
+                                 "material and the tool's mu for a target friction angle, cohesion and soil-tool "
+                                 "friction (the lab's tests in a loop)")
     ap.add_argument("scene")
     ap.add_argument("--material", default="soil")
     ap.add_argument("--phi", type=float, required=True, help="target friction angle (deg)")
     ap.add_argument("--c", type=float, help="target cohesion (Pa of the model's depth); leave it out for a "
                     "material without links (mu alone is searched for phi)")
+    ap.add_argument("--delta", help="the soil-tool friction angle's band LO,HI (deg): the tool's mu is searched "
+                    "for it with the interface test (linked materials)")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--pressures", help="confining stresses (Pa), comma-separated (default 0.5, 1, 2 x the "
+                    "block's mean overburden stress)")
+    ap.add_argument("--stiffness-scale", type=float, default=1.0,
+                    help="every contact spring x S, every dashpot x sqrt(S) to start with (default 1); raised "
+                    "by the search when the overlaps at the peaks exceed the bound")
+    ap.add_argument("--overlap-bound", default="0.1,0.3",
+                    help="MEAN,MAX element-element overlap over the smaller radius at the peaks (default 0.1,0.3)")
+    ap.add_argument("--kt", type=float, help="the search's starting k_t (N/m; default the scene's)")
+    ap.add_argument("--friction-knob", choices=("mu", "mu_r"), default="mu",
+                    help="the knob searched for phi: the element friction mu (default) or the rolling friction mu_r")
+    ap.add_argument("--mu", type=float, help="the search's starting value of the friction knob (default the scene's)")
     ap.add_argument("--max-runs", type=int, default=10)
-    ap.add_argument("--samples", type=int, default=2)
+    ap.add_argument("--samples", type=int, default=4, help="packings (seeds 1..N) per stress (default 4)")
     ap.add_argument("--size", default="0.04,0.04",
                     help="sample width,height (m; default 0.04,0.04: 20 elements across, fewer hide mu)")
     ap.add_argument("--jitter", type=float, default=0.05)
-    ap.add_argument("--strain-max", type=float, default=0.30)
-    ap.add_argument("--tolerance", type=float, default=0.05,
-                    help="stop when c is within this fraction and phi within 20 x it in deg (default 0.05: 5 %%, 1 deg)")
+    ap.add_argument("--strain-max", type=float, default=0.15,
+                    help="axial strain at the end (default 0.15: a sample still hardening there fails at 15 %%, "
+                    "the triaxial convention of ASTM D4767)")
+    ap.add_argument("--rate", type=float, default=0.25, help="axial strain rate (1/s, default 0.25)")
+    ap.add_argument("--tolerance", type=float, default=0.1,
+                    help="stop when c is within this fraction and phi within 20 x it in deg (default 0.1: 10 %%, 2 deg)")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
 
     def go():
         from native_model import load_scene
-        from .calibrate import Target, calibrate, calibrate_friction
+        from .calibrate import OverlapBound, Target, calibrate, calibrate_friction
         from .cell import check_material
         s = args.scene
         if not (0 < args.phi < 89):
@@ -147,6 +165,13 @@ def calibrate_main(argv, prog):
                              "give --c > 0 (Pa), or leave it out for a material without links")
         if not 3 <= args.max_runs <= 50:
             raise SceneError(s, "--max-runs", f"{args.max_runs}: the search needs 3 runs to start", "give 3 to 50")
+        if args.samples < 1 or args.samples > 30:
+            raise SceneError(s, "--samples", f"{args.samples} is not between 1 and 30", "give --samples 4, say")
+        band = _numbers(args.delta, "--delta", s, 2) if args.delta else None
+        if band and not (band[0] < band[1] < 89):
+            raise SceneError(s, "--delta", f"{args.delta!r} is not a band LO,HI of angles", "e.g. --delta 11,21")
+        bound = OverlapBound(*_numbers(args.overlap_bound, "--overlap-bound", s, 2))
+        scale = _positive(args.stiffness_scale, "--stiffness-scale", s, 1e4)
         scene = load_scene(s)
         check_material(scene, args.material)
         linked = float(scene.materials[args.material].get("kt", 0.0)) > 0
@@ -156,15 +181,27 @@ def calibrate_main(argv, prog):
         if args.c is None and linked:
             raise SceneError(s, "--c", "the material has links: their strength sets a cohesion",
                              "give the target cohesion --c (Pa)")
+        if not linked and (band or scale != 1.0):
+            raise SceneError(s, "--delta" if band else "--stiffness-scale", "is for a linked material's search",
+                             "leave it out for a material without links")
+        m = scene.materials[args.material]
+        start = (_positive(args.kt, "--kt", s) if args.kt else float(m.get("kt", 0.0)),
+                 _positive(args.mu, "--mu", s) if args.mu else float(m.get(args.friction_knob, 0.0)))
+        if linked and not start[1] > 0:
+            raise SceneError(s, f"materials.{args.material}.{args.friction_knob}", "the friction knob starts at 0",
+                             "give the material the key (rolling friction needs kr too), or --mu")
         plan = Plan(material=args.material, samples=args.samples, size=_numbers(args.size, "--size", s, 2),
+                    pressures=_numbers(args.pressures, "--pressures", s) if args.pressures else None,
                     jitter=args.jitter, strain_max=_positive(args.strain_max, "--strain-max", s, 0.6),
-                    rate_check=0.0, tests=("biaxial",))
+                    rate=_positive(args.rate, "--rate", s, 10.0), rate_check=0.0, tests=("biaxial",))
         if linked:
-            rec = calibrate(scene, args.material, Target(args.phi, args.c), plan, args.max_runs, args.tolerance,
-                            progress=not args.quiet)
+            rec = calibrate(scene, args.material, Target(args.phi, args.c, band), plan, args.max_runs, args.tolerance,
+                            progress=not args.quiet, stiffness=scale, bound=bound, start=start,
+                            friction_knob=args.friction_knob)
         else:
             rec = calibrate_friction(scene, args.material, args.phi, plan, args.max_runs, args.tolerance,
                                      progress=not args.quiet)
+        rec["command"] = " ".join([prog, "calibrate"] + list(argv))
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         from .plots import calibration_path
@@ -174,9 +211,10 @@ def calibrate_main(argv, prog):
         os.replace(tmp, out / "calibration.json")
         if not args.quiet:
             r = rec["result"]
-            print(f"[calibrate] {rec['status']} after {rec['lab_runs']} lab runs: kt {r['kt']:.4g} N/m, mu {r['mu']:.4g} "
+            print(f"[calibrate] {rec['status']} after {rec['lab_runs']} lab runs: kt {r['kt']:.4g} N/m, "
+                  f"{rec['knobs'][-1]} {r[rec['knobs'][-1]]:.4g} "
                   f"-> phi {r['friction_angle_deg']['value']:.1f} deg, c {r['cohesion_pa']['value']:.0f} Pa "
-                  f"({out / 'calibration.json'})", file=sys.stderr)
+                  f"({out / 'calibration.json'}, {rec['wall_seconds']:.0f} s)", file=sys.stderr)
         return 0
     return _run(go, args.scene)
 

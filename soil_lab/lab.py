@@ -6,6 +6,7 @@ Every sample is seated first at the scene's own mean overburden stress (the bloc
 width, halved: the stress the block's soil is linked at), linked as the scene links its block
 (its form_links tolerance), then brought to the test's stress.
 """
+import copy
 import sys
 import time
 from dataclasses import asdict, dataclass, field
@@ -85,9 +86,9 @@ def _say(progress, text):
         print(f"[lab] {text}", file=sys.stderr, flush=True)
 
 
-def seated_cell(scene, plan, size, seed, seat_walls, targets, walls=None, tool=None):
-    """A sample seated by ``seat_walls`` at the overburden stress, linked as the scene links its
-    block, then brought to ``targets`` (platen -> Pa; none: left as seated)."""
+def linked_cell(scene, plan, size, seed, seat_walls, walls=None, tool=None):
+    """A sample seated by ``seat_walls`` at the overburden stress and linked as the scene links its
+    block: what every test of one packing (seed) starts from, whatever stress it is then taken to."""
     st = plan.settings
     cell = build_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
     modulus = stiffness_scale(scene, plan.material)
@@ -97,9 +98,24 @@ def seated_cell(scene, plan, size, seed, seat_walls, targets, walls=None, tool=N
     consolidate(cell, {n: seat for n in seat_walls}, modulus, st)
     tol = link_tolerance(scene)
     links = form_links(cell.sim, tol) if (tol is not None and has_links(scene, plan.material)) else cell.n_links()
-    if targets:
-        consolidate(cell, targets, modulus, st)
     return cell, {"seat_pressure": seat, "links_formed": links}
+
+
+def seated_cell(scene, plan, size, seed, seat_walls, targets, walls=None, tool=None, linked=None):
+    """A sample seated by ``seat_walls`` at the overburden stress, linked as the scene links its
+    block, then brought to ``targets`` (platen -> Pa; none: left as seated).  ``linked`` (a dict)
+    keeps each packing's linked sample: the next test of that packing starts from a copy of it
+    (the whole state: the copy runs on exactly as the original would, tested), not a new seating."""
+    key = (tuple(size), seed, tuple(seat_walls))
+    if linked is not None and key in linked:
+        cell, info = copy.deepcopy(linked[key])
+    else:
+        cell, info = linked_cell(scene, plan, size, seed, seat_walls, walls, tool)
+        if linked is not None:
+            linked[key] = copy.deepcopy((cell, info))
+    if targets:
+        consolidate(cell, targets, stiffness_scale(scene, plan.material), plan.settings)
+    return cell, info
 
 
 BOX = ("bottom", "top", "left", "right")
@@ -111,9 +127,10 @@ def run_biaxial(scene, plan, progress):
     runs = [(p, s, plan.rate) for p in plan.pressures for s in seeds(scene, plan)]
     if plan.rate_check:
         runs += [(p, seeds(scene, plan)[0], plan.rate * plan.rate_check) for p in plan.pressures]
+    linked = {}
     for k, (p, seed, rate) in enumerate(runs):
         t0 = time.perf_counter()
-        cell, info = seated_cell(scene, plan, plan.size, seed, BOX, {n: p for n in BOX})
+        cell, info = seated_cell(scene, plan, plan.size, seed, BOX, {n: p for n in BOX}, linked=linked)
         W, H = cell.box()
         density = cell.solid_mass() / (W * H * cell.depth)
         rows = biaxial(cell, p, rate, plan.strain_max, modulus, st)
@@ -190,9 +207,11 @@ def run_interface(scene, plan, progress):
     walls = shear_box_walls(tool, float(scene.block["radius"]), plan.slide_travel)
     tests, curves = [], []
     runs = [(p, s) for p in plan.pressures for s in seeds(scene, plan)]
+    linked = {}
     for k, (p, seed) in enumerate(runs):
         t0 = time.perf_counter()
-        cell, info = seated_cell(scene, plan, plan.interface_size, seed, ("top",), {"top": p}, walls=walls, tool=tool)
+        cell, info = seated_cell(scene, plan, plan.interface_size, seed, ("top",), {"top": p}, walls=walls, tool=tool,
+                                 linked=linked)
         rows = interface(cell, p, plan.slide_speed, plan.slide_travel, modulus, st)
         steady = [r for r in rows if r["slip"] >= plan.slide_travel / 3.0]
         tau = float(np.mean([r["tau"] for r in steady]))

@@ -130,13 +130,20 @@ def calibration_path(rec, path):
         _finish(fig, (ax,), path, ax)
         return
     for k, r in enumerate(h):
+        fk = r.get("friction_knob", "mu")
         c, p = r["c"], r["phi"]
         ax.errorbar(c["value"], p["value"], xerr=[[c["value"] - c["ci95"][0]], [c["ci95"][1] - c["value"]]],
                     yerr=[[p["value"] - p["ci95"][0]], [p["ci95"][1] - p["value"]]], fmt="o", color=f"C{k % 10}",
-                    capsize=3, label=f"{k + 1}: kt {r['kt']:.3g}, mu {r['mu']:.3g}")
+                    capsize=3, label=f"{k + 1}: kt {r['kt']:.3g}, {fk} {r[fk]:.3g}"
+                    + (f", springs x {r['stiffness_scale']:.3g}" if r.get("stiffness_scale", 1.0) != 1.0 else ""))
     ax.plot([r["c"]["value"] for r in h], [r["phi"]["value"] for r in h], "-", color="0.7", zorder=0)
     t = rec["target"]
     ax.plot(t["cohesion_pa"], t["friction_angle_deg"], "k*", ms=14, label="target")
+    tol = rec.get("tolerance")
+    if tol:                                   # the box the point estimates have to land in
+        dc, dp = tol["cohesion_fraction"] * t["cohesion_pa"], tol["friction_angle_deg"]
+        ax.add_patch(plt.Rectangle((t["cohesion_pa"] - dc, t["friction_angle_deg"] - dp), 2 * dc, 2 * dp,
+                                   fill=False, ls=":", color="k", label="tolerance"))
     ax.set(xlabel="cohesion c (Pa)", ylabel="friction angle phi (deg)",
            title=f"calibration: {rec['status']} after {rec['lab_runs']} lab runs")
     _finish(fig, (ax,), path, ax)

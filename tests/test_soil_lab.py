@@ -271,19 +271,22 @@ def test_earthmoving_equation_is_rankine_for_a_smooth_vertical_wall(phi):
     assert b == pytest.approx(2.0, abs=1e-9)
 
 
-def _fake_lab(monkeypatch, c0=2000.0, phi0=12.0, a=(0.8, 0.1), b=(-0.3, 0.4)):
+def _fake_lab(monkeypatch, c0=2000.0, phi0=12.0, a=(0.8, 0.1), b=(-0.3, 0.4), overlap=0.05):
     """Replace the lab run by a known power law: c = c0 (kt/800)^a1 (mu/0.75)^a2,
-    tan phi = tan phi0 (kt/800)^b1 (mu/0.75)^b2 (readings with narrow intervals)."""
+    tan phi = tan phi0 (kt/800)^b1 (mu/0.75)^b2 (readings with narrow intervals); the mean overlap
+    at the peaks ``overlap`` / s (the springs x s), the max twice that."""
     import soil_lab.calibrate as cal
     runs = []
 
-    def evaluate(scene, material, kt, mu, plan):
+    def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
         runs.append((kt, mu))
         k = kt if kt > 0 else 800.0            # no links (kt 0): the law at its reference kt
         c = c0 * (k / 800) ** a[0] * (mu / 0.75) ** a[1]
         phi = math.degrees(math.atan(math.tan(math.radians(phi0)) * (k / 800) ** b[0] * (mu / 0.75) ** b[1]))
-        return {"kt": kt, "mu": mu, "phi": fit.value(phi, 0.1, 10, "", 12), "c": fit.value(c, 5.0, 10, "", 12),
-                "phi_c0": fit.value(phi, 0.1, 10, "", 12), "lab_seconds": 0.0}
+        return {"kt": kt, friction_knob: mu, "friction_knob": friction_knob, "stiffness_scale": stiffness,
+                "phi": fit.value(phi, 0.1, 10, "", 12), "c": fit.value(c, 5.0, 10, "", 12),
+                "phi_c0": fit.value(phi, 0.1, 10, "", 12), "lab_seconds": 0.0,
+                "overlap": {"mean": overlap / stiffness, "max": 2.0 * overlap / stiffness}}
     monkeypatch.setattr(cal, "evaluate", evaluate)
     return runs
 
@@ -301,6 +304,51 @@ def test_calibration_finds_the_parameters_of_a_known_soil(monkeypatch):
     assert rec["result"]["kt"] == pytest.approx(kt_true, rel=0.05)
     assert rec["result"]["mu"] == pytest.approx(mu_true, rel=0.1)
     assert len(runs) == rec["lab_runs"] and runs[:3] == [(800.0, 0.75), (1600.0, 0.75), (800.0, 1.5)]
+
+
+def test_calibration_stiffens_the_springs_until_the_overlaps_hold(monkeypatch):
+    """A run whose overlaps at the peaks exceed the bound (mean 0.1, max 0.3 of the smaller radius)
+    raises every spring by what it missed by (x 1.1) and starts the model again there: with overlaps
+    0.25 / s (mean) and 0.5 / s (max) the first run at s = 1 misses the mean bound by 2.5, so the
+    search goes on at s = 2.75 (mean 0.091, max 0.18) and lands on the target there; the record keeps
+    both stiffnesses' runs, and the materials it writes carry the springs x 2.75, dashpots x sqrt(2.75)."""
+    from soil_lab.calibrate import Target, calibrate
+    runs = _fake_lab(monkeypatch, overlap=0.25)
+    kt_true, mu_true = 500.0, 0.4
+    c_t = 2000.0 * (kt_true / 800) ** 0.8 * (mu_true / 0.75) ** 0.1
+    phi_t = math.degrees(math.atan(math.tan(math.radians(12.0)) * (kt_true / 800) ** -0.3 * (mu_true / 0.75) ** 0.4))
+    rec = calibrate(scene(), "soil", Target(phi_t, c_t), Plan(), max_runs=12, tolerance=0.01)
+    scales = [h["stiffness_scale"] for h in rec["history"]]
+    assert scales[0] == 1.0 and all(x == pytest.approx(2.75) for x in scales[1:]), scales
+    assert rec["status"] == "reached" and rec["result"]["stiffness_scale"] == pytest.approx(2.75)
+    assert runs[1:4] == [(800.0, 0.75), (1600.0, 0.75), (800.0, 1.5)]        # the probes again
+    soil = rec["materials"]["soil"]
+    assert soil["kn"] == pytest.approx(1200 * 2.75) and soil["eta_n"] == pytest.approx(1.3 * math.sqrt(2.75), rel=1e-5)
+    assert soil["kt"] == pytest.approx(rec["result"]["kt"], rel=1e-5) and rec["time"] == {"dt": "auto"}
+
+
+def test_tool_calibration_steps_the_tool_friction_into_the_band(monkeypatch):
+    """The tool's mu for delta in its band: against a known interface law tan(delta) = 0.8 mu_tool
+    the search starts at the scene's tool mu (0.75: delta 31 deg) and lands in 11-21 deg (mid-band
+    tan 16 deg / 0.8 = 0.358) within two runs; a band the law cannot give (the tool's friction capped
+    at 0.5, as a sample that rolls instead of sliding would: delta at most 21.8 deg) says so."""
+    import soil_lab.calibrate as cal
+    seen, cap = [], [math.inf]
+
+    def evaluate_tool(scene, material, soil, tool_mu, plan, friction_knob="mu"):
+        seen.append(tool_mu)
+        d = math.degrees(math.atan(0.8 * min(tool_mu, cap[0])))
+        return {"mu": tool_mu, "delta": fit.value(d, 0.1, 10, "", 12), "adhesion": fit.value(0.0, 1.0, 10, "", 12),
+                "tests": [], "lab_seconds": 0.0}
+    monkeypatch.setattr(cal, "evaluate_tool", evaluate_tool)
+    soil = {"kt": 800.0, "mu": 0.75, "stiffness_scale": 1.0}
+    rec = cal.calibrate_tool(scene(), "soil", soil, (11.0, 21.0), Plan())
+    assert rec["status"] == "reached" and 11.0 <= rec["result"]["wall_friction_angle_deg"]["value"] <= 21.0
+    assert seen[0] == 0.75 and len(seen) == 2 and seen[1] == pytest.approx(math.tan(math.radians(16.0)) / 0.8)
+    seen.clear()
+    cap[0] = 0.5
+    rec = cal.calibrate_tool(scene(), "soil", soil, (30.0, 40.0), Plan(), max_runs=3)
+    assert rec["status"] == "not reached" and "outside" in rec["why"] and all(m <= 0.75 * 4 ** 3 for m in seen)
 
 
 def test_calibration_says_when_a_soil_is_out_of_reach(monkeypatch):
@@ -392,3 +440,29 @@ def test_theory_band_from_joint_draws_covers_the_true_draft_and_is_narrower_than
                   for k in (0, 1)]
         assert hi - lo < corner[1] - corner[0]
     assert hits >= 80, hits
+
+
+def test_a_packings_tests_start_from_copies_of_one_linked_sample(monkeypatch):
+    """Every biaxial test of one packing starts from a copy of its sample seated and linked once (the
+    next stress does not seat it again): the tests, curves and readings are the same to the last bit
+    as with each test seating its own sample, and the seating runs once per packing, not per test."""
+    import soil_lab.lab as lab
+    sc = scene()
+    plan = resolved(sc, Plan(pressures=(300.0, 900.0), samples=1, size=SMALL, strain_max=0.04, rate_check=0.0,
+                             tests=("biaxial",)))
+    seatings = []
+    real = lab.linked_cell
+
+    def counted(*args, **kw):
+        seatings.append(args[3])
+        return real(*args, **kw)
+    monkeypatch.setattr(lab, "linked_cell", counted)
+    shared, curves = run_biaxial(sc, plan, progress=False)
+    assert seatings == [1]
+    seat = lab.seated_cell
+    monkeypatch.setattr(lab, "seated_cell", lambda *a, linked=None, **kw: seat(*a, linked=None, **kw))
+    alone, curves_alone = run_biaxial(sc, plan, progress=False)
+    assert seatings == [1, 1, 1]
+    assert curves == curves_alone
+    strip = [{k: v for k, v in t.items() if k != "seconds"} for t in shared]
+    assert strip == [{k: v for k, v in t.items() if k != "seconds"} for t in alone]
