@@ -201,6 +201,30 @@ def shape_change(run):
             "spread": spread(b) - spread(a)}
 
 
+def pair_overlaps(snapshot):
+    """Mean and max overlap of the touching element pairs in a snapshot, over the smaller radius, by
+    the pair's materials (soil-soil, root-root, root-soil): what the linear springs are asked to span."""
+    from scipy.spatial import cKDTree
+    xy = snapshot[["x", "y"]].to_numpy(float)
+    r = snapshot["r"].to_numpy(float)
+    mat = snapshot["material"].astype(str).to_numpy()
+    pairs = cKDTree(xy).query_pairs(2.0 * float(r.max()), output_type="ndarray")
+    if not len(pairs):
+        return {}
+    i, j = pairs[:, 0], pairs[:, 1]
+    gap = np.hypot(*(xy[i] - xy[j]).T) - r[i] - r[j]
+    touch = gap < 0.0
+    i, j, ratio = i[touch], j[touch], -gap[touch] / np.minimum(r[i[touch]], r[j[touch]])
+    kind = np.where(mat[i] <= mat[j], np.char.add(np.char.add(mat[i], "_"), mat[j]),
+                    np.char.add(np.char.add(mat[j], "_"), mat[i]))
+    out = {}
+    for k in np.unique(kind):
+        sel = ratio[kind == k]
+        out[f"cut_mean_overlap_{k}"] = float(sel.mean())
+        out[f"cut_max_overlap_{k}"] = float(sel.max())
+    return out
+
+
 def element_forces(snapshot):
     """Mean contact-force magnitude per material in a snapshot."""
     return snapshot.groupby("material")["fcontact"].mean().to_dict()
@@ -237,6 +261,9 @@ def summary(run):
     if run.snapshots is not None and run.has_blade:
         cut = run.snapshots[run.snapshots["stage"] == "cutting"]
         if not cut.empty:
-            f = element_forces(run.snapshot(cut["index"].iloc[len(cut) // 2]))
+            mid = run.snapshot(cut["index"].iloc[len(cut) // 2])
+            f = element_forces(mid)
             out.update({f"mean_force_{k}": float(v) for k, v in f.items()})
+            if {"x", "y", "r"} <= set(mid.columns):
+                out.update(pair_overlaps(mid))
     return out

@@ -169,6 +169,91 @@ def poured_fig07():
             for name, tension in (("fig07_no_tension", False), ("fig07_tension", True))}
 
 
+# The calibrated sandy loam (docs/sandy_loam.md).  The calibration starts from Table 3's materials on
+# the packing a soil bin has (poured, radii 1 mm +- 15 %: a jittered hex lattice of equal disks is a
+# crystal whose friction angle its geometry sets, 35-38 deg at any mu from 0.2 to 0.4 once the springs
+# are stiff), with rolling resistance (circular elements need it to reach a real soil's friction
+# angle; kr = 0.5 kn r^2, the start's mu_r 0.4 of r_eff), links of c_d 0.11 and the tool's mu at
+# tan 16 deg (the middle of steel's 11-21 deg on sandy clay loams); the calibration scales every
+# spring and searches k_t, mu_r and the tool's mu (python -m soil_lab calibrate ... --stiffness-scale).
+SANDY_LOAM_START = {"cd": 0.11, "kr": 6.0e-4, "mu_r": 0.4, "tool_mu": 0.287}
+
+
+def sandy_loam_start():
+    """name -> scene dict: the calibration's starting scene (paper size, Table 3's springs)."""
+    d = base("paper", "calibration_start", roots=None, packing="poured", seed=0)
+    st = SANDY_LOAM_START
+    for m in ("soil", "root"):
+        d["materials"][m].update(cd=st["cd"], kr=st["kr"], mu_r=st["mu_r"])
+    d["materials"]["wall"]["mu"] = st["tool_mu"]
+    return {"calibration_start": d}
+
+
+# The calibrated soils: the records the calibration wrote (every lab run, the result, the command),
+# copied here; the scenes take their materials from them.  target: phi 28 deg, c 12 kPa (the two sandy
+# loams that bracket the paper's 24.7 % moisture, interpolated); phi22 and phi35: the band's ends
+# (22 deg, 13.8 kPa and 35 deg, 9.7 kPa).
+SOILS = {"target": "sandy loam, phi 28 deg, c 12 kPa", "phi22": "the band's wet end, phi 22 deg, c 13.8 kPa",
+         "phi35": "the band's dry end, phi 35 deg, c 9.7 kPa"}
+CALIBRATION = HERE / "sandy_loam" / "calibration"
+# a poured block is at rest 0.3 s into its pour with these springs (kinetic energy 1.6e-8 J of a
+# 0.38 J potential energy, the contacts unchanged after; measured on the calibrated springs):
+# 0.4 s of consolidation instead of the paper's 1.0 s
+SANDY_LOAM_CONSOLIDATION = 0.4
+
+
+def calibrated_materials(record):
+    """The scene materials from a calibration record: its soil and tool; the root as Table 3 has it
+    relative to the soil (kn, ks, the dashpots and k_t by Table 3's root / soil ratios, the rest the
+    soil's)."""
+    mats = copy.deepcopy(record["materials"])
+    soil = mats["soil"]
+    root = dict(soil)
+    for k in ("kn", "ks", "eta_n", "eta_s", "kt"):
+        root[k] = float(f"{soil[k] * TABLE3['root'][k] / TABLE3['soil'][k]:.6g}")
+    return {"soil": soil, "root": root, "wall": mats["wall"]}
+
+
+def sandy_loam_scene(name, record, roots=None, speed=0.4, depth=None, architecture=None):
+    d = base("paper", name, roots=roots, speed=speed, packing="poured", seed=0)
+    d["materials"] = calibrated_materials(record)
+    d["time"] = dict(record["time"])
+    d["stages"][0]["duration"] = SANDY_LOAM_CONSOLIDATION
+    if depth is not None:
+        d["blade"]["depth"] = depth
+    if architecture:
+        d["roots"] = architecture
+    return d
+
+
+WHEAT = {"architecture": "cplantbox", "material": "root", "parameters": "wheat.xml", "age": 14, "seed": 1,
+         "plants": {"spacing": [0.04, 0.1], "reach": 0.15}}
+
+
+def sandy_loam():
+    """folder -> {name -> scene dict}: the paper's cuts on each calibrated soil whose record exists.
+    The target soil: simple soil, straight roots 8, 12, 20 mm apart at 0.4 m/s, the 12 mm roots at
+    0.8 m/s, and a grown wheat mat (14 days); the band's ends: simple soil and the 12 mm roots."""
+    out = {}
+    for soil in SOILS:
+        path = CALIBRATION / f"{soil}.json"
+        if not path.is_file():
+            continue
+        import json
+        rec = json.loads(path.read_text())
+        scenes = {"simple_soil": sandy_loam_scene("simple_soil", rec),
+                  "root12_v04": sandy_loam_scene("root12_v04", rec, roots=12.0e-3)}
+        if soil == "target":
+            scenes.update({
+                "root08_v04": sandy_loam_scene("root08_v04", rec, roots=8.0e-3),
+                "root20_v04": sandy_loam_scene("root20_v04", rec, roots=20.0e-3),
+                "root12_v08": sandy_loam_scene("root12_v08", rec, roots=12.0e-3, speed=0.8),
+                "wheat_14d": sandy_loam_scene("wheat_14d", rec, architecture=copy.deepcopy(WHEAT)),
+            })
+        out["sandy_loam" if soil == "target" else f"sandy_loam_{soil}"] = scenes
+    return out
+
+
 HEADER = """# Written by scenes/make_scenes.py ({size}); edit that script, not this file.
 # Mass: {mass}.
 """
@@ -191,6 +276,9 @@ def files():
     sets.append(("paper_mass", "paper_mass_", mass_sensitivity()))
     sets.append(("paper_blade", "paper_blade_", blade_sides()))
     sets.append(("paper_poured", "paper_poured_", poured_fig07()))
+    sets.append(("sandy_loam", "sandy_loam_", sandy_loam_start()))
+    for folder, scenes in sandy_loam().items():
+        sets.append((folder, f"{folder}_", scenes))
     for folder, prefix, scenes in sets:
         for name, d in scenes.items():
             d["name"] = f"{prefix}{name}"

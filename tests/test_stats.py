@@ -65,3 +65,20 @@ def test_packings_needed_gives_the_power_it_promises():
     assert simulated(n) >= 0.78
     assert simulated(n - 1) < 0.82
     assert math.isnan(stats.packings_needed(0.0, 1.0)) and math.isnan(stats.packings_needed(1.0, 0.0))
+
+
+def test_pair_overlaps_of_a_snapshot_by_material_pair():
+    """Overlaps over the smaller radius, by the pair's materials, against hand-placed disks: two soil
+    disks (r 1 and 0.5 mm) 1.4 mm apart overlap by 0.1 mm (0.2 of the smaller); a root pair of r 1 mm
+    2.0 mm apart just touches (not counted) and a third root 1.7 mm from the second overlaps by 0.3 r;
+    a soil disk 1.95 mm from a root overlaps both materials' pair by 0.05 r; far apart: nothing."""
+    import pandas as pd
+    from postprocess.analysis import pair_overlaps
+    snap = pd.DataFrame({"material": ["soil", "soil", "root", "root", "root", "soil"],
+                         "x": [0.0, 1.4e-3, 10e-3, 12e-3, 13.7e-3, 10e-3], "y": [0, 0, 0, 0, 0, 1.95e-3],
+                         "r": [1e-3, 0.5e-3, 1e-3, 1e-3, 1e-3, 1e-3]})
+    got = pair_overlaps(snap)
+    assert got["cut_mean_overlap_soil_soil"] == pytest.approx(0.2) == got["cut_max_overlap_soil_soil"]
+    assert got["cut_mean_overlap_root_root"] == pytest.approx(0.3) == got["cut_max_overlap_root_root"]
+    assert got["cut_mean_overlap_root_soil"] == pytest.approx(0.05)
+    assert set(got) == {f"cut_{s}_overlap_{k}" for s in ("mean", "max") for k in ("soil_soil", "root_root", "root_soil")}

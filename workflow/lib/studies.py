@@ -64,6 +64,11 @@ def packing_runs(path, packings):
     return [sid] + [f"{sid}__p{k}" for k in range(1, int(packings) + 1)]
 
 
+def findings_folder(findings):
+    """The folder under results/studies/ a findings study writes (its ``folder``, default findings)."""
+    return (findings or {}).get("folder", "findings")
+
+
 def study_targets(studies):
     """The files the configured studies make (the pipeline's default targets beside the comparisons)."""
     t = []
@@ -74,7 +79,7 @@ def study_targets(studies):
     if studies.get("extreme_cases"):
         t.append("results/studies/extreme_cases.html")
     if studies.get("findings"):
-        t.append("results/studies/findings/table.csv")
+        t.append(f"results/studies/{findings_folder(studies['findings'])}/table.csv")
     if studies.get("root_density"):
         t += ["results/studies/root_density/summary.csv", "results/studies/root_density/measures_vs_rld.png",
               "results/studies/root_density/snapshots.png"]

@@ -62,6 +62,7 @@ try:
     WP_CUT = WP.get("cut") or {}
     # the findings study (config/paper.yaml): each comparison's scenes over several packings
     FINDINGS = STUDIES.get("findings") or {}
+    FINDINGS_FOLDER = _studies.findings_folder(FINDINGS)
     FINDING_FILES = list(dict.fromkeys([f for c in FINDINGS.get("comparisons", []) for f in (c["a"], c.get("b"))
                                         if f] + FINDINGS.get("scenes", [])))
     # the root-density study (config/real_roots.yaml): straight and grown roots over packings

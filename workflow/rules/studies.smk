@@ -46,15 +46,15 @@ rule findings:
     input:
         findings_inputs,
     output:
-        table=report("results/studies/findings/table.csv", caption="../report/findings.rst",
+        table=report(f"results/studies/{FINDINGS_FOLDER}/table.csv", caption="../report/findings.rst",
                      category="Paper findings", labels={"table": "findings"}),
-        markdown="results/studies/findings/table.md",
-        scenes_md="results/studies/findings/scenes.md",
-        runs="results/studies/findings/runs.csv",
-        plot=report("results/studies/findings/findings.png", caption="../report/findings.rst",
+        markdown=f"results/studies/{FINDINGS_FOLDER}/table.md",
+        scenes_md=f"results/studies/{FINDINGS_FOLDER}/scenes.md",
+        runs=f"results/studies/{FINDINGS_FOLDER}/runs.csv",
+        plot=report(f"results/studies/{FINDINGS_FOLDER}/findings.png", caption="../report/findings.rst",
                     category="Paper findings", labels={"figure": "findings"}),
     log:
-        "results/logs/findings.log",
+        f"results/logs/{FINDINGS_FOLDER}.log",
     params:
         findings=FINDINGS,
         scene_ids={f: scene_id(f) for f in FINDING_FILES},

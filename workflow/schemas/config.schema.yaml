@@ -75,6 +75,8 @@ properties:
               packings: {type: integer, minimum: 2}
               jitter: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.5}
               scenes: {type: array, items: {type: string, pattern: "\\.ya?ml$"}}
+              folder: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_\\-]*$",
+                       description: "results/studies/FOLDER/ (default findings): two configs' findings side by side"}
               comparisons:
                 type: array
                 minItems: 1

@@ -28,6 +28,7 @@ from soil_lab.theory import blade_force, depth_exponent, draft_band, reading_dra
 
 KEY = "blade.depth"
 DRAWS = 2000          # bootstrap draws of the lab's readings for the theory's 95 % band
+NARROW = 0.025        # m: the paper's blade width (its draft in plane strain is per-m x this)
 
 
 def theory_draft(lab, g, depth):
@@ -97,6 +98,8 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
         mean, ci, n = mean_ci(sel["draft"].tolist())
         dem.append((d, mean, ci))
         rows.append({"sweep": sweep, "depth": d, "n_seeds": n, "dem_draft": mean, "dem_ci95": ci,
+                     "model_depth_m": lab["depth_m"], "dem_draft_per_m": mean / lab["depth_m"],
+                     "dem_ci95_per_m": ci / lab["depth_m"], "theory_draft_per_m": th["draft"] / lab["depth_m"],
                      "window_end_x": float(sel["window_end"].iloc[0]),
                      "dem_whole_cut_draft": r["mean_draft_mean"], "dem_whole_cut_ci95": r["mean_draft_ci95"],
                      "theory_draft": th["draft"], "theory_low": lo, "theory_high": hi,
@@ -138,6 +141,15 @@ for r in rows:
                  f"({r['n_seeds']} packings) | {r['dem_whole_cut_draft']:.3g} +- {r['dem_whole_cut_ci95']:.2g} "
                  f"| {r['theory_draft']:.3g} [{r['theory_low']:.3g}, {r['theory_high']:.3g}] "
                  f"| {r['dem_over_theory']:.2f} |")
+lines += ["", f"The same drafts per metre of blade width (a 2D force is spread over the model's depth, "
+          f"{1e3 * rows[0]['model_depth_m']:g} mm here), and what a {1e3 * NARROW:g} mm blade would draw if the soil "
+          "failed in plane strain across its width only (a narrow tine draws more: the soil fails to its sides too, "
+          "the crescent of Godwin and Spoor, which a 2D slice cannot show):", "",
+          f"| sweep | depth (mm) | DEM draft (N/m) | theory (N/m) | {1e3 * NARROW:g} mm blade, plane strain: DEM (N) |",
+          "|---|---|---|---|---|"] if rows else []
+for r in rows:
+    lines.append(f"| {r['sweep']} | {1e3 * r['depth']:.0f} | {r['dem_draft_per_m']:.4g} +- {r['dem_ci95_per_m']:.2g} "
+                 f"| {r['theory_draft_per_m']:.4g} | {NARROW * r['dem_draft_per_m']:.3g} +- {NARROW * r['dem_ci95_per_m']:.2g} |")
 lines += ["", "| sweep | draft ~ depth^b: DEM b (95 %) | theory b |", "|---|---|---|"]
 for e in exps:
     lines.append(f"| {e['sweep']} | {e['dem_exponent']:.2f} +- {e['dem_exponent_ci95']:.2f} ({e['runs']} runs) "

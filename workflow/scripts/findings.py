@@ -38,9 +38,14 @@ def measure_runs():
         for k in [0] + POOLED:
             path = Path("results") / run_id(sid, k) / "native"
             meta = json.loads((path / "meta.json").read_text())
-            row = {"scene": sid, "packing": k, "status": meta.get("status")}
+            row = {"scene": sid, "packing": k, "status": meta.get("status"),
+                   "model_depth_m": (meta.get("units") or {}).get("out_of_plane_depth")}
             if meta.get("status") == "ok":
                 row.update({key: v for key, v in summary(load_run(path)).items() if key not in ("scene", "status")})
+            if row["model_depth_m"]:          # the drafts per metre of blade width, beside per model depth
+                for key in ("mean_draft", "peak_draft"):
+                    if key in row:
+                        row[f"{key}_per_m"] = row[key] / row["model_depth_m"]
             rows.append(row)
     return pd.DataFrame(rows)
 
@@ -133,7 +138,12 @@ def findings_markdown(table):
 SCENE_COLUMNS = [("n_particles", "elements"), ("packing_consolidated_height", "consolidated height (m)"),
                  ("packing_max_overlap_ratio", "max overlap / r before cut"),
                  ("max_pair_overlap_ratio", "max overlap / r in run"),
-                 ("mean_draft", "mean draft (N per 42 mm of depth)"), ("peak_draft", "peak draft (N per 42 mm of depth)"),
+                 ("cut_mean_overlap_soil_soil", "soil-soil overlap / r mid-cut: mean"),
+                 ("cut_max_overlap_soil_soil", "max"),
+                 ("cut_mean_overlap_root_root", "root-root overlap / r mid-cut: mean"),
+                 ("cut_max_overlap_root_root", "max"),
+                 ("mean_draft", "mean draft (N per 42 mm of depth)"), ("mean_draft_per_m", "mean draft (N/m of width)"),
+                 ("peak_draft", "peak draft (N per 42 mm of depth)"),
                  ("links_broken", "links broken in the cut"), ("cracks_open", "cracks open after"),
                  ("links_reformed", "re-formed"), ("clods", "clods"),
                  ("detached_elements", "detached"), ("porosity_before", "porosity before"),

@@ -1,0 +1,36 @@
+# The calibrated sandy loam (issue: a real soil; docs/sandy_loam.md): the soil's lab readings over 8
+# packings, the cut against the earthmoving equation at three depths over 4 packings, and the paper's
+# claims on the real soil over 8 packings (poured blocks, seeds 1-8; the scene's own pour, seed 0, run
+# beside and not pooled).
+#   .venv/bin/snakemake --cores 2 --configfile config/sandy_loam.yaml
+# writes results/studies/sandy-loam-vs-theory/ (theory.csv, theory.md, lab.md, draft-vs-depth.png),
+# results/lab/sandy-loam-vs-theory/ (the lab) and results/studies/sandy-loam-findings/ (table.md).
+engines: [native]
+scenes: [scenes/sandy_loam/simple_soil.yaml]
+studies:
+  sweeps:
+    depth-sandy-loam:
+      base: scenes/sandy_loam/simple_soil.yaml
+      vary:
+        blade.depth: [0.015, 0.025, 0.035]
+      packings: 4
+      measures: [mean_draft, peak_draft, links_broken]
+  theory:
+    sandy-loam-vs-theory:
+      sweeps: [depth-sandy-loam]
+      # the calibration's protocol (scenes/sandy_loam/calibration/target.json), on 8 packings a stress,
+      # and the interface test for delta and c_a; the rate checked at half
+      lab: {samples: 8, pressures: [1000, 4000, 16000], size: [0.04, 0.04], strain_max: 0.15, rate: 0.5,
+            rate_check: 0.5}
+  findings:
+    folder: sandy-loam-findings
+    packings: 8
+    comparisons:
+      - {finding: "Fig. 12 on the sandy loam: roots raise the cutting resistance", measure: mean_draft,
+         a: scenes/sandy_loam/root12_v04.yaml, b: scenes/sandy_loam/simple_soil.yaml, expect: greater}
+      - {finding: "Fig. 13 on the sandy loam: 0.8 m/s draws more than 0.4 m/s", measure: mean_draft,
+         a: scenes/sandy_loam/root12_v08.yaml, b: scenes/sandy_loam/root12_v04.yaml, expect: greater}
+      - {finding: "Fig. 14 on the sandy loam: roots 8 mm apart draw more than 20 mm apart", measure: mean_draft,
+         a: scenes/sandy_loam/root08_v04.yaml, b: scenes/sandy_loam/root20_v04.yaml, expect: greater}
+      - {finding: "A grown wheat mat (14 days) raises the cutting resistance of the sandy loam", measure: mean_draft,
+         a: scenes/sandy_loam/wheat_14d.yaml, b: scenes/sandy_loam/simple_soil.yaml, expect: greater}
