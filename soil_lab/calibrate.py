@@ -266,9 +266,13 @@ def evaluate_tool(scene, material, soil, tool_mu, plan, friction_knob="mu"):
 
 
 def calibrate_tool(scene, material, soil, band, plan, max_runs=4, progress=False, friction_knob="mu"):
-    """The tool's mu for a soil-tool friction angle delta within ``band`` (deg): the scene's tool mu,
-    then steps toward the band's middle (tan delta proportional to mu first, the secant after)."""
+    """The tool's mu for a soil-tool friction angle delta in ``band`` (deg): the scene's tool mu, then
+    steps toward the band's middle (tan delta proportional to mu first, the secant after) until delta
+    lies in the band's middle half (an interface reading's interval is some +-3 deg: a point estimate
+    at the band's edge would leave half of it outside); a run in the band but off its middle is kept
+    when the runs are spent."""
     lo, hi = band
+    core = (lo + 0.25 * (hi - lo), hi - 0.25 * (hi - lo))
     mid = math.tan(math.radians(0.5 * (lo + hi)))
     mu = float(scene.materials[wall_material(scene)]["mu"])
     history = []
@@ -280,7 +284,7 @@ def calibrate_tool(scene, material, soil, band, plan, max_runs=4, progress=False
             print(f"[calibrate] tool run {len(history)}: mu {mu:.4g}: delta {d:.1f} deg "
                   f"[{run['delta']['ci95'][0]:.1f}, {run['delta']['ci95'][1]:.1f}], adhesion "
                   f"{run['adhesion']['value']:.0f} Pa", file=sys.stderr, flush=True)
-        if lo <= d <= hi:
+        if core[0] <= d <= core[1]:
             break
         t = [(h["mu"], math.tan(math.radians(h["delta"]["value"]))) for h in history]
         if len(t) >= 2 and t[-1][1] != t[-2][1] and t[-1][0] != t[-2][0]:
@@ -362,3 +366,42 @@ def calibrate_friction(scene, material, phi_target, plan, max_runs=8, tolerance=
             "material_yaml": {material: {**dict(scene.raw["materials"][material]), "mu": round(best["mu"], 6)}},
             "sensitivities": {"dlogtanphi_dlogmu": slope}, "history": history,
             "wall_seconds": time.perf_counter() - t0}
+
+
+def markdown(rec):
+    """The record as Markdown: the target, the result with its 95 % intervals, the overlaps, the tool,
+    and every lab run (what docs/ copy: python tools/readme_tables.py)."""
+    t, r = rec["target"], rec["result"]
+    fk = rec["knobs"][-1]
+
+    def ci(v, fmt):
+        lo, hi = v["ci95"]
+        return f"{v['value']:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+    band = t.get("wall_friction_angle_band_deg")
+    lines = [f"Target phi {t['friction_angle_deg']:g} deg, c {t['cohesion_pa']:g} Pa"
+             + (f", delta {band[0]:g}-{band[1]:g} deg" if band else "")
+             + f"; tolerance {rec['tolerance']['friction_angle_deg']:g} deg and "
+             f"{100 * rec['tolerance']['cohesion_fraction']:g} % on the point estimates; overlaps at the peaks "
+             f"below {rec['overlap_bound']['mean']:g} (mean) and {rec['overlap_bound']['max']:g} (max) of the smaller "
+             f"radius. **{rec['status']}** after {rec['lab_runs']} lab runs"
+             + (f" and {len(rec['tool']['history'])} interface runs" if rec.get("tool") else "")
+             + f" in {rec['wall_seconds'] / 60:.0f} min.", "",
+             "| | springs x | k_t (N/m) | " + fk + " | phi (deg) [95 %] | c (Pa) [95 %] | overlap mean / max | lab s |",
+             "|---|---|---|---|---|---|---|---|"]
+    for k, h in enumerate(rec["history"], 1):
+        mark = " **result**" if (h["kt"] == r["kt"] and h[fk] == r[fk]
+                                 and h["stiffness_scale"] == r["stiffness_scale"]) else ""
+        lines.append(f"| run {k}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {ci(h['phi'], '.1f')} "
+                     f"| {ci(h['c'], '.0f')} | {h['overlap']['mean']:.3f} / {h['overlap']['max']:.3f} "
+                     f"| {h['lab_seconds']:.0f} |")
+    if rec.get("tool"):
+        lines += ["", "| interface run | tool mu | delta (deg) [95 %] | adhesion c_a (Pa) [95 %] |", "|---|---|---|---|"]
+        for k, h in enumerate(rec["tool"]["history"], 1):
+            lines.append(f"| {k} | {h['mu']:.3g} | {ci(h['delta'], '.1f')} | {ci(h['adhesion'], '.0f')} |")
+    p = rec["plan"]
+    lines += ["", f"Each lab run: biaxial tests at {', '.join(f'{x / 1e3:g}' for x in p['pressures'])} kPa, "
+              f"{p['samples']} packings (seeds 1-{p['samples']}) a stress, samples {1e3 * p['size'][0]:g} x "
+              f"{1e3 * p['size'][1]:g} mm, axial strain rate {p['rate']:g}/s to {100 * p['strain_max']:g} % (the "
+              "peak, or the deviator at the end where the sample still hardens). Command: `"
+              + rec.get("command", "") + "`."]
+    return "\n".join(lines) + "\n"

@@ -209,6 +209,9 @@ def calibrate_main(argv, prog):
         tmp = out / "calibration.json.part"
         tmp.write_text(json.dumps(rec, indent=1, default=float) + "\n")
         os.replace(tmp, out / "calibration.json")
+        if linked:
+            from .calibrate import markdown
+            (out / "calibration.md").write_text(markdown(rec))
         if not args.quiet:
             r = rec["result"]
             print(f"[calibrate] {rec['status']} after {rec['lab_runs']} lab runs: kt {r['kt']:.4g} N/m, "

@@ -329,8 +329,9 @@ def test_calibration_stiffens_the_springs_until_the_overlaps_hold(monkeypatch):
 
 def test_tool_calibration_steps_the_tool_friction_into_the_band(monkeypatch):
     """The tool's mu for delta in its band: against a known interface law tan(delta) = 0.8 mu_tool
-    the search starts at the scene's tool mu (0.75: delta 31 deg) and lands in 11-21 deg (mid-band
-    tan 16 deg / 0.8 = 0.358) within two runs; a band the law cannot give (the tool's friction capped
+    the search starts at the scene's tool mu (0.75: delta 31 deg) and lands in the middle half of 11-21
+    deg (mid-band tan 16 deg / 0.8 = 0.358) within two runs; from mu 0.2 (delta 9.1 deg) likewise, and
+    from 0.27 (delta 12.1 deg: in the band, off its middle) it steps on to the middle too; a band the law cannot give (the tool's friction capped
     at 0.5, as a sample that rolls instead of sliding would: delta at most 21.8 deg) says so."""
     import soil_lab.calibrate as cal
     seen, cap = [], [math.inf]
@@ -345,6 +346,12 @@ def test_tool_calibration_steps_the_tool_friction_into_the_band(monkeypatch):
     rec = cal.calibrate_tool(scene(), "soil", soil, (11.0, 21.0), Plan())
     assert rec["status"] == "reached" and 11.0 <= rec["result"]["wall_friction_angle_deg"]["value"] <= 21.0
     assert seen[0] == 0.75 and len(seen) == 2 and seen[1] == pytest.approx(math.tan(math.radians(16.0)) / 0.8)
+    for mu0 in (0.2, 0.27):
+        seen.clear()
+        d = read_yaml(ROOT / "scenes" / "small" / "fig12_simple_soil.yaml")
+        d["materials"]["wall"]["mu"] = mu0
+        rec = cal.calibrate_tool(scene_from_dict(d, f"<tool mu {mu0}>"), "soil", soil, (11.0, 21.0), Plan())
+        assert len(seen) == 2 and 13.5 <= rec["result"]["wall_friction_angle_deg"]["value"] <= 18.5, seen
     seen.clear()
     cap[0] = 0.5
     rec = cal.calibrate_tool(scene(), "soil", soil, (30.0, 40.0), Plan(), max_runs=3)
