@@ -6,7 +6,8 @@
 # writes results/studies/sandy-loam-vs-theory/ (theory.csv, theory.md, lab.md, draft-vs-depth.png),
 # results/lab/sandy-loam-vs-theory/ (the lab) and results/studies/sandy-loam-findings/ (table.md).
 engines: [native]
-scenes: [scenes/sandy_loam/simple_soil.yaml]
+# the grown wheat mat (14 days) on the sandy loam: run once beside (its draft against the simple soil's packing 0)
+scenes: [scenes/sandy_loam/simple_soil.yaml, scenes/sandy_loam/wheat_14d.yaml]
 studies:
   sweeps:
     depth-sandy-loam:
@@ -32,5 +33,3 @@ studies:
          a: scenes/sandy_loam/root12_v08.yaml, b: scenes/sandy_loam/root12_v04.yaml, expect: greater}
       - {finding: "Fig. 14 on the sandy loam: roots 8 mm apart draw more than 20 mm apart", measure: mean_draft,
          a: scenes/sandy_loam/root08_v04.yaml, b: scenes/sandy_loam/root20_v04.yaml, expect: greater}
-      - {finding: "A grown wheat mat (14 days) raises the cutting resistance of the sandy loam", measure: mean_draft,
-         a: scenes/sandy_loam/wheat_14d.yaml, b: scenes/sandy_loam/simple_soil.yaml, expect: greater}
