@@ -24,7 +24,8 @@ def cmd_figures(args):
             made.append(plots.animation(run, out / "cut").name)
     if run.links is not None:
         plots.clod_histogram(run, out / "clods.png")
-        made.append("clods.png")
+        plots.crack_map(run, out / "cracks.png")
+        made += ["clods.png", "cracks.png"]
     s = with_units(analysis.summary(run), run)
     (out / "summary.json").write_text(json.dumps(s, indent=2) + "\n")
     print(f"[postprocess] {args.run}: wrote {', '.join(made)}, summary.json -> {out}", file=sys.stderr)

@@ -155,6 +155,35 @@ def animation(run, out_stem, colour_by="material", fps=12):
     return path
 
 
+def crack_map(run, out):
+    """The block at the end of the run with its intact links drawn between the element centres: where
+    the soil has cracked (its links broken in tension ahead of and beside the blade) the lines stop;
+    elements left with no link are marked."""
+    from matplotlib.collections import LineCollection
+    df, links = run.final, run.links
+    xy = df[["x", "y"]].to_numpy(float)
+    i, j = links["i"].to_numpy(int), links["j"].to_numpy(int)
+    fig, ax = plt.subplots(figsize=(9, 4.6))
+    ax.add_collection(PatchCollection([Circle((x, y), r) for x, y, r in zip(df["x"], df["y"], df["r"])],
+                                      facecolors=["#b5d99c" if m == "root" else "#e8d3b0" for m in df["material"]],
+                                      edgecolors="none"))
+    ax.add_collection(LineCollection(np.stack([xy[i], xy[j]], axis=1), colors="k", linewidths=0.35))
+    held = np.zeros(len(df), bool)
+    held[i] = held[j] = True
+    ax.plot(xy[~held, 0], xy[~held, 1], ".", color="tab:red", ms=2.5,
+            label=f"no link left ({int((~held).sum())} elements)")
+    _frame(ax, run)
+    pad = 2.0 * float(df["r"].max())
+    ax.set_xlim(min(ax.get_xlim()[0], xy[:, 0].min() - pad), max(ax.get_xlim()[1], xy[:, 0].max() + pad))
+    cut = run.stage("cutting") or {}
+    broken = cut.get("links_broken")
+    ax.set_title(f"{run.meta.get('scene', '')}: intact links at the end ({len(links)})"
+                 + (f"; {broken} broken in the cut" if broken is not None else ""), fontsize=9)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.savefig(out, dpi=170)
+    plt.close(fig)
+
+
 def clod_histogram(run, out):
     sizes, _ = analysis.clods(run.final, run.links)
     fig, ax = plt.subplots(figsize=(5, 3.5))
