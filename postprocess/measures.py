@@ -51,6 +51,9 @@ MEASURES = {
     "max_pair_overlap_ratio": M("1", "the largest element-pair overlap over the run's rows, over the smaller radius"),
     "mean_force_<material>": M("N", "mean contact-force magnitude on the elements of a material, in the "
                                     "cut's middle snapshot", True),
+    "cut_mean_overlap_<pair>": M("1", "mean overlap of the touching element pairs of two materials (soil_soil, "
+                                      "root_root, root_soil), over the smaller radius, in the cut's middle snapshot"),
+    "cut_max_overlap_<pair>": M("1", "the largest such overlap in that snapshot"),
     "wall_seconds": M("s", "the run's wall time"),
     "n_particles": M("1", "elements in the scene"),
     "engine": M("", "native, yade or liggghts"),
@@ -60,11 +63,13 @@ MEASURES = {
 
 
 def lookup(name):
-    """The Measure of a summary key (mean_force_soil is mean_force_<material>), or None."""
+    """The Measure of a summary key (mean_force_soil is mean_force_<material>, cut_max_overlap_root_soil
+    is cut_max_overlap_<pair>), or None."""
     if name in MEASURES:
         return MEASURES[name]
-    if name.startswith("mean_force_"):
-        return MEASURES["mean_force_<material>"]
+    for family in ("mean_force_", "cut_mean_overlap_", "cut_max_overlap_"):
+        if name.startswith(family):
+            return MEASURES[next(k for k in MEASURES if k.startswith(family) and "<" in k)]
     return None
 
 
