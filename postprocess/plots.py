@@ -158,7 +158,7 @@ def animation(run, out_stem, colour_by="material", fps=12):
 def crack_map(run, out):
     """The block at the end of the run with its intact links drawn between the element centres: where
     the soil has cracked (its links broken in tension ahead of and beside the blade) the lines stop;
-    elements left with no link are marked."""
+    elements left with no link are marked.  Returns the counts drawn."""
     from matplotlib.collections import LineCollection
     df, links = run.final, run.links
     xy = df[["x", "y"]].to_numpy(float)
@@ -182,6 +182,7 @@ def crack_map(run, out):
     ax.legend(loc="upper right", fontsize=8)
     fig.savefig(out, dpi=170)
     plt.close(fig)
+    return {"links_drawn": int(len(i)), "elements_without_link": int((~held).sum())}
 
 
 def clod_histogram(run, out):

@@ -228,3 +228,20 @@ def test_every_summary_measure_has_one_name_a_unit_and_a_definition(tmp_path):
                                                                          "omega", "theta", "fixed"}
     for old in ("link_breaks", "links_broken_in_cut"):           # one name per quantity
         assert old not in pm.MEASURES
+
+
+def test_the_crack_map_draws_every_intact_link_and_marks_the_detached(tmp_path):
+    """postprocess figures' crack map, on the small linked cut: one line per intact link of links.csv,
+    and the elements it marks as holding no link are the summary's detached_elements (counted
+    independently, from the linked groups)."""
+    from native_model import Simulation
+    from postprocess import plots
+    from postprocess.analysis import summary
+    from postprocess.io import load_run
+    out = tmp_path / "cut"
+    Simulation(load_scene(SMALL / "fig12_simple_soil.yaml")).run(out)
+    run = load_run(out)
+    got = plots.crack_map(run, tmp_path / "cracks.png")
+    assert (tmp_path / "cracks.png").stat().st_size > 10_000
+    assert got["links_drawn"] == len(run.links) > 0
+    assert got["elements_without_link"] == summary(run)["detached_elements"]
