@@ -33,3 +33,13 @@ studies:
          a: scenes/sandy_loam/root12_v08.yaml, b: scenes/sandy_loam/root12_v04.yaml, expect: greater}
       - {finding: "Fig. 14 on the sandy loam: roots 8 mm apart draw more than 20 mm apart", measure: mean_draft,
          a: scenes/sandy_loam/root08_v04.yaml, b: scenes/sandy_loam/root20_v04.yaml, expect: greater}
+      # the same claims on the peak draft: in a soil this strong the failure wedge reaches some 80 mm ahead
+      # of the blade at 35 mm and the 120 mm block without roots is pushed off its free far side as a
+      # whole after 35-40 mm of travel (docs/sandy_loam.md), so the window's mean says when the block
+      # let go as much as how hard it was to cut; its peak is the soil's resistance before it did
+      - {finding: "Fig. 12 on the sandy loam, peak: roots raise the cutting resistance", measure: peak_draft,
+         a: scenes/sandy_loam/root12_v04.yaml, b: scenes/sandy_loam/simple_soil.yaml, expect: greater}
+      - {finding: "Fig. 13 on the sandy loam, peak: 0.8 m/s draws more than 0.4 m/s", measure: peak_draft,
+         a: scenes/sandy_loam/root12_v08.yaml, b: scenes/sandy_loam/root12_v04.yaml, expect: greater}
+      - {finding: "Fig. 14 on the sandy loam, peak: roots 8 mm apart draw more than 20 mm apart", measure: peak_draft,
+         a: scenes/sandy_loam/root08_v04.yaml, b: scenes/sandy_loam/root20_v04.yaml, expect: greater}
