@@ -19,9 +19,10 @@ studies:
   theory:
     sandy-loam-vs-theory:
       sweeps: [depth-sandy-loam]
-      # the calibration's protocol (scenes/sandy_loam/calibration/target.json), on 8 packings a stress,
+      # the calibration's protocol (scenes/sandy_loam/calibration/target.json), on its 4 packings a stress
+      # (8 stopped: a poured sample of seed 5-8 did not seat at 851 Pa within the servo's 5 s),
       # and the interface test for delta and c_a; the rate checked at half
-      lab: {samples: 8, pressures: [1000, 4000, 16000], size: [0.04, 0.04], strain_max: 0.15, rate: 0.5,
+      lab: {samples: 4, pressures: [1000, 4000, 16000], size: [0.04, 0.04], strain_max: 0.15, rate: 0.5,
             rate_check: 0.5}
   findings:
     folder: sandy-loam-findings

@@ -6,6 +6,7 @@
 
     python tools/readme_tables.py            # after the pipeline run that wrote the tables
     python tools/readme_tables.py --check    # exit 1 naming a marker whose file is missing
+    python tools/readme_tables.py docs/sandy_loam.md   # one page (its config's run alone)
 
 The README's tables of results are never typed by hand: they are these files, and the line
 after the closing marker says which run made them (commit and date of the copy).
@@ -29,7 +30,8 @@ def commit():
 
 
 def main(argv):
-    pages = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
+    named = [ROOT / a for a in argv if a.endswith(".md")]        # pages named: those only
+    pages = named or [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
     for page in pages:
         missing = [m["file"] for m in BLOCK.finditer(page.read_text()) if not (ROOT / m["file"]).is_file()]
         if missing:
