@@ -15,6 +15,7 @@ Roots are made of the lattice's own elements (form: lattice): the elements withi
 a root's axis become root material, so every paper scene has the paper's 2856 elements.
 """
 import copy
+import json
 import sys
 from pathlib import Path
 
@@ -239,7 +240,6 @@ def sandy_loam():
         path = CALIBRATION / f"{soil}.json"
         if not path.is_file():
             continue
-        import json
         rec = json.loads(path.read_text())
         scenes = {"simple_soil": sandy_loam_scene("simple_soil", rec),
                   "root12_v04": sandy_loam_scene("root12_v04", rec, roots=12.0e-3)}

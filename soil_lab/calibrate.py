@@ -109,8 +109,8 @@ def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
     tests, _ = run_biaxial(sc, p, progress=False)
     r = readings(sc, p, tests, None, [])
     return {"kt": kt, friction_knob: mu, "friction_knob": friction_knob, "stiffness_scale": stiffness, "phi": r["friction_angle_deg"], "c": r["cohesion_pa"],
-            "phi_c0": r["friction_angle_c0_deg"], "overlap": overlaps(tests), "samples": len(p.pressures) and
-            len(tests) // len(p.pressures), "pressures": list(p.pressures),
+            "phi_c0": r["friction_angle_c0_deg"], "overlap": overlaps(tests), "samples": len(tests) // len(p.pressures),
+            "pressures": list(p.pressures),
             "tests": [{k: t[k] for k in TEST_KEYS if k in t} for t in tests],
             "lab_seconds": sum(t["seconds"] for t in tests)}
 

@@ -18,6 +18,7 @@ import pandas as pd  # noqa: E402
 
 from postprocess.analysis import summary  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
+from postprocess.measures import run_depth  # noqa: E402
 from postprocess.stats import holm, mean_ci, packings_needed, paired, verdict_at  # noqa: E402
 
 F = snakemake.params.findings
@@ -39,7 +40,7 @@ def measure_runs():
             path = Path("results") / run_id(sid, k) / "native"
             meta = json.loads((path / "meta.json").read_text())
             row = {"scene": sid, "packing": k, "status": meta.get("status"),
-                   "model_depth_m": (meta.get("units") or {}).get("out_of_plane_depth")}
+                   "model_depth_m": run_depth(meta)}
             if meta.get("status") == "ok":
                 row.update({key: v for key, v in summary(load_run(path)).items() if key not in ("scene", "status")})
             if row["model_depth_m"]:          # the drafts per metre of blade width, beside per model depth
