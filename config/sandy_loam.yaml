@@ -19,11 +19,11 @@ studies:
   theory:
     sandy-loam-vs-theory:
       sweeps: [depth-sandy-loam]
-      # the calibration's protocol (scenes/sandy_loam/calibration/target.json), on its 4 packings a stress
-      # (8 stopped: a poured sample of seed 5-8 did not seat at 851 Pa within the servo's 5 s),
-      # and the interface test for delta and c_a; the rate checked at half
-      lab: {samples: 4, pressures: [1000, 4000, 16000], size: [0.04, 0.04], strain_max: 0.15, rate: 0.5,
-            rate_check: 0.5}
+      # the calibration's protocol (scenes/sandy_loam/calibration/target.json) on 8 packings a stress,
+      # the interface test for delta and c_a, the rate checked at half; seated on the mean reading of
+      # 10 servo intervals (a stiff poured sample's wall chatters: 1 interval in 7 reads 8 % high)
+      lab: {samples: 8, pressures: [1000, 4000, 16000], size: [0.04, 0.04], strain_max: 0.15, rate: 0.5,
+            rate_check: 0.5, seat_window: 10}
   findings:
     folder: sandy-loam-findings
     packings: 8

@@ -22,6 +22,7 @@ from pathlib import Path
 from native_model import SceneError, UnstableRun
 
 from .lab import TESTS, Plan
+from .protocols import Settings
 
 
 def _numbers(text, key, scene, count=None):
@@ -61,7 +62,20 @@ def plan_from(args):
                 strain_max=_positive(args.strain_max, "--strain-max", s, 0.6), tests=tests,
                 rate_check=_positive(args.rate_check, "--rate-check", s, 1.0) if args.rate_check else 0.0,
                 seat_pressure=_positive(args.seat_pressure, "--seat-pressure", s) if args.seat_pressure else None,
-                jitter=args.jitter, threads=args.threads)
+                jitter=args.jitter, threads=args.threads, settings=_settings(args))
+
+
+def _settings(args):
+    if not 1 <= args.seat_window <= 100:
+        raise SceneError(args.scene, "--seat-window", f"{args.seat_window} is not between 1 and 100",
+                         "give --seat-window 10, say (1: each servo interval's reading judged alone)")
+    return Settings(seat_window=args.seat_window)
+
+
+def _seat_window_option(ap):
+    ap.add_argument("--seat-window", type=int, default=1,
+                    help="seating: judge the mean reading of this many servo intervals (default 1: each "
+                    "interval's own); 10 seats a stiff sample whose wall chatters")
 
 
 def write_results(out, lab, curves):
@@ -148,6 +162,7 @@ def calibrate_main(argv, prog):
                     help="axial strain at the end (default 0.15: a sample still hardening there fails at 15 %%, "
                     "the triaxial convention of ASTM D4767)")
     ap.add_argument("--rate", type=float, default=0.25, help="axial strain rate (1/s, default 0.25)")
+    _seat_window_option(ap)
     ap.add_argument("--tolerance", type=float, default=0.1,
                     help="stop when c is within this fraction and phi within 20 x it in deg (default 0.1: 10 %%, 2 deg)")
     ap.add_argument("--quiet", action="store_true")
@@ -193,7 +208,8 @@ def calibrate_main(argv, prog):
         plan = Plan(material=args.material, samples=args.samples, size=_numbers(args.size, "--size", s, 2),
                     pressures=_numbers(args.pressures, "--pressures", s) if args.pressures else None,
                     jitter=args.jitter, strain_max=_positive(args.strain_max, "--strain-max", s, 0.6),
-                    rate=_positive(args.rate, "--rate", s, 10.0), rate_check=0.0, tests=("biaxial",))
+                    rate=_positive(args.rate, "--rate", s, 10.0), rate_check=0.0, tests=("biaxial",),
+                    settings=_settings(args))
         if linked:
             rec = calibrate(scene, args.material, Target(args.phi, args.c, band), plan, args.max_runs, args.tolerance,
                             progress=not args.quiet, stiffness=scale, bound=bound, start=start,
@@ -242,6 +258,7 @@ def main(argv=None, prog="soil_lab"):
     ap.add_argument("--jitter", type=float, help="hex packings: jitter of the samples (default the block's)")
     ap.add_argument("--seat-pressure", type=float, help="stress the samples are linked at (Pa; default the "
                                                         "block's mean overburden stress)")
+    _seat_window_option(ap)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)

@@ -32,6 +32,9 @@ class Settings:
                                    # 360 Pa on the paper soil), so a loose sample closes evenly, not sideways
     tolerance: float = 0.02        # a seated sample reads its stresses within this fraction ...
     hold: int = 10                 # ... over this many consecutive intervals
+    seat_window: int = 1           # each reading judged is the mean of this many intervals' (1: each
+                                   # interval's own; a stiff sample's wall reading jumps by some 8 % for
+                                   # an interval when one element chatters on it, measured)
     max_seat_time: float = 5.0     # s
     relax_time: float = 0.02       # s, after the platens are taken away (tension)
 
@@ -84,15 +87,19 @@ def gains_for(cell, names, modulus, st):
 
 def consolidate(cell, targets, modulus, st):
     """Servo the platens in ``targets`` (name -> Pa; the others stay put) until each reads its
-    stress within ``st.tolerance`` for ``st.hold`` intervals.  Returns the seconds it took."""
-    t0, good, integral = cell.t, 0, {}
+    stress within ``st.tolerance`` for ``st.hold`` intervals (each reading the mean over the last
+    ``st.seat_window`` intervals).  Returns the seconds it took."""
+    t0, good, integral, recent = cell.t, 0, {}, []
     tol_pa = {n: st.tolerance * max(p, 1e-12) for n, p in targets.items()}
     while good < st.hold:
         if cell.t - t0 > st.max_seat_time:
             raise NotSeated(f"{cell.source}: the lab sample did not reach its platen stresses "
-                            f"{ {n: round(p, 1) for n, p in targets.items()} } Pa within {st.max_seat_time:g} s")
+                            f"{ {n: round(p, 1) for n, p in targets.items()} } Pa within {st.max_seat_time:g} s"
+                            + ("" if st.seat_window > 1 else " (a stiff sample's chattering wall: try --seat-window 10)"))
         _, s = _interval(cell, targets, modulus, st, integral)
-        good = good + 1 if all(abs(s[n] - p) <= tol_pa[n] for n, p in targets.items()) else 0
+        recent = (recent + [s])[-st.seat_window:]
+        read = s if st.seat_window == 1 else {n: sum(r[n] for r in recent) / len(recent) for n in targets}
+        good = good + 1 if all(abs(read[n] - p) <= tol_pa[n] for n, p in targets.items()) else 0
     for n in targets:
         cell.set_velocity(n, 0.0, 0.0)
     return cell.t - t0

@@ -244,7 +244,7 @@ def test_lab_command_writes_every_reading(tmp_path):
 
 @pytest.mark.parametrize("args,key", [(["--material", "clay"], "--material"), (["--pressures", "1,-2"], "--pressures"),
                                       (["--tests", "triaxial"], "--tests"), (["--size", "0.04"], "--size"),
-                                      (["--material", "wall"], "materials.wall")])
+                                      (["--material", "wall"], "materials.wall"), (["--seat-window", "0"], "--seat-window")])
 def test_lab_bad_option_is_one_line(tmp_path, args, key):
     cmd = [sys.executable, "-m", "soil_lab", str(ROOT / "scenes/small/fig12_simple_soil.yaml"),
            "--out", str(tmp_path / "x"), "--quiet"] + args
@@ -473,3 +473,35 @@ def test_a_packings_tests_start_from_copies_of_one_linked_sample(monkeypatch):
     assert curves == curves_alone
     strip = [{k: v for k, v in t.items() if k != "seconds"} for t in shared]
     assert strip == [{k: v for k, v in t.items() if k != "seconds"} for t in alone]
+
+
+def test_seating_judges_the_window_mean_when_a_wall_chatters(monkeypatch):
+    """A wall that reads 1 % low with an 8 % spike every 7th interval (what a stiff poured sample's
+    chattering element does, measured on the sandy loam) never holds 2 % for 10 intervals in a row;
+    judged on the mean of 10 intervals (1 % low plus at most 2 spikes: within 0.7 %) it seats at the
+    10th interval after the window fills."""
+    from soil_lab import protocols
+
+    class Clock:
+        t, dt, source = 0.0, 1e-6, "fake"
+
+        def set_velocity(self, *a):
+            pass
+
+    count = {"n": 0}
+
+    def fake_interval(cell, targets, modulus, st, integral):
+        count["n"] += 1
+        cell.t += st.servo_steps * cell.dt
+        f = 1.08 if count["n"] % 7 == 0 else 0.99
+        return None, {n: f * p for n, p in targets.items()}
+
+    monkeypatch.setattr(protocols, "_interval", fake_interval)
+    strict = Settings(max_seat_time=0.05)
+    with pytest.raises(protocols.NotSeated, match="--seat-window"):
+        protocols.consolidate(Clock(), {"left": 1000.0}, 1e6, strict)
+    count["n"] = 0
+    cell = Clock()
+    took = protocols.consolidate(cell, {"left": 1000.0}, 1e6, Settings(max_seat_time=0.05, seat_window=10))
+    assert count["n"] == 10
+    assert took == pytest.approx(10 * 50 * 1e-6)

@@ -9,7 +9,8 @@ from .scenes import dump, scene_id, with_packing
 SWEEP_MEASURES = ("mean_draft", "peak_draft", "links_broken")
 LAB_OPTIONS = {"samples": "--samples", "jitter": "--jitter", "size": "--size", "rate": "--rate",
                "strain_max": "--strain-max", "pressures": "--pressures", "material": "--material",
-               "tests": "--tests", "rate_check": "--rate-check"}
+               "tests": "--tests", "rate_check": "--rate-check",
+               "seat_window": "--seat-window"}
 
 
 def check_theory(theory, sweeps):

@@ -146,6 +146,7 @@ properties:
                 material: {type: string}
                 tests: {type: array, items: {enum: [biaxial, tension, interface]}, minItems: 1}
                 rate_check: {type: number, minimum: 0, maximum: 1}
+                seat_window: {type: integer, minimum: 1, maximum: 100}
       stability: {type: boolean}
       extreme_cases: {type: boolean}
       bench:
