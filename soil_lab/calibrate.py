@@ -7,18 +7,22 @@ parameter set.  The search runs the lab's tests in a loop on the scene's materia
 1. **the springs' range first** (``stiffness``): every contact spring of every material (kn, ks, kr)
    x s, every dashpot x sqrt(s) (each contact keeps its fraction of critical damping; its period
    falls by sqrt(s), and the scene's time step becomes ``dt: auto``).  Every lab run reads the
-   element-element overlaps at each biaxial peak (over the smaller radius); a run whose mean
-   exceeds ``bound.mean`` or whose max exceeds ``bound.max`` raises s by what it missed by (x 1.1)
-   and the search starts again at that stiffness (the runs before stay in the record);
+   element-element overlaps at each biaxial peak (over the smaller radius).  A run nearest the target
+   so far (the candidate) whose mean exceeds ``bound.mean`` or whose max exceeds ``bound.max`` raises
+   s by what it missed by (x 1.1) for the runs after it; a probe far from the target (k_t x 2 presses
+   the elements harder) that breaks the bound does not: it cannot be the result, and stiffening for
+   it ratchets s up with every probe (x 106 -> x 277 in 7 runs toward a band end, measured);
 2. **the soil** (knobs k_t, the link stiffness, whose strength k_t c_d (r_i + r_j) follows it with
    c_d held, and mu, the element friction): the start, then k_t x 2, then mu x 2: three lab runs
    give a local power-law model
-       log c = a0 + a1 log k_t + a2 log mu,   log tan(phi) = b0 + b1 log k_t + b2 log mu
-   (least squares over every run at the present stiffness); a Newton step of that model toward the
-   target, the knobs held within [1/8, 8] of their start and each step within a factor of 4; stop
-   when the run's phi is within 20 x ``tolerance`` deg and its c within ``tolerance`` of the target
-   (2 deg and 10 % at the default 0.1), or after ``max_runs``: the result is the run nearest the
-   target, with its status ("reached" or "not reached", and why);
+       log c = a0 + a1 log k_t + a2 log mu + a3 log s,   log tan(phi) = b0 + b1 log k_t + b2 log mu + b3 log s
+   (least squares over every run; the s terms once the runs' stiffnesses determine them, the springs'
+   stiffness raising both c and phi); a Newton step of that model toward the target at the present
+   s, the knobs held within [1/8, 8] of their start and each step within a factor of 4; stop
+   when a run within the bound has its phi within 20 x ``tolerance`` deg and its c within
+   ``tolerance`` of the target (2 deg and 10 % at the default 0.1), or after ``max_runs``: the result
+   is the run within the bound nearest the target, with its status ("reached" or "not reached", and
+   why);
 3. **the tool** (``target.delta_band``): the interface test of the soil found on the tool's
    material; the tool's mu is stepped (tan delta taken proportional to mu, then the secant through
    the runs) until delta lies in the band.
@@ -145,28 +149,37 @@ def miss(run, target):
     return math.hypot(dp, dc)
 
 
-def model_step(history, target, start, fk="mu"):
-    """The next (k_t, friction knob ``fk``): a Newton step of the least-squares power-law model toward
-    the target."""
+def model_step(history, target, start, fk="mu", s=None):
+    """The next (k_t, friction knob ``fk``) at the springs' scale ``s`` (default the last run's): a
+    Newton step of the least-squares power-law model toward the target.  The model has log s as a
+    regressor once the runs' stiffnesses differ and determine its coefficient (full column rank);
+    until then it takes c and phi as the stiffness leaves them."""
     ok = [h for h in history if h["c"]["value"] > 0 and 0 < h["phi"]["value"] < 89]
-    X = np.array([[1.0, math.log(h["kt"]), math.log(h[fk])] for h in ok])
+    last = history[-1]
+    s = last["stiffness_scale"] if s is None else s
+    X = np.array([[1.0, math.log(h["kt"]), math.log(h[fk]), math.log(h["stiffness_scale"])] for h in ok])
+    if np.ptp(X[:, 3]) == 0 or np.linalg.matrix_rank(X) < 4:
+        X = X[:, :3]
     yc = np.array([math.log(h["c"]["value"]) for h in ok])
     yp = np.array([math.log(math.tan(math.radians(h["phi"]["value"]))) for h in ok])
     a, *_ = np.linalg.lstsq(X, yc, rcond=None)
     b, *_ = np.linalg.lstsq(X, yp, rcond=None)
-    last = history[-1]
     x0 = np.array([math.log(last["kt"]), math.log(last[fk])])
-    J = np.array([a[1:], b[1:]])
+    J = np.array([a[1:3], b[1:3]])
     want = np.array([math.log(max(target.c_pa, 1e-9)), math.log(math.tan(math.radians(target.phi_deg)))])
-    now = np.array([a[0] + a[1:] @ x0, b[0] + b[1:] @ x0])
+    now = np.array([a[0] + a[1:3] @ x0, b[0] + b[1:3] @ x0])
+    if X.shape[1] == 4:
+        now += math.log(s) * np.array([a[3], b[3]])
     try:
         dx = np.linalg.solve(J, want - now)
     except np.linalg.LinAlgError:
         dx = np.linalg.lstsq(J, want - now, rcond=None)[0]
     dx = np.clip(dx, -math.log(4.0), math.log(4.0))
     x = np.clip(x0 + dx, [math.log(start[0] / 8), math.log(start[1] / 8)], [math.log(start[0] * 8), math.log(start[1] * 8)])
-    return float(math.exp(x[0])), float(math.exp(x[1])), {"dlogc_dlogkt": a[1], f"dlogc_dlog{fk}": a[2],
-                                                          "dlogtanphi_dlogkt": b[1], f"dlogtanphi_dlog{fk}": b[2]}
+    sens = {"dlogc_dlogkt": a[1], f"dlogc_dlog{fk}": a[2], "dlogtanphi_dlogkt": b[1], f"dlogtanphi_dlog{fk}": b[2]}
+    if X.shape[1] == 4:
+        sens.update({"dlogc_dlogs": a[3], "dlogtanphi_dlogs": b[3]})
+    return float(math.exp(x[0])), float(math.exp(x[1])), sens
 
 
 def _say(progress, run, k):
@@ -193,25 +206,24 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
     m = scene.materials[material]
     start = start or (float(m["kt"]), float(m[friction_knob]))
     history, sens, s = [], None, float(stiffness)
-    tries, here = probes(*start), []          # here: the runs at the present stiffness (the model's)
+    tries = probes(*start)
     while len(history) < max_runs:
         if tries:
             kt, mu = tries.pop(0)
         else:
-            kt, mu, sens = model_step(here, target, start, friction_knob)
-            last = here[-1]
-            if abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last[friction_knob])) < 1e-3:
+            kt, mu, sens = model_step(history, target, start, friction_knob, s)
+            last = history[-1]
+            if (abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last[friction_knob])) < 1e-3
+                    and s == last["stiffness_scale"]):
                 break                          # held at a bound: the model asks for more than the knobs give
         run = evaluate(scene, material, kt, mu, plan, s, friction_knob)
         history.append(run)
-        here.append(run)
         _say(progress, run, len(history))
         over = over_bound(run, bound)
-        if over > 1.0:
-            s *= 1.1 * over                    # the springs' range first: stiffer, and the model starts again
-            tries, here = probes(kt, mu), []
+        if over > 1.0 and (inside(run, target, tolerance) or miss(run, target) <= min(miss(h, target) for h in history)):
+            s *= 1.1 * over                    # the candidate's springs too soft: stiffer from here on
             continue
-        if inside(run, target, tolerance):
+        if over <= 1.0 and inside(run, target, tolerance):
             break
     admissible = [h for h in history if over_bound(h, bound) <= 1.0] or history
     best = min(admissible, key=lambda h: miss(h, target))

@@ -271,24 +271,37 @@ def test_earthmoving_equation_is_rankine_for_a_smooth_vertical_wall(phi):
     assert b == pytest.approx(2.0, abs=1e-9)
 
 
-def _fake_lab(monkeypatch, c0=2000.0, phi0=12.0, a=(0.8, 0.1), b=(-0.3, 0.4), overlap=0.05):
-    """Replace the lab run by a known power law: c = c0 (kt/800)^a1 (mu/0.75)^a2,
-    tan phi = tan phi0 (kt/800)^b1 (mu/0.75)^b2 (readings with narrow intervals); the mean overlap
-    at the peaks ``overlap`` / s (the springs x s), the max twice that."""
+def _fake_lab(monkeypatch, c0=2000.0, phi0=12.0, a=(0.8, 0.1), b=(-0.3, 0.4), overlap=0.05, by_kt=False,
+              stiff=(0.0, 0.0)):
+    """Replace the lab run by a known power law: c = c0 (kt/800)^a1 (mu/0.75)^a2 s^stiff0,
+    tan phi = tan phi0 (kt/800)^b1 (mu/0.75)^b2 s^stiff1 (readings with narrow intervals; s the
+    springs' scale); the mean overlap at the peaks ``overlap`` / s (x kt/800 with ``by_kt``: the
+    links press the elements together), the max twice that."""
     import soil_lab.calibrate as cal
     runs = []
 
     def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
         runs.append((kt, mu))
         k = kt if kt > 0 else 800.0            # no links (kt 0): the law at its reference kt
-        c = c0 * (k / 800) ** a[0] * (mu / 0.75) ** a[1]
-        phi = math.degrees(math.atan(math.tan(math.radians(phi0)) * (k / 800) ** b[0] * (mu / 0.75) ** b[1]))
+        c = c0 * (k / 800) ** a[0] * (mu / 0.75) ** a[1] * stiffness ** stiff[0]
+        phi = math.degrees(math.atan(math.tan(math.radians(phi0)) * (k / 800) ** b[0] * (mu / 0.75) ** b[1]
+                                     * stiffness ** stiff[1]))
+        o = overlap / stiffness * (k / 800 if by_kt else 1.0)
         return {"kt": kt, friction_knob: mu, "friction_knob": friction_knob, "stiffness_scale": stiffness,
                 "phi": fit.value(phi, 0.1, 10, "", 12), "c": fit.value(c, 5.0, 10, "", 12),
                 "phi_c0": fit.value(phi, 0.1, 10, "", 12), "lab_seconds": 0.0,
-                "overlap": {"mean": overlap / stiffness, "max": 2.0 * overlap / stiffness}}
+                "overlap": {"mean": o, "max": 2.0 * o}}
     monkeypatch.setattr(cal, "evaluate", evaluate)
     return runs
+
+
+def _law_inverse(c_t, phi_t, s, a=(0.8, 0.1), b=(-0.3, 0.4), stiff=(0.0, 0.0)):
+    """(kt, mu) the fake law gives c_t, phi_t with at springs x s (two linear equations in logs)."""
+    A = np.array([[a[0], a[1]], [b[0], b[1]]])
+    y = np.array([math.log(c_t / 2000.0) - stiff[0] * math.log(s),
+                  math.log(math.tan(math.radians(phi_t)) / math.tan(math.radians(12.0))) - stiff[1] * math.log(s)])
+    x = np.linalg.solve(A, y)
+    return 800.0 * math.exp(x[0]), 0.75 * math.exp(x[1])
 
 
 def test_calibration_finds_the_parameters_of_a_known_soil(monkeypatch):
@@ -307,11 +320,12 @@ def test_calibration_finds_the_parameters_of_a_known_soil(monkeypatch):
 
 
 def test_calibration_stiffens_the_springs_until_the_overlaps_hold(monkeypatch):
-    """A run whose overlaps at the peaks exceed the bound (mean 0.1, max 0.3 of the smaller radius)
-    raises every spring by what it missed by (x 1.1) and starts the model again there: with overlaps
-    0.25 / s (mean) and 0.5 / s (max) the first run at s = 1 misses the mean bound by 2.5, so the
-    search goes on at s = 2.75 (mean 0.091, max 0.18) and lands on the target there; the record keeps
-    both stiffnesses' runs, and the materials it writes carry the springs x 2.75, dashpots x sqrt(2.75)."""
+    """A run nearest the target so far whose overlaps at the peaks exceed the bound (mean 0.1, max
+    0.3 of the smaller radius) raises every spring by what it missed by (x 1.1) for the runs after it:
+    with overlaps 0.25 / s (mean) and 0.5 / s (max) the first run at s = 1 misses the mean bound by 2.5,
+    so the search goes on at s = 2.75 (mean 0.091, max 0.18) and lands on the target there, without
+    starting its probes again; the record keeps both stiffnesses' runs, and the materials it writes
+    carry the springs x 2.75, dashpots x sqrt(2.75)."""
     from soil_lab.calibrate import Target, calibrate
     runs = _fake_lab(monkeypatch, overlap=0.25)
     kt_true, mu_true = 500.0, 0.4
@@ -321,10 +335,44 @@ def test_calibration_stiffens_the_springs_until_the_overlaps_hold(monkeypatch):
     scales = [h["stiffness_scale"] for h in rec["history"]]
     assert scales[0] == 1.0 and all(x == pytest.approx(2.75) for x in scales[1:]), scales
     assert rec["status"] == "reached" and rec["result"]["stiffness_scale"] == pytest.approx(2.75)
-    assert runs[1:4] == [(800.0, 0.75), (1600.0, 0.75), (800.0, 1.5)]        # the probes again
+    assert runs[:3] == [(800.0, 0.75), (1600.0, 0.75), (800.0, 1.5)]        # the probes, once
     soil = rec["materials"]["soil"]
     assert soil["kn"] == pytest.approx(1200 * 2.75) and soil["eta_n"] == pytest.approx(1.3 * math.sqrt(2.75), rel=1e-5)
     assert soil["kt"] == pytest.approx(rec["result"]["kt"], rel=1e-5) and rec["time"] == {"dt": "auto"}
+
+
+def test_a_probe_over_the_bound_does_not_stiffen_the_springs(monkeypatch):
+    """The links press the elements (overlap 0.08 kt / 800 / s): the start (k_t 800: max 0.16) and
+    the target (k_t 500) keep the bound, the k_t x 2 probe (max 0.32) breaks it.  The probe is far
+    from the target, so the springs stay as they are and the search lands at s = 1 (stiffening for
+    the probe took the springs x 277 in 7 runs toward a band end, measured)."""
+    from soil_lab.calibrate import Target, calibrate
+    _fake_lab(monkeypatch, overlap=0.08, by_kt=True)
+    kt_true, mu_true = 500.0, 0.4
+    c_t = 2000.0 * (kt_true / 800) ** 0.8 * (mu_true / 0.75) ** 0.1
+    phi_t = math.degrees(math.atan(math.tan(math.radians(12.0)) * (kt_true / 800) ** -0.3 * (mu_true / 0.75) ** 0.4))
+    rec = calibrate(scene(), "soil", Target(phi_t, c_t), Plan(), max_runs=10, tolerance=0.01)
+    assert rec["history"][1]["overlap"]["max"] > 0.3                       # the probe broke it
+    assert {h["stiffness_scale"] for h in rec["history"]} == {1.0}
+    assert rec["status"] == "reached" and rec["result"]["kt"] == pytest.approx(kt_true, rel=0.05)
+
+
+def test_the_model_learns_what_the_springs_do_to_the_soil(monkeypatch):
+    """Stiffer springs raise c (s^0.3) and phi (tan phi s^0.1), as measured on the poured soil.  The
+    start breaks the bound (mean 0.25 / s), so the runs after it are at s = 2.75, where the start's
+    knobs give another soil; the model's log s terms (fitted once the runs determine them) carry the
+    search to the law's inverse at s = 2.75, within the tolerance and the bound."""
+    from soil_lab.calibrate import Target, calibrate
+    stiff = (0.3, 0.1)
+    _fake_lab(monkeypatch, overlap=0.25, stiff=stiff)
+    c_t, phi_t = 1500.0, 14.0
+    rec = calibrate(scene(), "soil", Target(phi_t, c_t), Plan(), max_runs=12, tolerance=0.01)
+    assert rec["status"] == "reached", [(h["kt"], h["mu"], h["stiffness_scale"]) for h in rec["history"]]
+    s = rec["result"]["stiffness_scale"]
+    assert s == pytest.approx(2.75) and rec["result"]["overlap"]["max"] <= 0.3
+    kt, mu = _law_inverse(c_t, phi_t, s, stiff=stiff)
+    assert rec["result"]["kt"] == pytest.approx(kt, rel=0.05) and rec["result"]["mu"] == pytest.approx(mu, rel=0.1)
+    assert rec["sensitivities"]["dlogc_dlogs"] == pytest.approx(0.3, abs=1e-6)
 
 
 def test_tool_calibration_steps_the_tool_friction_into_the_band(monkeypatch):
