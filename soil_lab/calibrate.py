@@ -44,6 +44,7 @@ from native_model import scene_from_dict
 
 from .lab import resolved, run_biaxial, run_interface, readings
 from .cell import wall_material
+from .fit import shown
 
 SPRINGS = ("kn", "ks", "kr")             # contact springs, scaled together (k_t is a knob of its own)
 DASHPOTS = ("eta_n", "eta_s", "eta_r")   # x sqrt(s): each contact's fraction of critical kept
@@ -186,9 +187,8 @@ def _say(progress, run, k):
     if progress:
         o = run["overlap"]
         print(f"[calibrate] run {k}: springs x {run['stiffness_scale']:.3g}, kt {run['kt']:.4g} N/m, "
-              f"{run['friction_knob']} {run[run['friction_knob']]:.4g}: phi {run['phi']['value']:.1f} deg [{run['phi']['ci95'][0]:.1f}, "
-              f"{run['phi']['ci95'][1]:.1f}], c {run['c']['value']:.0f} Pa [{run['c']['ci95'][0]:.0f}, "
-              f"{run['c']['ci95'][1]:.0f}], overlap mean {o['mean']:.3f} max {o['max']:.3f} "
+              f"{run['friction_knob']} {run[run['friction_knob']]:.4g}: phi {shown(run['phi'], '.1f', 'deg')}, "
+              f"c {shown(run['c'], '.0f', 'Pa')}, overlap mean {o['mean']:.3f} max {o['max']:.3f} "
               f"({run['lab_seconds']:.0f} s)", file=sys.stderr, flush=True)
 
 
@@ -293,9 +293,8 @@ def calibrate_tool(scene, material, soil, band, plan, max_runs=4, progress=False
         history.append(run)
         d = run["delta"]["value"]
         if progress:
-            print(f"[calibrate] tool run {len(history)}: mu {mu:.4g}: delta {d:.1f} deg "
-                  f"[{run['delta']['ci95'][0]:.1f}, {run['delta']['ci95'][1]:.1f}], adhesion "
-                  f"{run['adhesion']['value']:.0f} Pa", file=sys.stderr, flush=True)
+            print(f"[calibrate] tool run {len(history)}: mu {mu:.4g}: delta {shown(run['delta'], '.1f', 'deg')}, "
+                  f"adhesion {run['adhesion']['value']:.0f} Pa", file=sys.stderr, flush=True)
         if core[0] <= d <= core[1]:
             break
         t = [(h["mu"], math.tan(math.radians(h["delta"]["value"]))) for h in history]
@@ -349,8 +348,8 @@ def calibrate_friction(scene, material, phi_target, plan, max_runs=8, tolerance=
         history.append(run)
         phi = run["phi_c0"]["value"]
         if progress:
-            print(f"[calibrate] run {len(history)}: mu {mu:.4g}: phi {phi:.1f} deg "
-                  f"[{run['phi_c0']['ci95'][0]:.1f}, {run['phi_c0']['ci95'][1]:.1f}]", file=sys.stderr, flush=True)
+            print(f"[calibrate] run {len(history)}: mu {mu:.4g}: phi {shown(run['phi_c0'], '.1f', 'deg')}",
+                  file=sys.stderr, flush=True)
         if phi_within(phi, phi_target, tolerance):
             break
         if len(history) == 1:
@@ -385,10 +384,7 @@ def markdown(rec):
     and every lab run (what docs/ copy: python tools/readme_tables.py)."""
     t, r = rec["target"], rec["result"]
     fk = rec["knobs"][-1]
-
-    def ci(v, fmt):
-        lo, hi = v["ci95"]
-        return f"{v['value']:{fmt}} [{lo:{fmt}}, {hi:{fmt}}]"
+    ci = shown
     band = t.get("wall_friction_angle_band_deg")
     lines = [f"Target phi {t['friction_angle_deg']:g} deg, c {t['cohesion_pa']:g} Pa"
              + (f", delta {band[0]:g}-{band[1]:g} deg" if band else "")

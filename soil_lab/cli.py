@@ -96,17 +96,11 @@ def write_results(out, lab, curves):
 
 
 def summary_lines(lab):
-    def show(key, unit, fmt):
-        v = lab.get(key)
-        if v is None:
-            return None
-        lo, hi = v["ci95"]
-        ci = f" [{lo:{fmt}}, {hi:{fmt}}]" if math.isfinite(lo) else ""
-        return f"  {key:28s} {v['value']:{fmt}}{ci} {unit}"
+    from .fit import shown
     keys = [("friction_angle_deg", "deg", ".1f"), ("cohesion_pa", "Pa", ".0f"), ("tensile_strength_pa", "Pa", ".0f"),
             ("bulk_density", "kg/m^3", ".0f"), ("young_modulus_pa", "Pa", ".3g"),
             ("wall_friction_angle_deg", "deg", ".1f"), ("wall_adhesion_pa", "Pa", ".0f")]
-    return [x for x in (show(*k) for k in keys) if x]
+    return [f"  {key:28s} {shown(lab[key], fmt, unit)}" for key, unit, fmt in keys if lab.get(key) is not None]
 
 
 def _run(fn, scene_path):

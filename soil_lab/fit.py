@@ -19,6 +19,14 @@ def value(v, se, dof, source, n):
             "n": int(n), "from": source}
 
 
+def shown(v, fmt, unit=""):
+    """A reading as text: its value, the unit, its 95 % interval in brackets (left out when it is
+    not finite), e.g. ``27.0 deg [20.5, 33.5]``."""
+    lo, hi = v["ci95"]
+    u = f" {unit}" if unit else ""
+    return f"{v['value']:{fmt}}{u}" + (f" [{lo:{fmt}}, {hi:{fmt}}]" if math.isfinite(lo) and math.isfinite(hi) else "")
+
+
 def mean_value(xs, source):
     x = np.asarray(xs, float)
     n = len(x)
