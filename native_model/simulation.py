@@ -150,6 +150,7 @@ class Simulation:
         self.thread_buffers = thread_work(self.threads, n, kernel.NMEAS)
         self.steps_done = 0
         self.compile_seconds = None
+        self._entry_for = None              # (step loop, buffers, entry point): _entry_point
         check_budget(self)
         self._rebuild_now()
         self._check_initial_overlaps()
@@ -174,7 +175,24 @@ class Simulation:
         self.compile()
         if self.threads > 1:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        return kernel.advance_for(self.settings)(*self._loop_args(nsteps, measure, drift_last))
+        args = self._loop_args(nsteps, measure, drift_last)
+        return self._entry_point(args)(*args)
+
+    def _entry_point(self, args):
+        """The compiled step loop's own entry point, past Numba's dispatch: the dispatcher types all
+        18 arguments on every call (some 20 us a call, measured: most of a 16-element scene's step
+        when a row is recorded every step).  Looked up again whenever the loop changes (the
+        settings choose it) or a buffer is replaced (growth, a saved state), so the types it was
+        compiled for are always the arguments' own."""
+        step_loop = kernel.advance_for(self.settings)
+        buffers = args[:15]
+        held = self._entry_for
+        if held is None or held[0] is not step_loop or any(a is not b for a, b in zip(held[1], buffers)):
+            sig = tuple(numba.typeof(a) for a in args)
+            if sig not in step_loop.overloads:
+                step_loop.compile(sig)
+            self._entry_for = (step_loop, buffers, step_loop.overloads[sig].entry_point)
+        return self._entry_for[2]
 
     def _grow_for(self, status):
         need = int(self.ctrl[kernel.C_NEEDED])

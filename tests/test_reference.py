@@ -1,4 +1,6 @@
 """The Numba kernels against the slow plain-Python reference (tests/reference.py)."""
+import math
+
 import numpy as np
 import pytest
 
@@ -291,3 +293,43 @@ def test_the_machine_bound_is_a_two_thread_ratio():
                  machine_compute_2_over_1=1.9, machine_stream_2_over_1=1.6)]
     assert ("settle_2856: 2 threads / 1 thread = 1.50x (the machine meanwhile: a parallel loop in cache 1.60x, "
             "in registers 1.90x)") in report(rows)
+
+
+def test_the_step_loops_entry_point_gives_the_dispatchers_bits(monkeypatch):
+    """Simulation calls the compiled step loop's entry point past Numba's dispatch, looked up again
+    whenever a buffer is replaced.  A small bonded cut whose broken-link set starts at 4 slots (so it
+    grows inside the loop several times) gives the same bits through the entry point as through the
+    dispatcher, and the entry point was looked up again after a growth (the 18 arguments typed at
+    the compile, the first call and again)."""
+    import yaml
+    from pathlib import Path
+    import numba
+    import native_model.simulation as simulation
+    from native_model import kernel
+    from native_model.state import empty_broken
+    path = Path(__file__).resolve().parents[1] / "scenes" / "small" / "cut_bonded_yade.yaml"
+    d = yaml.safe_load(path.read_text())
+    monkeypatch.setattr(simulation, "empty_broken", lambda cap: empty_broken(4))
+    lookups = {"n": 0}
+    typeof = numba.typeof
+
+    def counting(x):
+        lookups["n"] += 1
+        return typeof(x)
+    runs = []
+    for past_dispatch in (True, False):
+        sim = Simulation(scene_from_dict(d, str(path)))
+        if not past_dispatch:
+            monkeypatch.setattr(simulation.Simulation, "_entry_point", lambda self, args: kernel.advance_for(self.settings))
+        else:
+            monkeypatch.setattr(simulation.numba, "typeof", counting)
+        runs.append((sim, sim.run()))
+        monkeypatch.setattr(simulation.numba, "typeof", typeof)
+    (a, ra), (b, rb) = runs
+    grown = int(math.log2(len(a.broken.keys) / 4))
+    assert grown >= 2 and lookups["n"] >= 18 * 3, (len(a.broken.keys), lookups)     # compile, first call, a growth
+    assert np.array_equal(a.particles.pos, b.particles.pos) and np.array_equal(a.particles.vel, b.particles.vel)
+    assert np.array_equal(a.broken.keys, b.broken.keys)
+    for key in ra.timeseries:
+        x, y = np.asarray(ra.timeseries[key]), np.asarray(rb.timeseries[key])
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), key
