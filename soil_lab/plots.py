@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .fit import shown  # noqa: E402
+from . import fit  # noqa: E402
 
 
 def _finish(fig, axes, path, legend=None):
@@ -63,7 +63,7 @@ def mohr_circles(lab, path):
         apex = coh["value"] / max(1e-9, math.tan(math.radians(phi["value"])))
         s = np.linspace(-max(0.0, min(ts, apex)), top, 50)
         ax.plot(s / 1e3, (coh["value"] + s * math.tan(math.radians(phi["value"]))) / 1e3, "k--",
-                label=f"Mohr-Coulomb: phi = {shown(phi, '.1f', 'deg')}, c = {shown(coh, '.0f', 'Pa')}")
+                label=f"Mohr-Coulomb: phi = {fit.shown(phi, '.1f', 'deg')}, c = {fit.shown(coh, '.0f', 'Pa')}")
     else:                                           # no line through the peaks: the circles alone
         title += " (no Mohr-Coulomb line: the peaks fall with the confining stress)"
     ax.set(xlabel="normal stress (kPa)", ylabel="shear stress (kPa)", title=title)
@@ -93,7 +93,7 @@ def interface_curves(curves, lab, path):
     d, ca = lab["wall_friction_angle_deg"], lab["wall_adhesion_pa"]
     s = np.linspace(0, max(t["sigma_n"] for t in tests), 20)
     b.plot(s, ca["value"] + s * math.tan(math.radians(d["value"])), "k--",
-           label=f"delta = {shown(d, '.1f', 'deg')}, c_a = {ca['value']:.0f} Pa")
+           label=f"delta = {fit.shown(d, '.1f', 'deg')}, c_a = {ca['value']:.0f} Pa")
     a.set(xlabel="slip (mm)", ylabel="tau / sigma_n", title="soil on the tool's material")
     b.set(xlabel="sigma_n (Pa)", ylabel="tau (Pa)", title="steady sliding")
     _finish(fig, (a, b), path, b)
