@@ -18,7 +18,10 @@ parameter set.  The search runs the lab's tests in a loop on the scene's materia
        log c = a0 + a1 log k_t + a2 log mu + a3 log s,   log tan(phi) = b0 + b1 log k_t + b2 log mu + b3 log s
    (least squares over every run; the s terms once the runs' stiffnesses determine them, the springs'
    stiffness raising both c and phi); a Newton step of that model toward the target at the present
-   s, the knobs held within [1/8, 8] of their start and each step within a factor of 4; stop
+   s, the knobs held within [1/8, 8] of their start and each step within a trust region: a factor
+   of 2 per knob, halved (in log) after a step that lands farther from the target than the best run
+   so far, down to 1.1 (a reading's own scatter is some +-5 deg and +-25 % on 4 packings a stress,
+   measured: a model fitted to a few such runs can ask for k_t / 4 and mu_r x 8 on noise alone); stop
    when a run within the bound has its phi within 20 x ``tolerance`` deg and its c within
    ``tolerance`` of the target (2 deg and 10 % at the default 0.1), or after ``max_runs``: the result
    is the run within the bound nearest the target, with its status ("reached" or "not reached", and
@@ -150,9 +153,10 @@ def miss(run, target):
     return math.hypot(dp, dc)
 
 
-def model_step(history, target, start, fk="mu", s=None):
+def model_step(history, target, start, fk="mu", s=None, limit=math.log(2.0)):
     """The next (k_t, friction knob ``fk``) at the springs' scale ``s`` (default the last run's): a
-    Newton step of the least-squares power-law model toward the target.  The model has log s as a
+    Newton step of the least-squares power-law model toward the target, each knob's step within
+    ``limit`` in log (the trust region).  The model has log s as a
     regressor once the runs' stiffnesses differ and determine its coefficient (full column rank);
     until then it takes c and phi as the stiffness leaves them."""
     ok = [h for h in history if h["c"]["value"] > 0 and 0 < h["phi"]["value"] < 89]
@@ -175,7 +179,7 @@ def model_step(history, target, start, fk="mu", s=None):
         dx = np.linalg.solve(J, want - now)
     except np.linalg.LinAlgError:
         dx = np.linalg.lstsq(J, want - now, rcond=None)[0]
-    dx = np.clip(dx, -math.log(4.0), math.log(4.0))
+    dx = np.clip(dx, -limit, limit)
     x = np.clip(x0 + dx, [math.log(start[0] / 8), math.log(start[1] / 8)], [math.log(start[0] * 8), math.log(start[1] * 8)])
     sens = {"dlogc_dlogkt": a[1], f"dlogc_dlog{fk}": a[2], "dlogtanphi_dlogkt": b[1], f"dlogtanphi_dlog{fk}": b[2]}
     if X.shape[1] == 4:
@@ -192,6 +196,9 @@ def _say(progress, run, k):
               f"({run['lab_seconds']:.0f} s)", file=sys.stderr, flush=True)
 
 
+TRUST_START, TRUST_MIN = math.log(2.0), math.log(1.1)   # the model step's region: a factor per knob
+
+
 def probes(kt, mu):
     """The three runs a model starts from: the start, k_t x 2, mu x 2."""
     return [(kt, mu), (2 * kt, mu), (kt, 2 * mu)]
@@ -206,17 +213,20 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
     m = scene.materials[material]
     start = start or (float(m["kt"]), float(m[friction_knob]))
     history, sens, s = [], None, float(stiffness)
-    tries = probes(*start)
+    tries, limit, stepped = probes(*start), TRUST_START, False
     while len(history) < max_runs:
         if tries:
-            kt, mu = tries.pop(0)
+            kt, mu, stepped = *tries.pop(0), False
         else:
-            kt, mu, sens = model_step(history, target, start, friction_knob, s)
+            kt, mu, sens = model_step(history, target, start, friction_knob, s, limit)
+            stepped = True
             last = history[-1]
             if (abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last[friction_knob])) < 1e-3
                     and s == last["stiffness_scale"]):
                 break                          # held at a bound: the model asks for more than the knobs give
         run = evaluate(scene, material, kt, mu, plan, s, friction_knob)
+        if stepped and miss(run, target) > min(miss(h, target) for h in history):
+            limit = max(0.5 * limit, TRUST_MIN)     # the model overshot: a smaller region
         history.append(run)
         _say(progress, run, len(history))
         over = over_bound(run, bound)

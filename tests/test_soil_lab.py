@@ -553,3 +553,34 @@ def test_seating_judges_the_window_mean_when_a_wall_chatters(monkeypatch):
     took = protocols.consolidate(cell, {"left": 1000.0}, 1e6, Settings(max_seat_time=0.05, seat_window=10))
     assert count["n"] == 10
     assert took == pytest.approx(10 * 50 * 1e-6)
+
+
+def test_the_model_steps_within_a_trust_region_that_shrinks_when_a_step_overshoots(monkeypatch):
+    """Readings as scattered as 4 packings give (c hardly moving with k_t over the probes) ask for a
+    far step; it is held to a factor of 2 per knob.  A step that lands farther from the target than
+    the best run so far halves the region (in log) for the next."""
+    import soil_lab.calibrate as cal
+    from soil_lab.calibrate import Target, calibrate, model_step
+    mk = lambda kt, mu, phi, c: {"kt": kt, "mu": mu, "stiffness_scale": 1.0, "phi": fit.value(phi, 0.1, 10, "", 12),
+                                 "c": fit.value(c, 5.0, 10, "", 12)}
+    runs = [mk(800.0, 0.75, 20.0, 2000.0), mk(1600.0, 0.75, 19.0, 2080.0), mk(800.0, 1.5, 24.0, 2010.0)]
+    kt, mu, _ = model_step(runs, Target(20.0, 1400.0), (800.0, 0.75))
+    assert kt == pytest.approx(800.0 / 2.0) and 0.75 / 2.0 <= mu <= 1.5          # the model asked for k_t / 1000
+    _fake_lab(monkeypatch)
+    evaluate, seen, limits = cal.evaluate, [], []
+
+    def overshooting(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
+        run = evaluate(scene, material, kt, mu, plan, stiffness, friction_knob)
+        seen.append(run)
+        if len(seen) == 4:                     # the first model step lands 15 deg off
+            run["phi"] = fit.value(run["phi"]["value"] + 15.0, 0.1, 10, "", 12)
+        return run
+    real_step = cal.model_step
+
+    def step(history, target, start, fk="mu", s=None, limit=math.log(2.0)):
+        limits.append(limit)
+        return real_step(history, target, start, fk, s, limit)
+    monkeypatch.setattr(cal, "evaluate", overshooting)
+    monkeypatch.setattr(cal, "model_step", step)
+    calibrate(scene(), "soil", Target(14.0, 1500.0), Plan(), max_runs=6, tolerance=0.01)
+    assert limits[0] == pytest.approx(math.log(2.0)) and limits[1] == pytest.approx(0.5 * math.log(2.0)), limits
