@@ -136,15 +136,36 @@ def reading_draws(lab, draws=1000, seed=0):
     return out
 
 
+def theory_drafts(lab, g, depth, draws):
+    """The equation's draft (N) at ``depth`` for each joint draw of the readings (``reading_draws``),
+    the nan draws (no wedge fits) left out."""
+    d = drafts(depth, draws["bulk_density"] * g, draws["phi_deg"], draws["c"], draws["delta_deg"], draws["c_a"],
+               width=lab["depth_m"])
+    return d[np.isfinite(d)]
+
+
 def draft_band(lab, g, depth, draws, level=0.95):
     """The equation's draft (N) at ``depth`` over joint draws of the readings (``reading_draws``): the
     (lo, hi) of the central ``level`` of the drafts they give (nan draws, where no wedge fits, left out)."""
-    d = drafts(depth, draws["bulk_density"] * g, draws["phi_deg"], draws["c"], draws["delta_deg"], draws["c_a"],
-               width=lab["depth_m"])
-    d = d[np.isfinite(d)]
+    d = theory_drafts(lab, g, depth, draws)
     if not len(d):
         return math.nan, math.nan
     lo, hi = np.quantile(d, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
+    return float(lo), float(hi)
+
+
+def ratio_interval(dem, theory, level=0.95, seed=0):
+    """The interval of (the DEM's mean draft) / (the equation's draft): the DEM's mean drawn from its
+    Student t over the packings ``dem`` (mean, s / sqrt(n), n - 1 degrees of freedom), each draw
+    paired with one of the equation's ``theory`` drafts (its joint draws of the lab's readings; the
+    two are independent: other samples, other runs); the central ``level`` of the ratios."""
+    dem = np.asarray([x for x in dem if math.isfinite(x)], float)
+    theory = np.asarray(theory, float)
+    if len(dem) < 2 or not len(theory):
+        return math.nan, math.nan
+    rng = np.random.default_rng(seed)
+    means = dem.mean() + dem.std(ddof=1) / math.sqrt(len(dem)) * rng.standard_t(len(dem) - 1, len(theory))
+    lo, hi = np.quantile(means / theory, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
     return float(lo), float(hi)
 
 

@@ -497,6 +497,27 @@ def test_theory_band_from_joint_draws_covers_the_true_draft_and_is_narrower_than
     assert hits >= 80, hits
 
 
+def test_ratio_interval_is_the_t_interval_over_a_fixed_theory_and_covers_the_true_ratio():
+    """Against an equation without scatter (every draw the same draft T) the ratio's interval is the
+    DEM mean's t interval over T (to the draws' Monte Carlo error, 2 %); with scatter on both sides
+    (4 packings about 60 N, the theory's draws lognormal about 100 N, 10 %) the 95 % interval holds
+    the true ratio 0.6 in at least 90 of 100 trials."""
+    from postprocess.stats import mean_ci
+    from soil_lab.theory import ratio_interval
+    dem = [52.0, 61.0, 58.0, 70.0]
+    mean, ci, _ = mean_ci(dem)
+    lo, hi = ratio_interval(dem, np.full(20000, 100.0))
+    assert lo == pytest.approx((mean - ci) / 100.0, rel=0.02) and hi == pytest.approx((mean + ci) / 100.0, rel=0.02)
+    rng = np.random.default_rng(3)
+    hits = 0
+    for trial in range(100):
+        d = rng.normal(60.0, 8.0, 4)
+        th = 100.0 * np.exp(rng.normal(0.0, 0.1) + rng.normal(0.0, 0.1, 2000))   # a lab read off by its own error
+        lo, hi = ratio_interval(d, th, seed=trial)
+        hits += lo <= 0.6 <= hi
+    assert hits >= 90, hits
+
+
 def test_a_packings_tests_start_from_copies_of_one_linked_sample(monkeypatch):
     """Every biaxial test of one packing starts from a copy of its sample seated and linked once (the
     next stress does not seat it again): the tests, curves and readings are the same to the last bit

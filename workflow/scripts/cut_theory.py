@@ -3,7 +3,9 @@ the DEM's draft per depth (mean and 95 % interval over the packings) beside the 
 soil's lab readings (soil_lab/theory.py); the fitted exponent of draft against depth, DEM and theory;
 a table (CSV, Markdown) and a plot.  The theory's 95 % band is that of the drafts over joint bootstrap
 draws of the lab's readings (the tests resampled within each stress, phi and c refitted together:
-soil_lab.theory.reading_draws), not the corners of their separate intervals.
+soil_lab.theory.reading_draws), not the corners of their separate intervals; the ratio DEM / theory
+has the interval of the DEM's mean (its t over the packings) drawn against those draws
+(soil_lab.theory.ratio_interval).
 
 The DEM's draft is its mean while the theory's failure wedge still fits in the block: from 5 % of
 the block's length past its edge (or the blade's first touch of the soil, if later) until the soil ahead of the blade is shorter than the wedge's
@@ -24,7 +26,8 @@ import pandas as pd  # noqa: E402
 from postprocess.analysis import cutting_window  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
 from postprocess.stats import mean_ci, t975  # noqa: E402
-from soil_lab.theory import blade_force, depth_exponent, draft_band, reading_draws  # noqa: E402
+from soil_lab.theory import (blade_force, depth_exponent, draft_band, ratio_interval, reading_draws,  # noqa: E402
+                             theory_drafts)
 
 KEY = "blade.depth"
 DRAWS = 2000          # bootstrap draws of the lab's readings for the theory's 95 % band
@@ -96,6 +99,7 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
         lo, hi = draft_band(lab, g, d, draws)
         sel = per_run[np.isclose(per_run["depth"], d)]
         mean, ci, n = mean_ci(sel["draft"].tolist())
+        r_lo, r_hi = ratio_interval(sel["draft"].tolist(), theory_drafts(lab, g, d, draws))
         dem.append((d, mean, ci))
         rows.append({"sweep": sweep, "depth": d, "n_seeds": n, "dem_draft": mean, "dem_ci95": ci,
                      "model_depth_m": lab["depth_m"], "dem_draft_per_m": mean / lab["depth_m"],
@@ -103,7 +107,8 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
                      "window_end_x": float(sel["window_end"].iloc[0]),
                      "dem_whole_cut_draft": r["mean_draft_mean"], "dem_whole_cut_ci95": r["mean_draft_ci95"],
                      "theory_draft": th["draft"], "theory_low": lo, "theory_high": hi,
-                     "dem_over_theory": mean / th["draft"], "failure_plane_deg": th["beta_deg"],
+                     "dem_over_theory": mean / th["draft"], "dem_over_theory_low": r_lo,
+                     "dem_over_theory_high": r_hi, "failure_plane_deg": th["beta_deg"],
                      **inputs(lab, g)})
     ok = per_run[np.isfinite(per_run["draft"]) & (per_run["draft"] > 0)]
     b, se = depth_exponent(ok["depth"], ok["draft"]) if len(ok) >= 2 else (math.nan, math.nan)
@@ -135,12 +140,12 @@ out.to_csv(snakemake.output.table, index=False)
 ex = pd.DataFrame(exps)
 ex.to_csv(snakemake.output.exponents, index=False)
 lines = ["| sweep | depth (mm) | DEM draft while the wedge fits (N) | whole-cut mean (N) | theory (N) [95 %, joint draws] "
-         "| DEM / theory |", "|---|---|---|---|---|---|"]
+         "| DEM / theory [95 %] |", "|---|---|---|---|---|---|"]
 for r in rows:
     lines.append(f"| {r['sweep']} | {1e3 * r['depth']:.0f} | {r['dem_draft']:.3g} +- {r['dem_ci95']:.2g} "
                  f"({r['n_seeds']} packings) | {r['dem_whole_cut_draft']:.3g} +- {r['dem_whole_cut_ci95']:.2g} "
                  f"| {r['theory_draft']:.3g} [{r['theory_low']:.3g}, {r['theory_high']:.3g}] "
-                 f"| {r['dem_over_theory']:.2f} |")
+                 f"| {r['dem_over_theory']:.2f} [{r['dem_over_theory_low']:.2f}, {r['dem_over_theory_high']:.2f}] |")
 lines += ["", f"The same drafts per metre of blade width (a 2D force is spread over the model's depth, "
           f"{1e3 * rows[0]['model_depth_m']:g} mm here), and what a {1e3 * NARROW:g} mm blade would draw if the soil "
           "failed in plane strain across its width only (a narrow tine draws more: the soil fails to its sides too, "
