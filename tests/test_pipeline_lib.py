@@ -1,6 +1,8 @@
 """The pipeline's logic (workflow/lib, imported as ``pipeline``) without Snakemake: scene ids, packings,
 sweep variants, shared consolidations, which engine runs what, the studies' checks and runs."""
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -107,6 +109,20 @@ def test_the_theory_study_is_checked_against_the_sweeps():
         with pytest.raises(ConfigError, match=msg):
             studies.check_theory(theory, sweeps)
     assert studies.lab_options({"pressures": [500, 1000.0], "samples": 2}) == "--pressures 500,1000 --samples 2"
+    assert studies.lab_options({"seat_window": 10}) == "--seat-window 10"
+
+
+def test_every_lab_option_of_the_config_is_an_option_of_the_lab_and_of_the_schema():
+    """A theory study's lab options become soil_lab's flags: each flag is one the lab's parser knows,
+    and each key one the config schema lets through (a key missing from either is refused late, in
+    the lab's job, or early, as unknown)."""
+    help_text = subprocess.run([sys.executable, "-m", "soil_lab", "x.yaml", "--help"], capture_output=True,
+                               text=True, cwd=ROOT).stdout
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    lab = schema["properties"]["studies"]["properties"]["theory"]["additionalProperties"]["properties"]["lab"]
+    assert set(lab["properties"]) == set(studies.LAB_OPTIONS)
+    for key, flag in studies.LAB_OPTIONS.items():
+        assert flag in help_text, (key, flag)
 
 
 def test_the_work_precision_runs_and_the_targets_of_the_default_config():
