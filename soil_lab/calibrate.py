@@ -204,11 +204,33 @@ def probes(kt, mu):
     return [(kt, mu), (2 * kt, mu), (kt, 2 * mu)]
 
 
+def verification(scene, material, best, target, plan, samples, friction_knob="mu", progress=False,
+                 bound=OverlapBound()):
+    """The soil found, read again on ``samples`` packings a stress the search never saw (the seeds
+    after its own): verified when the target lies within both of this reading's 95 % intervals and
+    its overlaps keep the bound.  A
+    search's point estimates on 4 packings a stress scatter by more than its tolerance (+-5 to +-12
+    deg, measured), so landing inside the tolerance can be luck: the band's dry end read 35.5 deg on
+    the search's 4 packings and 29.5 [25.7, 33.3] deg on 8 others."""
+    p = replace(plan, samples=samples, first_seed=plan.first_seed + plan.samples)
+    run = evaluate(scene, material, best["kt"], best[friction_knob], p, best["stiffness_scale"], friction_knob)
+    run["seeds"], run["samples"] = [p.first_seed, p.first_seed + samples - 1], samples
+    run["verified"] = bool(all(v["ci95"][0] <= want <= v["ci95"][1]
+                               for v, want in ((run["phi"], target.phi_deg), (run["c"], target.c_pa)))
+                           and over_bound(run, bound) <= 1.0)
+    if progress:
+        print(f"[calibrate] verification on seeds {run['seeds'][0]}-{run['seeds'][1]}: phi "
+              f"{shown(run['phi'], '.1f', 'deg')}, c {shown(run['c'], '.0f', 'Pa')}: "
+              f"{'verified' if run['verified'] else 'the target is outside'}", file=sys.stderr, flush=True)
+    return run
+
+
 def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progress=False, stiffness=1.0,
-              bound=OverlapBound(), start=None, tool_runs=4, friction_knob="mu"):
+              bound=OverlapBound(), start=None, tool_runs=4, friction_knob="mu", verify=0):
     """Search the springs' stiffness (for the overlap bound), k_t and the friction knob (mu, or mu_r:
-    for phi and c) and the tool's mu (for delta in its band); returns the record (history, result,
-    status)."""
+    for phi and c) and the tool's mu (for delta in its band); with ``verify`` > 0 the soil found is
+    read again on that many other packings a stress (``verification``) and counts as reached only
+    if the target is inside that reading's intervals.  Returns the record (history, result, status)."""
     t0 = time.perf_counter()
     m = scene.materials[material]
     start = start or (float(m["kt"]), float(m[friction_knob]))
@@ -259,6 +281,15 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
            "result": {"stiffness_scale": best["stiffness_scale"], "kt": best["kt"], friction_knob: best[friction_knob],
                       "friction_angle_deg": best["phi"], "cohesion_pa": best["c"], "overlap": best["overlap"]},
            "sensitivities": sens, "history": history}
+    if reached and verify > 0:
+        check = verification(scene, material, best, target, plan, verify, friction_knob, progress, bound)
+        rec["verification"] = check
+        if not check["verified"]:
+            rec["status"] = "not reached"
+            rec["why"] = (f"the search's run read phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa "
+                          f"on its {plan.samples} packings a stress; on {verify} others the soil reads phi "
+                          f"{shown(check['phi'], '.1f', 'deg')}, c {shown(check['c'], '.0f', 'Pa')}: the target "
+                          "is outside (more packings a stress in the search: --samples)")
     if target.delta_band:
         tool = calibrate_tool(scene, material, best, target.delta_band, plan, tool_runs, progress, friction_knob)
         rec["tool"] = tool
@@ -412,6 +443,13 @@ def markdown(rec):
         lines.append(f"| run {k}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {ci(h['phi'], '.1f')} "
                      f"| {ci(h['c'], '.0f')} | {h['overlap']['mean']:.3f} / {h['overlap']['max']:.3f} "
                      f"| {h['lab_seconds']:.0f} |")
+    v = rec.get("verification")
+    if v:
+        lines += ["", f"Verification on {v['samples']} other packings a stress (seeds {v['seeds'][0]}-{v['seeds'][1]}), "
+                  f"the result's knobs: phi {ci(v['phi'], '.1f')} deg, c {ci(v['c'], '.0f')} Pa, overlaps "
+                  f"{v['overlap']['mean']:.3f} / {v['overlap']['max']:.3f}: "
+                  + ("**verified** (the target inside both intervals)." if v["verified"]
+                     else "**the target is outside** (or the overlaps past the bound).")]
     if rec.get("tool"):
         lines += ["", "| interface run | tool mu | delta (deg) [95 %] | adhesion c_a (Pa) [95 %] |", "|---|---|---|---|"]
         for k, h in enumerate(rec["tool"]["history"], 1):

@@ -157,6 +157,9 @@ def calibrate_main(argv, prog):
                     "the triaxial convention of ASTM D4767)")
     ap.add_argument("--rate", type=float, default=0.25, help="axial strain rate (1/s, default 0.25)")
     _seat_window_option(ap)
+    ap.add_argument("--verify", type=int, default=8,
+                    help="read the soil found again on this many other packings a stress (default 8; 0: no "
+                    "check): reached only if the target is inside that reading's 95 %% intervals")
     ap.add_argument("--tolerance", type=float, default=0.1,
                     help="stop when c is within this fraction and phi within 20 x it in deg (default 0.1: 10 %%, 2 deg)")
     ap.add_argument("--quiet", action="store_true")
@@ -176,6 +179,8 @@ def calibrate_main(argv, prog):
             raise SceneError(s, "--max-runs", f"{args.max_runs}: the search needs 3 runs to start", "give 3 to 50")
         if args.samples < 1 or args.samples > 30:
             raise SceneError(s, "--samples", f"{args.samples} is not between 1 and 30", "give --samples 4, say")
+        if not 0 <= args.verify <= 30:
+            raise SceneError(s, "--verify", f"{args.verify} is not between 0 and 30", "give --verify 8, or 0: no check")
         band = _numbers(args.delta, "--delta", s, 2) if args.delta else None
         if band and not (band[0] < band[1] < 89):
             raise SceneError(s, "--delta", f"{args.delta!r} is not a band LO,HI of angles", "e.g. --delta 11,21")
@@ -207,7 +212,7 @@ def calibrate_main(argv, prog):
         if linked:
             rec = calibrate(scene, args.material, Target(args.phi, args.c, band), plan, args.max_runs, args.tolerance,
                             progress=not args.quiet, stiffness=scale, bound=bound, start=start,
-                            friction_knob=args.friction_knob)
+                            friction_knob=args.friction_knob, verify=args.verify)
         else:
             rec = calibrate_friction(scene, args.material, args.phi, plan, args.max_runs, args.tolerance,
                                      progress=not args.quiet)

@@ -28,7 +28,8 @@ class Plan:
     """What the lab runs (SI units)."""
     material: str = "soil"
     pressures: Optional[Tuple[float, ...]] = None   # Pa, confining and normal; None: 0.5, 1, 2 x the seat
-    samples: int = 3                      # packings (seeds 1 ... samples) per pressure
+    samples: int = 3                      # packings (seeds first_seed ... first_seed + samples - 1) per pressure
+    first_seed: int = 1
     size: Tuple[float, float] = (0.04, 0.08)   # m, biaxial and tension sample (width, height)
     rate: float = 0.25                    # 1/s, axial strain rate of the biaxial tests
     rate_check: float = 0.5               # the second rate, a fraction of ``rate`` (one sample a pressure; 0: none)
@@ -78,7 +79,7 @@ def deterministic(scene, plan):
 
 
 def seeds(scene, plan):
-    return [1] if deterministic(scene, plan) else list(range(1, plan.samples + 1))
+    return [plan.first_seed] if deterministic(scene, plan) else list(range(plan.first_seed, plan.first_seed + plan.samples))
 
 
 def _say(progress, text):

@@ -605,3 +605,36 @@ def test_the_model_steps_within_a_trust_region_that_shrinks_when_a_step_overshoo
     monkeypatch.setattr(cal, "model_step", step)
     calibrate(scene(), "soil", Target(14.0, 1500.0), Plan(), max_runs=6, tolerance=0.01)
     assert limits[0] == pytest.approx(math.log(2.0)) and limits[1] == pytest.approx(0.5 * math.log(2.0)), limits
+
+
+def test_a_soil_found_on_lucky_packings_fails_its_verification(monkeypatch):
+    """The search's packings read the known law; other packings read phi 8 deg higher (as the band's
+    dry end did: 35.5 deg on the search's 4 packings, 29.5 [25.7, 33.3] on 8 others).  With verify 8
+    the soil found is read on seeds 4-11 (after the search's 1-3): the target is outside that
+    reading, so the record says "not reached" and why; where other packings read alike it is
+    verified, and the Markdown says which."""
+    import soil_lab.calibrate as cal
+    from soil_lab.calibrate import Target, calibrate, markdown
+    _fake_lab(monkeypatch)
+    law, plans = cal.evaluate, []
+
+    def packings(shift):
+        def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
+            plans.append(plan)
+            run = law(scene, material, kt, mu, plan, stiffness, friction_knob)
+            if plan.first_seed > 1:
+                run["phi"] = fit.value(run["phi"]["value"] + shift, 0.1, 10, "", 12)
+            return run
+        return evaluate
+    c_t = 2000.0 * (500 / 800) ** 0.8 * (0.4 / 0.75) ** 0.1
+    phi_t = math.degrees(math.atan(math.tan(math.radians(12.0)) * (500 / 800) ** -0.3 * (0.4 / 0.75) ** 0.4))
+    for shift, verified in ((8.0, False), (0.0, True)):
+        plans.clear()
+        monkeypatch.setattr(cal, "evaluate", packings(shift))
+        rec = calibrate(scene(), "soil", Target(phi_t, c_t), Plan(), max_runs=10, tolerance=0.01, verify=8)
+        v = rec["verification"]
+        assert plans[-1].first_seed == 4 and plans[-1].samples == 8 and v["seeds"] == [4, 11]
+        assert all(p.first_seed == 1 and p.samples == 3 for p in plans[:-1])
+        assert v["verified"] is verified and (rec["status"] == "reached") is verified
+        assert verified or "outside" in rec["why"]
+        assert ("**verified**" in markdown({**rec, "command": ""})) is verified
