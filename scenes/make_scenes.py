@@ -232,7 +232,9 @@ WHEAT = {"architecture": "cplantbox", "material": "root", "parameters": "wheat.x
 
 
 def sandy_loam():
-    """folder -> {name -> scene dict}: the paper's cuts on each calibrated soil whose record exists.
+    """folder -> {name -> scene dict}: the paper's cuts on each calibrated soil whose record exists (a
+    band end's once its record is verified; the target's was checked by the pipeline's 8-packing lab,
+    docs/sandy_loam.md).
     The target soil: simple soil, straight roots 8, 12, 20 mm apart at 0.4 m/s, the 12 mm roots at
     0.8 m/s, and a grown wheat mat (14 days); the band's ends: simple soil and the 12 mm roots."""
     out = {}
@@ -241,6 +243,8 @@ def sandy_loam():
         if not path.is_file():
             continue
         rec = json.loads(path.read_text())
+        if soil != "target" and not (rec["status"] == "reached" and rec.get("verification", {}).get("verified")):
+            continue      # a band end's soil is cut once it is verified on other packings (calibrate --verify)
         scenes = {"simple_soil": sandy_loam_scene("simple_soil", rec),
                   "root12_v04": sandy_loam_scene("root12_v04", rec, roots=12.0e-3)}
         if soil == "target":
