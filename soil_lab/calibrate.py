@@ -135,6 +135,11 @@ def phi_within(phi, target, tolerance):
     return abs(phi - target) <= 20.0 * tolerance
 
 
+def target_inside(run, target):
+    """The target's phi and c each within the run's 95 % interval."""
+    return all(v["ci95"][0] <= want <= v["ci95"][1] for v, want in ((run["phi"], target.phi_deg), (run["c"], target.c_pa)))
+
+
 def over_bound(run, bound):
     """How far the run's overlaps exceed the bound (> 1: by that factor; nan overlaps: not judged)."""
     o = run.get("overlap", {})
@@ -215,9 +220,7 @@ def verification(scene, material, best, target, plan, samples, friction_knob="mu
     p = replace(plan, samples=samples, first_seed=plan.first_seed + plan.samples)
     run = evaluate(scene, material, best["kt"], best[friction_knob], p, best["stiffness_scale"], friction_knob)
     run["seeds"], run["samples"] = [p.first_seed, p.first_seed + samples - 1], samples
-    run["verified"] = bool(all(v["ci95"][0] <= want <= v["ci95"][1]
-                               for v, want in ((run["phi"], target.phi_deg), (run["c"], target.c_pa)))
-                           and over_bound(run, bound) <= 1.0)
+    run["verified"] = bool(target_inside(run, target) and over_bound(run, bound) <= 1.0)
     if progress:
         print(f"[calibrate] verification on seeds {run['seeds'][0]}-{run['seeds'][1]}: phi "
               f"{shown(run['phi'], '.1f', 'deg')}, c {shown(run['c'], '.0f', 'Pa')}: "
@@ -247,12 +250,13 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
                     and s == last["stiffness_scale"]):
                 break                          # held at a bound: the model asks for more than the knobs give
         run = evaluate(scene, material, kt, mu, plan, s, friction_knob)
-        if stepped and miss(run, target) > min(miss(h, target) for h in history):
+        nearest = miss(run, target) <= min((miss(h, target) for h in history), default=math.inf)
+        if stepped and not nearest:
             limit = max(0.5 * limit, TRUST_MIN)     # the model overshot: a smaller region
         history.append(run)
         _say(progress, run, len(history))
         over = over_bound(run, bound)
-        if over > 1.0 and (inside(run, target, tolerance) or miss(run, target) <= min(miss(h, target) for h in history)):
+        if over > 1.0 and (nearest or inside(run, target, tolerance)):
             s *= 1.1 * over                    # the candidate's springs too soft: stiffer from here on
             continue
         if over <= 1.0 and inside(run, target, tolerance):
@@ -265,8 +269,6 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
         why = (f"the nearest run (phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa, overlaps "
                f"{best['overlap']['mean']:.3f} / {best['overlap']['max']:.3f}) misses the target within "
                f"{len(history)} lab runs; the sensitivities below say which knob does not move what")
-    in_ci = all(v["ci95"][0] <= want <= v["ci95"][1]
-                for v, want in ((best["phi"], target.phi_deg), (best["c"], target.c_pa)))
     materials = stiffened_materials(scene.raw["materials"], best["stiffness_scale"])
     materials[material].update({"kt": best["kt"], friction_knob: best[friction_knob]})
     rec = {"target": {"friction_angle_deg": target.phi_deg, "cohesion_pa": target.c_pa,
@@ -277,7 +279,7 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
            "plan": {"pressures": list(resolved(scene, plan).pressures), "samples": plan.samples,
                     "size": list(plan.size), "strain_max": plan.strain_max, "rate": plan.rate},
            "lab_runs": len(history), "status": "reached" if reached else "not reached", "why": why,
-           "target_within_95_percent_interval": in_ci,
+           "target_within_95_percent_interval": target_inside(best, target),
            "result": {"stiffness_scale": best["stiffness_scale"], "kt": best["kt"], friction_knob: best[friction_knob],
                       "friction_angle_deg": best["phi"], "cohesion_pa": best["c"], "overlap": best["overlap"]},
            "sensitivities": sens, "history": history}
@@ -425,7 +427,6 @@ def markdown(rec):
     and every lab run (what docs/ copy: python tools/readme_tables.py)."""
     t, r = rec["target"], rec["result"]
     fk = rec["knobs"][-1]
-    ci = shown
     band = t.get("wall_friction_angle_band_deg")
     lines = [f"Target phi {t['friction_angle_deg']:g} deg, c {t['cohesion_pa']:g} Pa"
              + (f", delta {band[0]:g}-{band[1]:g} deg" if band else "")
@@ -440,20 +441,20 @@ def markdown(rec):
     for k, h in enumerate(rec["history"], 1):
         mark = " **result**" if (h["kt"] == r["kt"] and h[fk] == r[fk]
                                  and h["stiffness_scale"] == r["stiffness_scale"]) else ""
-        lines.append(f"| run {k}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {ci(h['phi'], '.1f')} "
-                     f"| {ci(h['c'], '.0f')} | {h['overlap']['mean']:.3f} / {h['overlap']['max']:.3f} "
+        lines.append(f"| run {k}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {shown(h['phi'], '.1f')} "
+                     f"| {shown(h['c'], '.0f')} | {h['overlap']['mean']:.3f} / {h['overlap']['max']:.3f} "
                      f"| {h['lab_seconds']:.0f} |")
     v = rec.get("verification")
     if v:
         lines += ["", f"Verification on {v['samples']} other packings a stress (seeds {v['seeds'][0]}-{v['seeds'][1]}), "
-                  f"the result's knobs: phi {ci(v['phi'], '.1f')} deg, c {ci(v['c'], '.0f')} Pa, overlaps "
+                  f"the result's knobs: phi {shown(v['phi'], '.1f')} deg, c {shown(v['c'], '.0f')} Pa, overlaps "
                   f"{v['overlap']['mean']:.3f} / {v['overlap']['max']:.3f}: "
                   + ("**verified** (the target inside both intervals)." if v["verified"]
                      else "**the target is outside** (or the overlaps past the bound).")]
     if rec.get("tool"):
         lines += ["", "| interface run | tool mu | delta (deg) [95 %] | adhesion c_a (Pa) [95 %] |", "|---|---|---|---|"]
         for k, h in enumerate(rec["tool"]["history"], 1):
-            lines.append(f"| {k} | {h['mu']:.3g} | {ci(h['delta'], '.1f')} | {ci(h['adhesion'], '.0f')} |")
+            lines.append(f"| {k} | {h['mu']:.3g} | {shown(h['delta'], '.1f')} | {shown(h['adhesion'], '.0f')} |")
     p = rec["plan"]
     lines += ["", f"Each lab run: biaxial tests at {', '.join(f'{x / 1e3:g}' for x in p['pressures'])} kPa, "
               f"{p['samples']} packings (seeds 1-{p['samples']}) a stress, samples {1e3 * p['size'][0]:g} x "

@@ -9,6 +9,7 @@
 Compression is positive.  Strains are nominal (of the dimensions at the test's start).
 """
 import math
+from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
@@ -89,7 +90,7 @@ def consolidate(cell, targets, modulus, st):
     """Servo the platens in ``targets`` (name -> Pa; the others stay put) until each reads its
     stress within ``st.tolerance`` for ``st.hold`` intervals (each reading the mean over the last
     ``st.seat_window`` intervals).  Returns the seconds it took."""
-    t0, good, integral, recent = cell.t, 0, {}, []
+    t0, good, integral, recent = cell.t, 0, {}, deque(maxlen=st.seat_window)
     tol_pa = {n: st.tolerance * max(p, 1e-12) for n, p in targets.items()}
     while good < st.hold:
         if cell.t - t0 > st.max_seat_time:
@@ -97,8 +98,8 @@ def consolidate(cell, targets, modulus, st):
                             f"{ {n: round(p, 1) for n, p in targets.items()} } Pa within {st.max_seat_time:g} s"
                             + ("" if st.seat_window > 1 else " (a stiff sample's chattering wall: try --seat-window 10)"))
         _, s = _interval(cell, targets, modulus, st, integral)
-        recent = (recent + [s])[-st.seat_window:]
-        read = s if st.seat_window == 1 else {n: sum(r[n] for r in recent) / len(recent) for n in targets}
+        recent.append(s)
+        read = {n: sum(r[n] for r in recent) / len(recent) for n in targets}     # one interval: its own reading
         good = good + 1 if all(abs(read[n] - p) <= tol_pa[n] for n, p in targets.items()) else 0
     for n in targets:
         cell.set_velocity(n, 0.0, 0.0)
