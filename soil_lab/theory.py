@@ -147,10 +147,14 @@ def theory_drafts(lab, g, depth, draws):
 def draft_band(lab, g, depth, draws, level=0.95):
     """The equation's draft (N) at ``depth`` over joint draws of the readings (``reading_draws``): the
     (lo, hi) of the central ``level`` of the drafts they give (nan draws, where no wedge fits, left out)."""
-    d = theory_drafts(lab, g, depth, draws)
-    if not len(d):
+    return central(theory_drafts(lab, g, depth, draws), level)
+
+
+def central(values, level=0.95):
+    """(lo, hi) of the central ``level`` of ``values`` (nan, nan for none)."""
+    if not len(values):
         return math.nan, math.nan
-    lo, hi = np.quantile(d, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
+    lo, hi = np.quantile(values, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
     return float(lo), float(hi)
 
 
@@ -165,8 +169,7 @@ def ratio_interval(dem, theory, level=0.95, seed=0):
         return math.nan, math.nan
     rng = np.random.default_rng(seed)
     means = dem.mean() + dem.std(ddof=1) / math.sqrt(len(dem)) * rng.standard_t(len(dem) - 1, len(theory))
-    lo, hi = np.quantile(means / theory, [(1.0 - level) / 2.0, (1.0 + level) / 2.0])
-    return float(lo), float(hi)
+    return central(means / theory, level)
 
 
 def depth_exponent(depths, drafts):

@@ -26,8 +26,9 @@ import pandas as pd  # noqa: E402
 from postprocess.analysis import cutting_window  # noqa: E402
 from postprocess.io import load_run  # noqa: E402
 from postprocess.stats import mean_ci, t975  # noqa: E402
-from soil_lab.theory import (blade_force, depth_exponent, draft_band, ratio_interval, reading_draws,  # noqa: E402
-                             theory_drafts)
+from soil_lab.fit import shown  # noqa: E402
+from soil_lab.theory import (blade_force, central, depth_exponent, draft_band, ratio_interval,  # noqa: E402
+                             reading_draws, theory_drafts)
 
 KEY = "blade.depth"
 DRAWS = 2000          # bootstrap draws of the lab's readings for the theory's 95 % band
@@ -96,10 +97,11 @@ for k, (sweep, summ_f, table_f, lab_f, g) in enumerate(zip(snakemake.params.swee
     for _, r in summ.iterrows():
         d = float(r[KEY])
         th = theory_draft(lab, g, d)
-        lo, hi = draft_band(lab, g, d, draws)
+        th_draws = theory_drafts(lab, g, d, draws)
+        lo, hi = central(th_draws)
         sel = per_run[np.isclose(per_run["depth"], d)]
         mean, ci, n = mean_ci(sel["draft"].tolist())
-        r_lo, r_hi = ratio_interval(sel["draft"].tolist(), theory_drafts(lab, g, d, draws))
+        r_lo, r_hi = ratio_interval(sel["draft"].tolist(), th_draws)
         dem.append((d, mean, ci))
         rows.append({"sweep": sweep, "depth": d, "n_seeds": n, "dem_draft": mean, "dem_ci95": ci,
                      "model_depth_m": lab["depth_m"], "dem_draft_per_m": mean / lab["depth_m"],
@@ -181,9 +183,7 @@ for key, name, fmt in READINGS:
         if v is None:
             cells.append("-")
             continue
-        lo, hi = v["ci95"]
-        ci = f" [{lo:{fmt}}, {hi:{fmt}}]" if math.isfinite(lo) and v["n"] else ""
-        cells.append(f"{v['value']:{fmt}}{ci}")
+        cells.append(shown(v, fmt) if v["n"] else f"{v['value']:{fmt}}")
     lines.append(f"| {name} | " + " | ".join(cells) + " |")
 lines.append("")
 lines.append("Lab runs: " + "; ".join(f"{s}: {len(l['tests']['biaxial'])} biaxial, {len(l['tests']['tension'])} tension, "
