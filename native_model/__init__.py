@@ -1,9 +1,10 @@
-"""Native modified-DEM engine for root-matted soil cutting (2D, NumPy + Numba).
+"""Native modified-DEM engine for root-matted soil cutting (2D disks and 3D spheres, NumPy + Numba).
 
 Public API (``__all__``; the soil lab, the studies, the benchmarks and the pipeline use only this):
     load_scene(path) -> Scene          validate a scene file (SceneError on bad input)
     scene_from_dict(d, source)         the same from a dict; read_yaml(path) the file as a dict
     Simulation(scene).run(out_dir)     run it; RunResult with the time series
+    Simulation3D(scene).run(out_dir)   the same for a ``dimensions: 3`` scene (spheres, planes, meshes)
     resolved_scene(scene)              every element and parameter as JSON (the YADE/LIGGGHTS adapters)
     signature(scene)                   the hash a saved state is keyed on (what shapes it before the cut)
     form_links(sim, tol), remove_walls(sim, walls)   the stage actions a driver outside the engine uses
@@ -24,9 +25,10 @@ from .run import form_links, remove_walls, signature  # noqa: E402
 from .sanity import energy_residual, packing_state  # noqa: E402
 from .scene import Scene, load_scene, read_yaml, scene_from_dict  # noqa: E402
 from .simulation import Simulation  # noqa: E402
+from .simulation3d import Simulation3D  # noqa: E402
 
 __all__ = ["SceneError", "UnstableRun", "Scene", "load_scene", "scene_from_dict", "read_yaml",
-           "Simulation", "RunResult", "resolved_scene", "signature", "form_links", "remove_walls",
+           "Simulation", "Simulation3D", "RunResult", "resolved_scene", "signature", "form_links", "remove_walls",
            "energy_residual", "packing_state", "builders", "params", "scene_keys", "__version__"]
 
 # the engine's own rooms that the benchmarks time directly (nothing else outside the engine uses them)

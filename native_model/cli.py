@@ -24,7 +24,10 @@ from .errors import SceneError, UnstableRun
 def _load(path, allow_unstable_dt=False, progress=False, threads=1):
     from .scene import load_scene
     from .simulation import Simulation
-    return Simulation(load_scene(path), allow_unstable_dt=allow_unstable_dt, progress=progress, threads=threads)
+    from .simulation3d import Simulation3D
+    scene = load_scene(path)
+    engine = Simulation3D if getattr(scene, "dimensions", 2) == 3 else Simulation
+    return engine(scene, allow_unstable_dt=allow_unstable_dt, progress=progress, threads=threads)
 
 
 def _check_threads(args):
@@ -45,12 +48,20 @@ def cmd_run(args):
     sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet, threads=args.threads)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
-    if args.consolidate_only:
+    if getattr(sim.scene, "dimensions", 2) == 3:
+        for flag, given in (("--consolidate-only", args.consolidate_only), ("--save-state", args.save_state),
+                            ("--resume", args.resume)):
+            if given:
+                raise SceneError(args.scene, flag, "a 3D run has no stages to save or resume yet",
+                                 f"leave {flag} out for a 3D scene")
+        res = sim.run(args.out)
+    elif args.consolidate_only:
         sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
         if not args.quiet:
             print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
         return 0
-    res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
+    else:
+        res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "

@@ -130,7 +130,7 @@ def grow(lst, cap):
     cap = max(int(cap), 2 * len(lst[0]))
     out = []
     for arr in lst[:-1]:
-        new = np.zeros(cap, arr.dtype)
+        new = np.zeros((cap,) + arr.shape[1:], arr.dtype)     # (cap,) or (cap, 3): a 3D list's vectors
         new[:len(arr)] = arr
         out.append(new)
     out.append(lst[-1].copy())

@@ -8,13 +8,17 @@ against a wall, in this order (paper eqs. 1-7):
 4. the force on the first body from the normal and tangential forces along (nx, ny).
 
 Pairs and walls differ only in what they do around it (moment arms, links, one contact per wall
-body).  The functions are inlined into their callers by Numba; they take and return scalars, so
-a 3D kernel keeps the sequence and supplies its vector tangential step.
+body).  The functions are inlined into their callers by Numba; they take and return scalars.
+The 3D kernel (``kernel3d/``) runs the same sequence, ``compressed_contact_3d``: the normal law is
+the same function, the tangential spring and a bond's shear are their vector forms (the spring
+carried from the last step first turned into the new tangent plane, ``tangent_history``).
 """
 from ..jit import njit, njit_inline
-from ..laws.bond import bond_shear
+import math
+
+from ..laws.bond import bond_shear, bond_shear_3d
 from ..laws.normal import normal_spring_dashpot
-from ..laws.tangential import tangential_history_slider
+from ..laws.tangential import tangential_history_slider, tangential_history_slider_3d
 from ..state import TOUCHING
 
 
@@ -69,3 +73,62 @@ def open_contact(c, k, ks, kr):
     c.mr[k] = 0.0
     c.flags[k] &= ~TOUCHING
     return e
+
+
+@njit_inline
+def tangent_history(ex, ey, ez, nx, ny, nz):
+    """A vector spring (or rolling moment) of the last step turned into the tangent plane of this
+    step's normal n: its normal part taken out and its magnitude kept (LIGGGHTS' "rotate and
+    rescale" of the shear history).  A contact turning within one plane keeps its spring exactly
+    as the 2D scalar does."""
+    en = ex * nx + ey * ny + ez * nz
+    old2 = ex * ex + ey * ey + ez * ez
+    if en == 0.0 or old2 == 0.0:
+        return ex, ey, ez
+    tx = ex - en * nx
+    ty = ey - en * ny
+    tz = ez - en * nz
+    new2 = tx * tx + ty * ty + tz * tz
+    if new2 == 0.0:              # the spring lay along the new normal: nothing of it is tangential
+        return 0.0, 0.0, 0.0
+    s = math.sqrt(old2 / new2)
+    return tx * s, ty * s, tz * s
+
+
+@njit_inline
+def compressed_contact_3d(ex, ey, ez, overlap, v_n, vtx, vty, vtz, first_touch, dt, kn, eta_n, ks, eta_s, mu,
+                          cap_dashpot, bond, fs_max):
+    """Steps 1-3 for a 3D contact: as ``compressed_contact`` with the tangential rate
+    (vtx, vty, vtz) and spring (ex, ey, ez) vectors in the tangent plane.  Returns (f_n, f_t (3),
+    e (3), dissipated, sheared_off)."""
+    if first_touch:
+        if v_n * dt > overlap:
+            share = overlap / (v_n * dt)
+            vtx *= share
+            vty *= share
+            vtz *= share
+    fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, eta_n)
+    intact = False
+    fx = 0.0
+    fy = 0.0
+    fz = 0.0
+    sx = ex
+    sy = ey
+    sz = ez
+    ds = 0.0
+    if bond:
+        fx, fy, fz, sx, sy, sz, ds, intact = bond_shear_3d(ex, ey, ez, vtx, vty, vtz, dt, ks, eta_s, fs_max,
+                                                           mu, fn)
+    if not intact:
+        fx, fy, fz, sx, sy, sz, ds = tangential_history_slider_3d(ex, ey, ez, vtx, vty, vtz, dt, ks, eta_s, mu,
+                                                                  fn, cap_dashpot)
+    return fn, fx, fy, fz, sx, sy, sz, dn + ds, bond and not intact
+
+
+@njit_inline
+def spring_energy_3d(elastic, kn, overlap, ks, ex, ey, ez):
+    """``elastic`` plus the energy in a 3D contact's normal and tangential springs (J)."""
+    elastic += 0.5 * kn * overlap * overlap
+    if ks > 0.0:
+        elastic += 0.5 * (ex * ex + ey * ey + ez * ez) / ks
+    return elastic

@@ -26,3 +26,25 @@ def bond_shear(e_old, v_s, dt, ks, eta_s, fs_max, mu, f_n):
         return 0.0, e_old, 0.0, False
     f = e + eta_s * v_s
     return f, e, (f - e) * du_s, True
+
+
+@njit
+def bond_shear_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, fs_max, mu, f_n):
+    """The same law with the tangential spring a vector in the tangent plane (3D): the bond holds
+    while |e| <= max(0, fs_max + mu f_n).  Returns (f_x, f_y, f_z, e_x, e_y, e_z, dissipated,
+    intact); a broken bond returns its old spring and intact = False, as in 2D."""
+    dux = vx * dt
+    duy = vy * dt
+    duz = vz * dt
+    tx = ex + ks * dux
+    ty = ey + ks * duy
+    tz = ez + ks * duz
+    cap = fs_max + mu * f_n
+    if cap < 0.0:
+        cap = 0.0
+    if tx * tx + ty * ty + tz * tz > cap * cap:
+        return 0.0, 0.0, 0.0, ex, ey, ez, 0.0, False
+    fx = tx + eta_s * vx
+    fy = ty + eta_s * vy
+    fz = tz + eta_s * vz
+    return fx, fy, fz, tx, ty, tz, (fx - tx) * dux + (fy - ty) * duy + (fz - tz) * duz, True

@@ -1,4 +1,6 @@
 """Tangential spring with history + dashpot, capped by a Coulomb slider (eq. 5)."""
+import math
+
 from ..jit import njit
 
 
@@ -34,3 +36,44 @@ def tangential_history_slider(e_old, v_s, dt, ks, eta_s, mu, f_n, cap_dashpot):
         elif f < -cap:
             f = -cap
     return f, e, (f - e) * du_s
+
+
+@njit
+def tangential_history_slider_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, mu, f_n, cap_dashpot):
+    """The same law for a tangential spring that is a vector in the contact's tangent plane (3D).
+
+    (ex, ey, ez): the spring force carried from the last step, already turned into this step's
+    tangent plane (``kernel/contact.py: tangent_history``); (vx, vy, vz): the tangential rate of
+    the contact point, du_s / dt.  The slider caps the spring's magnitude, |e| <= mu f_n, along
+    its own direction (LIGGGHTS' tangential history, YADE's Law2_ScGeom_FrictPhys); the slip is
+    the vector du_s - (e_new - e_old) / k_s.  For a rate along one tangent this is the 2D law to
+    round-off.  Returns (f_x, f_y, f_z, e_x, e_y, e_z, dissipated)."""
+    dux = vx * dt
+    duy = vy * dt
+    duz = vz * dt
+    tx = ex + ks * dux
+    ty = ey + ks * duy
+    tz = ez + ks * duz
+    cap = mu * f_n
+    mag2 = tx * tx + ty * ty + tz * tz
+    if mag2 > cap * cap:
+        s = cap / math.sqrt(mag2)
+        nx_ = tx * s
+        ny_ = ty * s
+        nz_ = tz * s
+        sx = dux - (nx_ - ex) / ks
+        sy = duy - (ny_ - ey) / ks
+        sz = duz - (nz_ - ez) / ks
+        lost = 0.5 * ((ex + nx_) * sx + (ey + ny_) * sy + (ez + nz_) * sz)
+        return nx_, ny_, nz_, nx_, ny_, nz_, lost
+    fx = tx + eta_s * vx
+    fy = ty + eta_s * vy
+    fz = tz + eta_s * vz
+    if cap_dashpot:
+        f2 = fx * fx + fy * fy + fz * fz
+        if f2 > cap * cap:
+            s = cap / math.sqrt(f2)
+            fx *= s
+            fy *= s
+            fz *= s
+    return fx, fy, fz, tx, ty, tz, (fx - tx) * dux + (fy - ty) * duy + (fz - tz) * duz

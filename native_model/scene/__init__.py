@@ -23,6 +23,7 @@ from .checks import Checks
 from .model import MASS_MODELS, Scene
 from .reader import parse_yaml, read_yaml
 from .roots import ROOT_FORMS, parse_roots
+from .three import scene3_from_dict
 from .sections import (STAGE_KINDS, TANGENTIAL_OPTIONS, parse_checks, parse_gravity, parse_integrator,
                        parse_links, parse_mass, parse_materials, parse_name, parse_neighbor, parse_output,
                        parse_pairs, parse_particles, parse_stages, parse_tangential, parse_time, parse_walls)
@@ -58,6 +59,13 @@ def scene_from_dict(data, source="<dict>"):
     ctx = Checks(source)
     if not isinstance(data, dict):
         ctx.fail("(top level)", "a scene must be a mapping of sections", "see README: Scene format")
+    dims = data.get("dimensions", 2)
+    if isinstance(dims, bool) or dims not in (2, 3):
+        ctx.fail("dimensions", f"must be 2 or 3, got {dims!r}", "write dimensions: 3 for spheres, or leave it out (2)")
+    if dims == 3:
+        return scene3_from_dict(data, source)
+    data = {k: v for k, v in data.items() if k != "dimensions"}
+    _refuse_3d_keys(data, ctx)
     for key in data:
         if key not in SECTIONS:
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS)}")
@@ -94,6 +102,24 @@ def scene_from_dict(data, source="<dict>"):
     out.pop("block_first", None)
     out.pop("lattice", None)
     return Scene(source=str(source), raw=data, **out)
+
+
+def _refuse_3d_keys(data, ctx):
+    """A 3D key in a 2D scene: one line that names it and the key that makes the scene 3D."""
+    for k, p in enumerate(data.get("particles") or []):
+        if isinstance(p, dict):
+            for key in ("z", "vz"):
+                if key in p:
+                    ctx.fail(f"particles[{k}].{key}", "a 3D key in a 2D scene", "add dimensions: 3 (or remove it)")
+            if isinstance(p.get("omega"), (list, tuple)):
+                ctx.fail(f"particles[{k}].omega", "a 3D spin [wx, wy, wz] in a 2D scene",
+                         "add dimensions: 3, or give the 2D spin as one number")
+    for k, w in enumerate(data.get("walls") or []):
+        if isinstance(w, dict) and "kind" in w:
+            ctx.fail(f"walls[{k}].kind", f"a 3D wall ({w['kind']!r}) in a 2D scene",
+                     "add dimensions: 3, or give a 2D wall as {from: [x, y], to: [x, y], material}")
+    if isinstance(data.get("gravity"), (list, tuple)) and len(data["gravity"]) == 3:
+        ctx.fail("gravity", "a 3D vector in a 2D scene", "add dimensions: 3, or write gravity: [gx, gy]")
 
 
 def load_scene(path):

@@ -1,0 +1,227 @@
+"""The 3D scene file (``dimensions: 3``): the 2D file's sections with a third axis.
+
+Particles ``{x, y, z, r, material, vx, vy, vz, omega: [wx, wy, wz], fixed}``; gravity ``[gx, gy,
+gz]``; walls ``{kind: plane, point, normal, material, velocity}`` (one-sided, the normal into the
+soil) and ``{kind: mesh, file: PATH.stl, material, velocity}`` (a triangle mesh read with meshio,
+its path relative to the scene file; one contact per element per mesh).  Axes: x along the cut, y
+across, z up.  The mass model is the solid sphere.  The 2D sections that carry over (time, output,
+materials, pairs, links, integrator, tangential, neighbor, checks) are parsed by 2D's own parsers;
+the generators (block, roots, blade, stages) are 2D's only so far and refused by name.
+"""
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..kernel3d.state import PLANE, TRIANGLE
+from .checks import Checks, MIN_WALL_LENGTH, material_ref
+from . import checks as limits
+from .model3d import Scene3
+from .sections import (parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
+                       parse_neighbor, parse_output, parse_pairs, parse_tangential, parse_time)
+
+PARTICLE_KEYS_3D = ("x", "y", "z", "r", "material", "vx", "vy", "vz", "omega", "fixed")
+PLANE_KEYS = ("kind", "point", "normal", "material", "velocity")
+MESH_KEYS = ("kind", "file", "material", "velocity")
+NOT_YET_3D = ("block", "roots", "blade", "stages")
+MIN_TRIANGLE_AREA = MIN_WALL_LENGTH ** 2
+
+
+def vector3(ctx, value, key):
+    if not isinstance(value, (list, tuple)) or len(value) != 3:
+        ctx.fail(key, f"must be a triple [x, y, z], got {value!r}"
+                 + (" (a 2D pair: this scene has dimensions: 3)" if isinstance(value, (list, tuple))
+                    and len(value) == 2 else ""), "write [x, y, z] in SI units (z up)")
+    return [ctx.number(v, f"{key}[{c}]") for c, v in enumerate(value)]
+
+
+def parse_mass3(v, ctx, out):
+    ctx.mapping(v, "mass", ("model",), ("model",))
+    if v["model"] != "sphere":
+        ctx.fail("mass.model", f"{v['model']!r}: a 3D element is a solid sphere", "write model: sphere or leave mass out")
+
+
+def parse_gravity3(v, ctx, out):
+    out["gravity"] = np.array(vector3(ctx, v, "gravity"))
+
+
+def parse_particles3(v, ctx, out):
+    if not isinstance(v, list):
+        ctx.fail("particles", "must be a list", "list elements as {x, y, z, r, material}")
+    n = len(v)
+    if n > limits.MAX_ELEMENTS:
+        ctx.fail("particles", f"{n} elements is more than one run takes ({limits.MAX_ELEMENTS})", "split the scene")
+    xyz = np.zeros((n, 3))
+    r = np.zeros(n)
+    vel = np.zeros((n, 3))
+    om = np.zeros((n, 3))
+    mat = np.zeros(n, np.int32)
+    fixed = np.zeros(n, bool)
+    for k, p in enumerate(v):
+        key = f"particles[{k}]"
+        if isinstance(p, dict) and "theta" in p:
+            ctx.fail(f"{key}.theta", "a 2D key in a 3D scene (spheres carry no orientation)", "remove theta")
+        ctx.mapping(p, key, PARTICLE_KEYS_3D, ("x", "y", "z", "r", "material"))
+        for c, name in enumerate("xyz"):
+            xyz[k, c] = ctx.number(p[name], f"{key}.{name}")
+            if f"v{name}" in p:
+                vel[k, c] = ctx.number(p[f"v{name}"], f"{key}.v{name}")
+        if "omega" in p:
+            if not isinstance(p["omega"], (list, tuple)):
+                ctx.fail(f"{key}.omega", f"a 2D spin {p['omega']!r} in a 3D scene",
+                         "write omega: [wx, wy, wz] (rad/s; a 2D spin w in the x-z plane is [0, -w, 0])")
+            om[k] = vector3(ctx, p["omega"], f"{key}.omega")
+        r[k] = ctx.number(p["r"], f"{key}.r", 0.0, strict=True)
+        mat[k] = material_ref(p["material"], f"{key}.material", ctx, out)
+        if "fixed" in p:
+            if not isinstance(p["fixed"], bool):
+                ctx.fail(f"{key}.fixed", f"must be true or false, got {p['fixed']!r}", "write fixed: true")
+            fixed[k] = p["fixed"]
+        if not fixed[k] and "density" not in out["materials"][p["material"]]:
+            ctx.fail(f"materials.{p['material']}.density", "missing: free elements need a density",
+                     "add density (kg/m^3)")
+    out.update(x=xyz[:, 0].copy(), y=xyz[:, 1].copy(), z=xyz[:, 2].copy(), r=r, vel=vel, omega=om,
+               material=mat, fixed=fixed)
+
+
+def read_mesh(path, ctx, key):
+    """The triangles (T, 3, 3) of a mesh file, through meshio (STL, OBJ, PLY, VTK, ...)."""
+    import meshio
+    if not path.is_file():
+        ctx.fail(f"{key}.file", f"{path} does not exist", "give the mesh's path relative to the scene file")
+    try:
+        mesh = meshio.read(str(path))
+    except Exception as exc:          # meshio raises its own ReadError, and ValueError/KeyError on bad bytes
+        ctx.fail(f"{key}.file", f"{path} cannot be read as a mesh ({type(exc).__name__}: "
+                 f"{str(exc).splitlines()[0] if str(exc) else ''})", "give an STL (ASCII or binary) or another "
+                 "format meshio reads")
+    tris = [blk.data for blk in mesh.cells if blk.type == "triangle"]
+    if not tris:
+        ctx.fail(f"{key}.file", f"{path} holds no triangles", "export the tool's surface as a triangle mesh")
+    pts = np.asarray(mesh.points, float)
+    if pts.shape[1] == 2:
+        pts = np.column_stack([pts, np.zeros(len(pts))])
+    tri = pts[np.concatenate(tris)]
+    if not np.isfinite(tri).all():
+        ctx.fail(f"{key}.file", f"{path} has non-finite vertices", "export the mesh again")
+    return tri
+
+
+def parse_walls3(v, ctx, out):
+    if not isinstance(v, list):
+        ctx.fail("walls", "must be a list", "list walls as {kind: plane, point, normal, material} or "
+                 "{kind: mesh, file, material}")
+    kind, a, b, c, nrm, vel, mat, body, names = [], [], [], [], [], [], [], [], []
+    base = Path(out.get("_source_dir", "."))
+    for k, w in enumerate(v):
+        key = f"walls[{k}]"
+        if isinstance(w, dict) and ("from" in w or "to" in w):
+            ctx.fail(key, "a 2D segment {from, to} in a 3D scene",
+                     "use {kind: plane, point: [x, y, z], normal: [nx, ny, nz], material} or {kind: mesh, file}")
+        if not isinstance(w, dict) or w.get("kind") not in ("plane", "mesh"):
+            ctx.fail(f"{key}.kind", f"must be plane or mesh, got {w.get('kind') if isinstance(w, dict) else w!r}",
+                     "write kind: plane or kind: mesh")
+        ctx.mapping(w, key, PLANE_KEYS if w["kind"] == "plane" else MESH_KEYS,
+                    ("kind", "point", "normal", "material") if w["kind"] == "plane" else ("kind", "file", "material"))
+        m = material_ref(w["material"], f"{key}.material", ctx, out)
+        if out["materials"][w["material"]].get("kt", 0.0) > 0.0:
+            ctx.fail(f"materials.{w['material']}.kt", "a wall material carries no tension",
+                     "remove kt (element-wall contacts have no tensile link)")
+        v3 = np.array(vector3(ctx, w["velocity"], f"{key}.velocity")) if "velocity" in w else np.zeros(3)
+        if w["kind"] == "plane":
+            p = np.array(vector3(ctx, w["point"], f"{key}.point"))
+            n = np.array(vector3(ctx, w["normal"], f"{key}.normal"))
+            length = float(np.linalg.norm(n))
+            if not length > 0.0 or not math.isfinite(length):
+                ctx.fail(f"{key}.normal", "has zero length", "give the plane's normal, pointing into the soil")
+            kind.append(PLANE)
+            a.append(p)
+            b.append(p)
+            c.append(p)
+            nrm.append(n / length)
+            vel.append(v3)
+            mat.append(m)
+            body.append(k)
+            names.append(f"{key} (plane)")
+            continue
+        if not isinstance(w["file"], str) or not w["file"].strip():
+            ctx.fail(f"{key}.file", f"must be a path, got {w['file']!r}", "give the mesh file's path (STL)")
+        tri = read_mesh(base / w["file"], ctx, key)
+        cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        area2 = np.linalg.norm(cross, axis=1)
+        scale = np.ptp(tri.reshape(-1, 3), axis=0).max()
+        bad = ~(area2 > max(2 * MIN_TRIANGLE_AREA, 1e-12 * scale * scale))
+        if bad.any():
+            t = int(np.argmax(bad))
+            ctx.fail(f"{key}.file", f"triangle {t} of {w['file']} is degenerate (area {0.5 * area2[t]:.3g} m^2: "
+                     "its vertices are on a line)", "repair the mesh (remove zero-area triangles)")
+        for t in range(len(tri)):
+            kind.append(TRIANGLE)
+            a.append(tri[t, 0])
+            b.append(tri[t, 1])
+            c.append(tri[t, 2])
+            nrm.append(cross[t] / area2[t])
+            vel.append(v3)
+            mat.append(m)
+            body.append(k)
+        names.append(f"{key} (mesh {w['file']}, {len(tri)} triangles)")
+    W = len(kind)
+    arr = lambda x: np.array(x, float).reshape(W, 3)
+    out.update(face_kind=np.array(kind, np.uint8), face_a=arr(a), face_b=arr(b), face_c=arr(c),
+               face_normal=arr(nrm), face_vel=arr(vel), wall_material=np.array(mat, np.int32),
+               face_body=np.array(body, np.int64), wall_names=names)
+
+
+SECTIONS_3D = {
+    "name": (parse_name, True),
+    "dimensions": (lambda v, ctx, out: None, True),
+    "mass": (parse_mass3, False),
+    "gravity": (parse_gravity3, False),
+    "time": (parse_time, True),
+    "output": (parse_output, False),
+    "materials": (parse_materials, True),
+    "particles": (parse_particles3, True),
+    "walls": (parse_walls3, False),
+    "pairs": (parse_pairs, False),
+    "links": (parse_links, False),
+    "integrator": (parse_integrator, False),
+    "tangential": (parse_tangential, False),
+    "neighbor": (parse_neighbor, False),
+    "checks": (parse_checks, False),
+}
+
+
+def scene3_from_dict(data, source="<dict>"):
+    """Validate a 3D scene given as a dict."""
+    ctx = Checks(source)
+    for key in data:
+        if key in NOT_YET_3D:
+            ctx.fail(key, "is a 2D section the 3D engine does not have yet",
+                     "list the particles and walls of a 3D scene (generators come with the 3D scenes)")
+        if key not in SECTIONS_3D:
+            ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS_3D)}")
+    out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent)}
+    for key, (parser, required) in SECTIONS_3D.items():
+        if key == "walls" and key not in data:
+            parse_walls3([], ctx, out)
+        if key in data:
+            try:
+                parser(data[key], ctx, out)
+            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
+                    IndexError) as exc:
+                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", "see docs/scene_reference.md")
+        elif required:
+            ctx.fail(key, "missing", f"add the {key} section")
+    if len(out["r"]) == 0:
+        ctx.fail("particles", "the scene has no elements", "list particles")
+    if "duration" not in out:
+        ctx.fail("time.duration", "missing", "add duration (s)")
+    if "output_every" not in out:
+        ctx.fail("output.every", "missing", "add every (s) to output")
+    if out["output_every"] > out["duration"]:
+        ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
+                 "make output.every <= time.duration")
+    out.pop("_source_dir")
+    for k in ("thickness", "mass_model", "initial_links"):
+        out.pop(k, None)
+    return Scene3(source=str(source), raw=data, **out)

@@ -1,0 +1,355 @@
+"""Public API of the 3D engine: the state of a ``dimensions: 3`` scene, its time step, its run.
+
+    from native_model import load_scene, Simulation3D
+    sim = Simulation3D(load_scene("scenes/verification3d/rest_on_plane.yaml"))
+    result = sim.run(out_dir="results/rest")
+
+As ``simulation.py`` for 2D: validation, units and allocation here, the kernels (``kernel3d/``)
+never see the scene.  The result layout is 2D's with a third axis: timeseries.csv (the energies,
+contacts and links, and each wall body's force f{x,y,z} as ``wall<k>_fx`` ...), final.csv (x, y,
+z, vx, vy, vz, wx, wy, wz), meta.json.
+"""
+import math
+import sys
+import time
+
+import numba
+import numpy as np
+
+from . import __version__, kernel3d as K
+from .errors import SceneError, UnstableRun
+from .materials import pair_tables
+from .output import ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
+from .result import RunResult
+from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
+from .simulation import link_extension
+from .stability import WARN_FRACTION, auto_dt, contact_bounds, limiting
+from .state import BONDED, empty_broken, grow
+from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
+
+FINAL_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed")
+PROGRESS_EVERY = 5.0
+
+
+class Simulation3D:
+    """One 3D scene's state and its run (the same options as :class:`Simulation`)."""
+
+    def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
+        if int(threads) > 1:
+            raise SceneError(scene.source, "--threads", "the 3D engine runs on one thread so far",
+                             "leave --threads at 1 for a 3D scene")
+        self.scene = scene
+        self.progress = progress
+        self.threads = 1
+        mass, inertia = scene.masses()
+        bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise SceneError(scene.source, f"particles[{k}]", f"radius {scene.r[k]:.3g} m gives the mass "
+                             f"{mass[k]:.3g} kg, not a positive finite number",
+                             "give a radius in metres and the material a density in kg/m^3")
+        self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
+        self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
+        lim = limiting(self.bounds) if self.bounds else None
+        self.dt_bound = lim.dt_bound if lim else math.inf
+        self.dt_auto = scene.dt == "auto"
+        if self.dt_auto:
+            if not math.isfinite(self.dt_bound):
+                raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
+                                 "give dt in s")
+            self.dt = auto_dt(self.bounds)
+        else:
+            self.dt = float(scene.dt)
+            if self.dt > self.dt_bound and not allow_unstable_dt:
+                raise SceneError(scene.source, "time.dt",
+                                 f"{self.dt:.3g} s exceeds the stable limit {self.dt_bound:.3g} s of the "
+                                 f"{lim.describe()}",
+                                 f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {auto_dt(self.bounds):.3g})")
+        self.warnings = []
+        if lim is not None and WARN_FRACTION * self.dt_bound < self.dt <= self.dt_bound:
+            self.warnings.append(
+                f"time.dt = {self.dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
+                f"{self.dt_bound:.3g} s; an element held by several contacts may still go unstable")
+        n = scene.n_particles
+        free = ~scene.fixed
+        pos = np.ascontiguousarray(np.column_stack([scene.x, scene.y, scene.z]), dtype=np.float64)
+        self.particles = Spheres(
+            pos=pos, vel=np.ascontiguousarray(scene.vel, dtype=np.float64).copy(),
+            omega=np.ascontiguousarray(scene.omega, dtype=np.float64).copy(),
+            radius=scene.r.astype(np.float64).copy(), mass=mass, inertia=inertia,
+            inv_mass=np.where(free, 1.0 / np.where(mass > 0, mass, 1.0), 0.0),
+            inv_inertia=np.where(free, 1.0 / np.where(inertia > 0, inertia, 1.0), 0.0),
+            material=scene.material.astype(np.uint32), fixed=scene.fixed.astype(np.uint8),
+            force=np.zeros((n, 3)), torque=np.zeros((n, 3)), pos_ref=pos.copy(), fcontact=np.zeros(n))
+        self.faces = make_faces(scene.face_kind, scene.face_a, scene.face_b, scene.face_c, scene.face_normal,
+                                scene.face_vel, scene.wall_material, scene.face_body)
+        self.use_tension = "maxwell_tension" in scene.laws
+        self.use_rolling = "rolling_resistance" in scene.laws
+        self.reach = 1.0 + (link_extension(self.P, float(scene.r.min())) if self.use_tension else 0.0)
+        self.skin = scene.skin if scene.skin is not None else 0.5 * float(scene.r.min())
+        cap = 16 * n + 16
+        self.pairs, self.scratch = empty_pairs3(cap), empty_pairs3(cap)
+        wcap = 2 * n + 16 if len(scene.face_kind) else 16
+        self.wpairs, self.wscratch = empty_face_pairs(wcap), empty_face_pairs(wcap)
+        self.broken = empty_broken(64)
+        s = np.zeros(K.NSETTINGS3)
+        s[[K.S_DT, K.S_GX, K.S_GY, K.S_GZ, K.S_SKIN, K.S_REACH]] = (
+            self.dt, scene.gravity[0], scene.gravity[1], scene.gravity[2], self.skin, self.reach)
+        s[K.S_TENSION] = 1.0 if self.use_tension else 0.0
+        s[K.S_RELINK] = 1.0 if scene.relink else 0.0
+        s[K.S_ROLLING] = 1.0 if self.use_rolling else 0.0
+        s[K.S_FORM] = s[K.S_TENSION] if scene.form_on_contact else 0.0
+        s[K.S_DAMP] = scene.local_damping
+        s[K.S_CAP_DASHPOT] = 1.0 if scene.slider_limits == "spring_and_dashpot" else 0.0
+        s[K.S_CONTACT_ARM] = 1.0 if scene.arm == "contact_point" else 0.0
+        self.settings = s
+        self.ctrl = np.zeros(4, np.int64)
+        self.ctrl[K.C_REBUILD] = 1
+        self.acc = np.zeros(4)
+        self.meas = np.zeros(K.NMEAS)
+        self.vsync = np.zeros((n, 6))
+        self.steps_done = 0
+        self.compile_seconds = None
+        self.step_seconds = 0.0
+        self.energy_start = None
+        self._check_budget()
+        self._rebuild_now()
+        self._check_initial_overlaps()
+
+    # ------------------------------------------------------------ kernels
+    def _loop_args(self, nsteps, measure, drift_last):
+        return (self.particles, self.faces, self.pairs, self.scratch, self.wpairs, self.wscratch, self.broken,
+                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync,
+                nsteps, measure, drift_last)
+
+    def compile(self):
+        if self.compile_seconds is None:
+            t0 = time.perf_counter()
+            K.advance3_for(self.settings).compile(tuple(numba.typeof(a) for a in self._loop_args(1, True, True)))
+            self.compile_seconds = time.perf_counter() - t0
+        return self.compile_seconds
+
+    def _grow_for(self, status):
+        need = int(self.ctrl[K.C_NEEDED])
+        if status == K.PAIR_OVERFLOW:
+            self.pairs, self.scratch = grow(self.pairs, 2 * need), grow(self.scratch, 2 * need)
+        elif status == K.WALL_OVERFLOW:
+            self.wpairs, self.wscratch = grow(self.wpairs, 2 * need), grow(self.wscratch, 2 * need)
+        elif status == K.BROKEN_OVERFLOW:
+            self.broken = grow(self.broken, 2 * len(self.broken.keys))
+        else:
+            raise AssertionError(status)
+
+    def _advance(self, nsteps, measure=True, drift_last=True):
+        """Advance nsteps, growing the contact lists as needed; False on a non-finite state."""
+        self.compile()
+        left = nsteps
+        loop = K.advance3_for(self.settings)
+        while left > 0:
+            t0 = time.perf_counter()
+            done, status = loop(*self._loop_args(left, measure, drift_last))
+            self.step_seconds += time.perf_counter() - t0
+            if done > 0:
+                measure = False
+            left -= done
+            if status == K.NONFINITE:
+                return False
+            if status != K.OK:
+                self._grow_for(status)
+        return True
+
+    def _rebuild_now(self):
+        while True:
+            status = K.rebuild_lists3(self.particles, self.faces, self.pairs, self.scratch, self.wpairs,
+                                      self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
+            if status == K.OK:
+                return
+            if status == K.NONFINITE:
+                raise SceneError(self.scene.source, "particles", "positions are not finite", "")
+            self._grow_for(status)
+
+    def _check_budget(self):
+        s = self.scene
+        steps = s.duration / self.dt
+        rows = steps / max(1.0, round(s.output_every / self.dt))
+        if not (steps <= MAX_STEPS and steps * s.n_particles <= MAX_ELEMENT_STEPS):
+            raise SceneError(s.source, "time", f"the run would take {steps:.3g} steps of {self.dt:.3g} s",
+                             f"the limit is {MAX_STEPS:.0e} steps and {MAX_ELEMENT_STEPS:.0e} element-steps: "
+                             "shorten the run or raise dt")
+        if not rows <= MAX_ROWS:
+            raise SceneError(s.source, "output.every", f"the run would write {rows:.3g} rows",
+                             f"write at most {MAX_ROWS:.0e}: raise output.every")
+
+    def _check_initial_overlaps(self):
+        p, s = self.particles, self.scene
+        tol = s.initial_overlap_tolerance
+        n = self.pairs.n[0]
+        i, j = self.pairs.i[:n], self.pairs.j[:n]
+        d = np.linalg.norm(p.pos[j] - p.pos[i], axis=1)
+        if n and d.min() <= 1e-12 * float(p.radius.min()):
+            k = int(np.argmin(d))
+            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                             "sit at the same point (no contact normal)", "move one of them")
+        ov = (p.radius[i] + p.radius[j] - d) / np.minimum(p.radius[i], p.radius[j])
+        if n and ov.max() > tol:
+            k = int(np.argmax(ov))
+            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                             f"overlap by {ov[k]:.3g} of the smaller radius at the start (tolerance {tol:g})",
+                             "move them apart, or raise checks.initial_overlap_tolerance")
+        from .kernel3d.geometry import face_gap
+        for k in range(self.wpairs.n[0]):
+            e, w = int(self.wpairs.i[k]), int(self.wpairs.w[k])
+            gap = face_gap(self.faces, w, *p.pos[e])[0]
+            if (p.radius[e] - gap) / p.radius[e] > tol:
+                raise SceneError(s.source, f"particles[{e}] and {s.wall_names[s.face_body[w]]}",
+                                 f"overlap by {(p.radius[e] - gap) / p.radius[e]:.3g} of the radius at the "
+                                 f"start (tolerance {tol:g})",
+                                 "move the element off the wall, or raise checks.initial_overlap_tolerance")
+
+    # ------------------------------------------------------------ queries
+    def advance(self, nsteps):
+        """Advance nsteps without a measured row; False on a non-finite state."""
+        if self.ctrl[K.C_PENDING_DRIFT]:
+            self._advance_pending()
+        ok = self._advance(int(nsteps), measure=False, drift_last=True)
+        self.steps_done += int(nsteps)
+        return ok
+
+    def _advance_pending(self):
+        K.advance3_for(self.settings)(*self._loop_args(0, False, True))
+
+    def measure(self):
+        """Measure a row at the present time (a force pass and a kick, the drift left pending)."""
+        if self.ctrl[K.C_PENDING_DRIFT]:
+            self._advance_pending()
+        return self._advance(1, measure=True, drift_last=False)
+
+    def wall_forces(self):
+        """The force of the elements on each wall entry (its faces summed) at the last measured
+        step, (B, 3) N."""
+        nb = len(self.scene.wall_names)
+        out = np.zeros((nb, 3))
+        np.add.at(out, self.scene.face_body, self.faces.fmeas)
+        return out
+
+    def row(self):
+        m = self.meas
+        out = {"t": self.steps_done * self.dt, "kinetic_energy": m[K.KE], "elastic_energy": m[K.EL],
+               "potential_energy": m[K.PE], "dissipated_energy": m[K.M_DISS], "external_work": m[K.M_WORK],
+               "n_contacts": int(m[K.NCONTACT]), "n_links": int(m[K.NLINK]),
+               "n_links_broken": int(m[K.M_NBROKEN]), "max_overlap_ratio": m[K.MAXOVERLAP]}
+        for b, f in enumerate(self.wall_forces()):
+            out[f"wall{b}_fx"], out[f"wall{b}_fy"], out[f"wall{b}_fz"] = f
+        return out
+
+    def columns(self):
+        return TIMESERIES_COLUMNS + tuple(f"wall{b}_f{c}" for b in range(len(self.scene.wall_names))
+                                          for c in "xyz")
+
+    def links(self):
+        n = self.pairs.n[0]
+        sel = (self.pairs.flags[:n] & BONDED) != 0
+        return self.pairs.i[:n][sel].copy(), self.pairs.j[:n][sel].copy(), self.pairs.ft[:n][sel].copy()
+
+    def final_rows(self):
+        p, s, v = self.particles, self.scene, self.vsync
+        return [{"id": k, "material": s.material_names[p.material[k]], "x": p.pos[k, 0], "y": p.pos[k, 1],
+                 "z": p.pos[k, 2], "r": p.radius[k], "vx": v[k, 0], "vy": v[k, 1], "vz": v[k, 2],
+                 "wx": v[k, 3], "wy": v[k, 4], "wz": v[k, 5], "fixed": int(p.fixed[k])}
+                for k in range(len(p.radius))]
+
+    def meta(self, status, wall_seconds, message=""):
+        lim = limiting(self.bounds) if self.bounds else None
+        return {
+            "engine": "native", "engine_version": __version__, "dimensions": 3, "scene": self.scene.name,
+            "scene_file": self.scene.source, "dt": self.dt, "dt_auto": self.dt_auto, "dt_bound": self.dt_bound,
+            "dt_limiting_contact": lim.describe() if lim else None,
+            "dt_fraction_of_bound": self.dt / self.dt_bound if math.isfinite(self.dt_bound) else 0.0,
+            "contact_bounds": [b.as_dict() for b in self.bounds], "steps": self.steps_done,
+            "wall_seconds": wall_seconds, "step_seconds": self.step_seconds,
+            "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles, "status": status,
+            "message": message, "warnings": self.warnings, "laws": self.scene.laws, "mass_model": "sphere",
+            "slider_limits": self.scene.slider_limits, "arm": self.scene.arm,
+            "local_damping": self.scene.local_damping, "threads": 1, "numba_version": numba.__version__,
+            "neighbor_rebuilds": int(self.ctrl[K.C_NREBUILDS]), "walls": self.scene.wall_names,
+        }
+
+    # ------------------------------------------------------------ run
+    def _record(self, rows, writer):
+        row = self.row()
+        if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
+            return f"non-finite state near t = {row['t']:.6g} s (dt = {self.dt:.3g} s): the integration blew up"
+        total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
+                 + row["dissipated_energy"] - row["external_work"])
+        if self.energy_start is None:
+            self.energy_start = {"total": total, "pe": row["potential_energy"],
+                                 "scale": abs(row["kinetic_energy"]) + abs(row["elastic_energy"])}
+        e0 = self.energy_start
+        rows.append(row)
+        if writer is not None:
+            writer.write(row)
+        scale = (e0["scale"] + abs(row["external_work"]) + abs(row["dissipated_energy"])
+                 + abs(row["potential_energy"] - e0["pe"]) + 1e-300)
+        if total - e0["total"] > 0.5 * scale:
+            return (f"runaway energy at t = {row['t']:.6g} s: the budget gained {total - e0['total']:.3g} J "
+                    f"against {scale:.3g} J of physical energy (dt = {self.dt:.3g} s, one-contact bound "
+                    f"{self.dt_bound:.3g} s)")
+        return None
+
+    def run(self, out_dir=None):
+        """Run time.duration with a row every output.every; write the result layout into out_dir
+        if given.  Returns a RunResult; raises UnstableRun (after writing what there is, with
+        status "unstable") when the integration blows up."""
+        if out_dir is None:
+            return self._run(None)
+        with ResultDir(out_dir, self.scene.source) as rd:
+            result = self._run(rd.path)
+            rd.commit()
+        return result
+
+    def _run(self, out):
+        s = self.scene
+        t_start = time.perf_counter()
+        self.compile()
+        every = max(1, int(round(s.output_every / self.dt)))
+        total = int(round(s.duration / self.dt))
+        writer = None
+        if out is not None:
+            write_meta(out / "meta.json", self.meta("running", 0.0))
+            writer = TimeseriesWriter(out / "timeseries.csv", self.columns())
+        rows, problem, last_print = [], None, t_start
+        try:
+            while problem is None:
+                # a row at t = steps_done dt: the force pass and the kick, the drift left pending
+                if not self._advance(1, measure=True, drift_last=False):
+                    problem = f"non-finite state near t = {self.steps_done * self.dt:.6g} s: the integration blew up"
+                    break
+                problem = self._record(rows, writer)
+                if problem or self.steps_done >= total:
+                    break
+                n = min(every, total - self.steps_done)
+                if n > 1 and not self._advance(n - 1, measure=False, drift_last=True):
+                    problem = f"non-finite state before t = {(self.steps_done + n) * self.dt:.6g} s"
+                self.steps_done += n
+                if self.progress and time.perf_counter() - last_print > PROGRESS_EVERY:
+                    last_print = time.perf_counter()
+                    print(f"[native] {s.name}: t = {self.steps_done * self.dt:.4g} s "
+                          f"({100 * self.steps_done / max(total, 1):.0f} %)", file=sys.stderr, flush=True)
+        finally:
+            if writer is not None:
+                writer.close()
+        status = "unstable" if problem else "ok"
+        wall = time.perf_counter() - t_start
+        if out is not None:
+            with open(out / "final.csv", "w", newline="") as fh:
+                fh.write(",".join(FINAL_COLUMNS_3D) + "\n")
+                for r in self.final_rows():
+                    fh.write(",".join(r[c] if isinstance(r[c], str) else fmt(r[c]) for c in FINAL_COLUMNS_3D)
+                             + "\n")
+            write_meta(out / "meta.json", self.meta(status, wall, problem or ""))
+        cols = self.columns()
+        result = RunResult(status=status, timeseries={c: np.array([r[c] for r in rows]) for c in cols},
+                           meta=self.meta(status, wall, problem or ""), message=problem or "")
+        if problem:
+            raise UnstableRun(f"{s.source}: {problem}")
+        return result

@@ -1,0 +1,312 @@
+"""The 3D engine (spheres, planes, mesh triangles) against analytic answers, and 2D inside 3D.
+
+Axes: x along the cut, y across, z up; a 2D scene is the x-z plane of a 3D one (its y is z and
+its spin omega is -omega_y).  Tolerances are stated at each assertion; the answers are those of
+rigid bodies with the linear laws (as tests/test_impacts.py for 2D).
+"""
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from native_model import SceneError, Simulation, scene_from_dict
+from native_model.simulation3d import Simulation3D
+
+R, RHO = 1e-3, 2650.0
+M = 4.0 / 3.0 * math.pi * R ** 3 * RHO
+I = 0.4 * M * R * R
+FLOOR = {"kind": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0], "material": "wall"}
+
+
+def mats(kn=1200.0, ks=300.0, eta_n=0.0, eta_s=0.0, mu=0.3, **soil):
+    m = {"kn": kn, "ks": ks, "eta_n": eta_n, "eta_s": eta_s, "mu": mu}
+    return {"soil": {"density": RHO, **m, **soil}, "wall": dict(m)}
+
+
+def scene3(particles, materials, walls=(), dt=1e-6, duration=1e-3, every=None, gravity=(0.0, 0.0, 0.0), **extra):
+    d = {"name": "t3", "dimensions": 3, "gravity": list(gravity), "time": {"dt": dt, "duration": duration},
+         "output": {"every": every or duration}, "materials": materials, "particles": list(particles),
+         "walls": list(walls), "checks": {"initial_overlap_tolerance": 0.05},
+         "tangential": {"arm": "contact_point", "slider_limits": "spring"}}
+    d.update(extra)
+    return scene_from_dict(d, source="<test3d>")
+
+
+def run3(sc):
+    sim = Simulation3D(sc)
+    return sim, sim.run()
+
+
+def clipped_restitution(zeta):
+    theta = math.pi - 2.0 * math.asin(zeta)
+    return math.exp(-zeta * theta / math.sqrt(1.0 - zeta * zeta))
+
+
+# ---------------------------------------------------------------- impacts on a plane
+@pytest.mark.parametrize("zeta", [0.0, 0.3, 0.6])
+def test_damped_normal_impact_on_a_plane_restitution(zeta):
+    kn, v = 1200.0, 0.05
+    tc = math.pi * math.sqrt(M / kn)
+    sc = scene3([{"x": 0, "y": 0, "z": R + 1e-7, "r": R, "material": "soil", "vz": -v}],
+                mats(kn=kn, eta_n=2 * zeta * math.sqrt(kn * M)), [FLOOR], dt=tc / 2000, duration=1.6 * tc)
+    sim, res = run3(sc)
+    # the no-tension joint: e = exp(-zeta theta / sqrt(1 - zeta^2)), theta = pi - 2 asin(zeta); 0.5 %
+    assert sim.vsync[0, 2] / v == pytest.approx(clipped_restitution(zeta), rel=5e-3)
+    assert np.abs(sim.vsync[0, [0, 1, 3, 4, 5]]).max() == 0.0
+
+
+@pytest.mark.parametrize("direction", [0.0, 30.0, 135.0])
+def test_oblique_impact_sliding_regime_chung_ooi_test_4(direction):
+    """Gross sliding through the whole contact: the tangential impulse is mu J_n (J_n = 2 m v_n
+    without damping), along the tangential velocity wherever it points in the plane."""
+    mu, vn, vt = 0.3, 0.05, 0.25
+    c, s = math.cos(math.radians(direction)), math.sin(math.radians(direction))
+    tc = math.pi * math.sqrt(M / 1200.0)
+    sc = scene3([{"x": 0, "y": 0, "z": R + 1e-7, "r": R, "material": "soil", "vx": vt * c, "vy": vt * s,
+                  "vz": -vn}], mats(mu=mu), [FLOOR], dt=tc / 400, duration=1.6 * tc)
+    sim, _ = run3(sc)
+    jt = mu * 2 * M * vn
+    v = sim.vsync[0]
+    # rigid-body answers; the contact-point arm r - overlap/2 moves the spin by ~overlap/2r: 0.5 %
+    assert v[0] == pytest.approx((vt - jt / M) * c, rel=5e-3, abs=1e-9)
+    assert v[1] == pytest.approx((vt - jt / M) * s, rel=5e-3, abs=1e-9)
+    assert v[2] == pytest.approx(vn, rel=1e-3)
+    # the spin: (0, 0, -r) x (-jt t) / I  ->  r jt / I about (-s, c, 0)
+    w = R * jt / I
+    assert v[3] == pytest.approx(-w * s, rel=5e-3, abs=1e-6)
+    assert v[4] == pytest.approx(w * c, rel=5e-3, abs=1e-6)
+    assert abs(v[5]) < 1e-9
+
+
+def test_oblique_impact_sticking_regime_reverses_the_contact_point_velocity():
+    """With k_s / m_t = k_n / m_n (m_t = m / 3.5 for a sphere) and no slip, the contact point's
+    tangential velocity reverses exactly (Chung and Ooi's sticking limit)."""
+    vn, vt = 0.05, 0.025
+    tc = math.pi * math.sqrt(M / 1200.0)
+    sc = scene3([{"x": 0, "y": 0, "z": R + 1e-7, "r": R, "material": "soil", "vx": vt, "vz": -vn}],
+                mats(ks=1200.0 / 3.5, mu=1e6), [FLOOR], dt=tc / 400, duration=1.6 * tc)
+    sim, _ = run3(sc)
+    v = sim.vsync[0]
+    assert v[0] == pytest.approx(vt * (1 - 2 / 3.5), rel=1e-2)
+    assert v[4] == pytest.approx(2 * vt / 3.5 * M * R / I, rel=1e-2)
+
+
+def test_a_sliding_sphere_rolls_at_five_sevenths_and_slides_the_analytic_distance():
+    kn, mu, v0, g, T = 1e4, 0.3, 0.2, 9.81, 0.03
+    m = mats(kn=kn, ks=kn / 4, eta_n=2 * 0.5 * math.sqrt(kn * M), mu=mu)
+    for v in m.values():
+        v["eta_s"] = 2 * 0.5 * math.sqrt(kn / 4 * M / 3.5)
+    sc = scene3([{"x": 0, "y": 0, "z": R - M * g / kn, "r": R, "material": "soil", "vx": v0}], m, [FLOOR],
+                dt=2e-6, duration=T, gravity=(0, 0, -g))
+    sim, _ = run3(sc)
+    t_r = 2 * v0 / (7 * mu * g)
+    dx = v0 * t_r - 0.5 * mu * g * t_r ** 2 + v0 * 5 / 7 * (T - t_r)
+    assert sim.vsync[0, 0] == pytest.approx(v0 * 5 / 7, rel=5e-3)
+    assert sim.vsync[0, 4] * R == pytest.approx(v0 * 5 / 7, rel=5e-3)       # rolling: v = omega_y r
+    assert sim.particles.pos[0, 0] == pytest.approx(dx, rel=5e-3)
+
+
+# ---------------------------------------------------------------- links, rest, energy
+@pytest.mark.parametrize("axis", [(1.0, 0.0, 0.0), (0.3, -0.5, 0.8)])
+def test_a_linked_pair_oscillates_at_sqrt_kt_over_m_eff(axis):
+    kt, cd = 800.0, 0.125
+    m_eff = M / 2
+    w = math.sqrt(kt / m_eff)
+    v = 0.3 * (cd * 2 * R) * w         # the stretch reaches 30 % of the reach
+    n = np.array(axis) / np.linalg.norm(axis)
+    dt = 1e-6
+    parts = [{"x": float(-R * n[0]), "y": float(-R * n[1]), "z": float(-R * n[2]), "r": R, "material": "soil",
+              "vx": float(-v / 2 * n[0]), "vy": float(-v / 2 * n[1]), "vz": float(-v / 2 * n[2])},
+             {"x": float(R * n[0]), "y": float(R * n[1]), "z": float(R * n[2]), "r": R, "material": "soil",
+              "vx": float(v / 2 * n[0]), "vy": float(v / 2 * n[1]), "vz": float(v / 2 * n[2])}]
+    # overlapped by a hair: linked at the first step
+    parts[0]["x"] += 1e-9 * n[0]
+    parts[0]["y"] += 1e-9 * n[1]
+    parts[0]["z"] += 1e-9 * n[2]
+    sc = scene3(parts, mats(kt=kt, cd=cd), dt=dt, duration=1.2 * math.pi / w)
+    sim = Simulation3D(sc)
+    seps = []
+    for _ in range(int(1.2 * math.pi / w / dt)):
+        sim.advance(1)
+        p = sim.particles.pos
+        seps.append(np.linalg.norm(p[1] - p[0]) - 2 * R)
+    seps = np.array(seps)
+    # apart for half the link's period, pi / sqrt(k_t / m_eff) (1 %); its amplitude v / w (1 %)
+    assert np.count_nonzero(seps > 0) * dt == pytest.approx(math.pi / w, rel=1e-2)
+    assert seps.max() == pytest.approx(v / w, rel=1e-2)
+    assert sim.links()[0].size == 1
+
+
+def _rest(walls, z0, kn=1e4, tmp=None):
+    g = 9.81
+    m = mats(kn=kn, ks=kn / 4, eta_n=2 * 0.7 * math.sqrt(kn * M), eta_s=2 * 0.7 * math.sqrt(kn / 4 * M / 3.5))
+    sc = scene3([{"x": 0.0, "y": 0.0, "z": z0, "r": R, "material": "soil"}], m, walls, dt=2e-6, duration=0.02,
+                gravity=(0, 0, -g))
+    sim, res = run3(sc)
+    return sim, res, M * g / kn
+
+
+def test_a_sphere_at_rest_on_a_plane_overlaps_m_g_over_kn():
+    sim, res, expect = _rest([FLOOR], R)
+    assert R - sim.particles.pos[0, 2] == pytest.approx(expect, rel=1e-6)
+    assert res.timeseries["n_contacts"][-1] == 1
+    # the plane carries the weight (1e-6)
+    assert res.timeseries["wall0_fz"][-1] == pytest.approx(-M * 9.81, rel=1e-6)
+
+
+def _two_triangles(path):
+    import meshio
+    pts = np.array([[-0.01, -0.01, 0.0], [0.01, -0.01, 0.0], [0.01, 0.01, 0.0], [-0.01, 0.01, 0.0]])
+    meshio.write_points_cells(str(path), pts, [("triangle", np.array([[0, 1, 2], [0, 2, 3]]))],
+                              file_format="stl")
+
+
+def test_a_sphere_at_rest_on_a_mesh_across_its_joint_touches_it_once(tmp_path):
+    _two_triangles(tmp_path / "floor.stl")
+    # the centre above the diagonal shared by both triangles
+    wall = {"kind": "mesh", "file": str(tmp_path / "floor.stl"), "material": "wall"}
+    sim, res, expect = _rest([wall], R)
+    assert res.timeseries["n_contacts"].max() == 1          # once, not once per triangle
+    assert R - sim.particles.pos[0, 2] == pytest.approx(expect, rel=1e-6)
+    assert res.timeseries["wall0_fz"][-1] == pytest.approx(-M * 9.81, rel=1e-6)
+
+
+def test_an_elastic_cloud_keeps_its_energy():
+    """Frictionless, undamped spheres in a box of six planes: kinetic + elastic energy constant
+    (leapfrog with linear springs: the error is O(dt^2) and does not drift; 1e-3 here)."""
+    rng = np.random.default_rng(3)
+    L = 0.012
+    walls = [{"kind": "plane", "point": p, "normal": nrm, "material": "wall"}
+             for p, nrm in (([0, 0, 0], [0, 0, 1]), ([0, 0, L], [0, 0, -1]), ([0, 0, 0], [1, 0, 0]),
+                            ([L, 0, 0], [-1, 0, 0]), ([0, 0, 0], [0, 1, 0]), ([0, L, 0], [0, -1, 0]))]
+    grid = np.array([[x, y, z] for x in range(3) for y in range(3) for z in range(3)], float)
+    parts = [{"x": float(0.002 + 0.004 * a), "y": float(0.002 + 0.004 * b), "z": float(0.002 + 0.004 * c),
+              "r": R, "material": "soil", "vx": float(u), "vy": float(v), "vz": float(w)}
+             for (a, b, c), (u, v, w) in zip(grid, rng.normal(0, 0.2, (27, 3)))]
+    tc = math.pi * math.sqrt(M / 2 / 1200.0)
+    sc = scene3(parts, mats(mu=0.0), walls, dt=tc / 100, duration=0.05, every=0.05 / 50)
+    sim, res = run3(sc)
+    ts = res.timeseries
+    e = ts["kinetic_energy"] + ts["elastic_energy"]
+    assert ts["n_contacts"].max() > 0 and sim.ctrl[1] > 1          # they met, and the lists were rebuilt
+    assert np.abs(e / e[0] - 1).max() < 1e-3
+
+
+def test_the_energy_budget_closes_with_friction_damping_and_rolling():
+    rng = np.random.default_rng(5)
+    parts = [{"x": float(x), "y": float(y), "z": float(z), "r": R, "material": "soil",
+              "vx": float(u), "vy": float(v), "vz": float(w)}
+             for (x, y, z), (u, v, w) in zip(rng.uniform(0.001, 0.009, (30, 3)) * [1, 1, 3],
+                                             rng.normal(0, 0.1, (30, 3)))]
+    # drop any that start overlapped
+    keep = []
+    for p in parts:
+        if all(math.dist((p["x"], p["y"], p["z"]), (q["x"], q["y"], q["z"])) > 2.05 * R for q in keep):
+            keep.append(p)
+    walls = [{"kind": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "material": "wall"},
+             {"kind": "plane", "point": [0, 0, 0], "normal": [1, 0, 0], "material": "wall"},
+             {"kind": "plane", "point": [0.01, 0, 0], "normal": [-1, 0, 0], "material": "wall"},
+             {"kind": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "wall"},
+             {"kind": "plane", "point": [0, 0.01, 0], "normal": [0, -1, 0], "material": "wall"}]
+    m = mats(kn=1e4, ks=2.5e3, eta_n=0.05, eta_s=0.02, mu=0.5, kr=1e-6, mu_r=0.1, kt=500.0, cd=0.1)
+    m["wall"].update(kr=1e-6, mu_r=0.1)
+    sc = scene3(keep, m, walls, dt=5e-6, duration=0.05, every=0.001, gravity=(0, 0, -9.81))
+    sim, res = run3(sc)
+    ts = res.timeseries
+    total = (ts["kinetic_energy"] + ts["elastic_energy"] + ts["potential_energy"] + ts["dissipated_energy"]
+             - ts["external_work"])
+    scale = np.abs(ts["potential_energy"] - ts["potential_energy"][0]).max() + ts["kinetic_energy"][0]
+    assert ts["n_links"].max() > 0 and ts["dissipated_energy"][-1] > 0.1 * scale
+    # the budget closes to 1 % of the energy that moved
+    assert np.abs(total - total[0]).max() < 1e-2 * scale
+
+
+# ---------------------------------------------------------------- 2D inside 3D
+def as_3d(d):
+    """A 2D scene dict laid in the x-z plane: y -> z, omega -> -omega_y, a floor segment -> a plane."""
+    out = {k: v for k, v in d.items() if k not in ("mass", "particles", "walls", "gravity")}
+    out["dimensions"] = 3
+    g = d.get("gravity", [0.0, 0.0])
+    out["gravity"] = [g[0], 0.0, g[1]]
+    out["particles"] = []
+    for p in d["particles"]:
+        q = {"x": p["x"], "y": 0.0, "z": p["y"], "r": p["r"], "material": p["material"],
+             "vx": p.get("vx", 0.0), "vz": p.get("vy", 0.0), "omega": [0.0, -p.get("omega", 0.0), 0.0]}
+        if "fixed" in p:
+            q["fixed"] = p["fixed"]
+        out["particles"].append(q)
+    out["walls"] = []
+    for w in d.get("walls", []):
+        (ax, ay), (bx, by) = w["from"], w["to"]
+        assert ay == by and bx > ax                  # the verification floors: horizontal, elements above
+        out["walls"].append({"kind": "plane", "point": [0.0, 0.0, ay], "normal": [0.0, 0.0, 1.0],
+                             "material": w["material"]})
+    return out
+
+
+@pytest.mark.parametrize("name", ["normal_damped", "oblique_sliding", "oblique_sticking", "rolling", "two_disks"])
+def test_a_2d_scene_laid_in_the_x_z_plane_gives_the_2d_result(name):
+    path = f"scenes/verification/{name}.yaml"
+    d = yaml.safe_load(open(path))
+    if name == "two_disks":
+        d["time"]["duration"] = 4e-3         # the impact and the link's pull (enough to compare)
+    sim2 = Simulation(scene_from_dict(d, source=path))
+    r2 = sim2.run()
+    sim3 = Simulation3D(scene_from_dict(as_3d(d), source=path))
+    r3 = sim3.run()
+    v2, v3 = sim2.vsync, sim3.vsync
+    # round-off: the 3D sums carry zeros the 2D ones do not (1e-9 relative, 1e-12 of the scale)
+    tol = dict(rel=1e-9, abs=1e-12 * max(np.abs(v2).max(), 1.0))
+    assert v3[:, 0] == pytest.approx(v2[:, 0], **tol)
+    assert v3[:, 2] == pytest.approx(v2[:, 1], **tol)
+    assert -v3[:, 4] == pytest.approx(v2[:, 2], rel=1e-9, abs=1e-9 * max(np.abs(v2[:, 2]).max(), 1.0))
+    assert np.abs(v3[:, [1, 3, 5]]).max() == 0.0
+    assert sim3.particles.pos[:, [0, 2]] == pytest.approx(sim2.particles.pos, rel=1e-9, abs=1e-15)
+    for c in ("kinetic_energy", "elastic_energy", "dissipated_energy", "n_contacts", "n_links"):
+        assert r3.timeseries[c] == pytest.approx(r2.timeseries[c], rel=1e-8, abs=1e-18)
+
+
+# ---------------------------------------------------------------- bad input: one line, exit 2
+BAD = [
+    ({"particles": [{"x": 0, "y": 0, "r": R, "material": "soil"}]}, "particles[0].z", "missing"),
+    ({"walls": [{"from": [0, 0], "to": [1, 0], "material": "wall"}]}, "walls[0]", "2D segment"),
+    ({"walls": [{"kind": "plane", "point": [0, 0, 0], "normal": [0, 0, 0], "material": "wall"}]},
+     "walls[0].normal", "zero length"),
+    ({"walls": [{"kind": "mesh", "file": "no_such.stl", "material": "wall"}]}, "walls[0].file", "does not exist"),
+    ({"gravity": [0, -9.81]}, "gravity", "2D pair"),
+    ({"particles": [{"x": 0, "y": 0, "z": 0.002, "r": R, "material": "soil", "omega": 3.0}]},
+     "particles[0].omega", "2D spin"),
+    ({"block": {}}, "block", "3D engine does not have"),
+]
+
+
+@pytest.mark.parametrize("change,key,words", BAD, ids=[b[1] for b in BAD])
+def test_bad_3d_input_names_the_key(change, key, words):
+    d = {"name": "t3", "dimensions": 3, "time": {"dt": 1e-6, "duration": 1e-4}, "output": {"every": 1e-4},
+         "materials": mats(), "particles": [{"x": 0, "y": 0, "z": 0.002, "r": R, "material": "soil"}]}
+    d.update(change)
+    with pytest.raises(SceneError) as e:
+        scene_from_dict(d, source="s.yaml")
+    assert key in str(e.value) and words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_degenerate_mesh_triangle_is_refused(tmp_path):
+    import meshio
+    pts = np.array([[0, 0, 0], [1e-3, 0, 0], [2e-3, 0, 0], [0, 1e-3, 0]], float)
+    meshio.write_points_cells(str(tmp_path / "bad.stl"), pts, [("triangle", np.array([[0, 1, 3], [0, 1, 2]]))],
+                              file_format="stl")
+    d = {"name": "t3", "dimensions": 3, "time": {"dt": 1e-6, "duration": 1e-4}, "output": {"every": 1e-4},
+         "materials": mats(), "particles": [{"x": 0, "y": 0, "z": 0.002, "r": R, "material": "soil"}],
+         "walls": [{"kind": "mesh", "file": "bad.stl", "material": "wall"}]}
+    with pytest.raises(SceneError, match=r"triangle 1 of bad.stl is degenerate"):
+        scene_from_dict(d, source=str(tmp_path / "s.yaml"))
+
+
+@pytest.mark.parametrize("part,key", [({"z": 0.0}, "particles[0].z"), ({"omega": [0, 1, 0]}, "particles[0].omega")])
+def test_a_3d_key_in_a_2d_scene_names_dimensions(part, key):
+    d = {"name": "t", "mass": {"model": "sphere"}, "time": {"dt": 1e-6, "duration": 1e-4}, "output": {"every": 1e-4},
+         "materials": mats(), "particles": [{"x": 0, "y": 0, "r": R, "material": "soil", **part}]}
+    with pytest.raises(SceneError, match="dimensions: 3") as e:
+        scene_from_dict(d, source="s.yaml")
+    assert key in str(e.value)
