@@ -12,7 +12,7 @@ REQUIRED = "required"
 
 class Key(NamedTuple):
     name: str
-    kind: str                 # number | integer | string | bool | enum | vector2 | mapping | list | auto_number
+    kind: str                 # number | integer | string | bool | enum | vector2 | vector3 | mapping | list | auto_number
     unit: str = ""
     default: object = None    # REQUIRED, a value, or a phrase (a default computed from the scene)
     allowed: str = ""         # the values the validator accepts, in words (enum: the choices, "|"-separated)
@@ -60,6 +60,37 @@ WALL = (
     Key("material", "string", "", REQUIRED, "a material without kt"),
     Key("body", "string", "", "the segment alone", "a name", "segments of one body touch an element once"),
 )
+
+# a 3D scene (dimensions: 3): x along the cut, y across, z up
+PARTICLE_3D = (
+    _num("x", "m", REQUIRED), _num("y", "m", REQUIRED, "", "across the cut"), _num("z", "m", REQUIRED, "", "up"),
+    _num("r", "m", REQUIRED, "> 0", "radius"),
+    Key("material", "string", "", REQUIRED, "a material's name"),
+    _num("vx", "m/s", 0.0), _num("vy", "m/s", 0.0), _num("vz", "m/s", 0.0),
+    Key("omega", "vector3", "rad/s", [0.0, 0.0, 0.0], "[wx, wy, wz]",
+        "angular velocity (a 2D spin w in the x-z plane is [0, -w, 0])"),
+    Key("fixed", "bool", "", False, "true | false", "a fixed element does not move (a kinematic obstacle)"),
+)
+
+PLANE = (
+    Key("kind", "enum", "", REQUIRED, "plane"),
+    Key("point", "vector3", "m", REQUIRED, "[x, y, z]", "a point of the plane"),
+    Key("normal", "vector3", "-", REQUIRED, "[nx, ny, nz], not zero", "into the soil: the half-space behind is solid"),
+    Key("material", "string", "", REQUIRED, "a material without kt"),
+    Key("velocity", "vector3", "m/s", [0.0, 0.0, 0.0], "[vx, vy, vz]", "the plane moves at this velocity"),
+)
+
+MESH = (
+    Key("kind", "enum", "", REQUIRED, "mesh"),
+    Key("file", "string", "", REQUIRED, "a path (relative to the scene file)",
+        "a triangle mesh meshio reads (STL, as LIGGGHTS and YADE users draw their tools); one contact per element"),
+    Key("material", "string", "", REQUIRED, "a material without kt"),
+    Key("velocity", "vector3", "m/s", [0.0, 0.0, 0.0], "[vx, vy, vz]", "the mesh moves at this velocity"),
+)
+
+# the sections a 3D scene may hold (the others are 2D generators: refused by name)
+SECTIONS_3D = ("name", "dimensions", "mass", "gravity", "time", "output", "materials", "particles", "walls",
+               "pairs", "links", "integrator", "tangential", "neighbor", "checks")
 
 CONTAINER = (
     Key("material", "string", "", REQUIRED, "a wall material"),
@@ -140,6 +171,9 @@ STAGES = {
 
 SECTIONS = (
     Section("name", "scalar", (Key("name", "string", "", REQUIRED, "a non-empty string"),), True, "the scene's name"),
+    Section("dimensions", "scalar", (Key("dimensions", "enum", "", 2, "2 | 3",
+                                         "3: spheres, planes and meshes (the keys of the 3D tables below)"),),
+            False, "2D disks in the x-y plane (default) or 3D spheres, x along the cut, y across, z up"),
     Section("mass", "mapping", (Key("model", "enum", "", REQUIRED, "sphere | disk", "how a radius becomes a mass"),
                                 _num("thickness", "m", "required (disk)", "> 0 (disk only)",
                                      "the disk's out-of-plane depth (0.042: Table 3's element mass)")),
@@ -258,6 +292,13 @@ def reference_markdown():
             out += [_table(s.keys, f"{s.name}."), ""]
             if s.name == "block":
                 out += ["`block.container`:", "", _table(CONTAINER, "block.container."), ""]
+    out += ["## 3D scenes (`dimensions: 3`)", "",
+            "A 3D scene holds the sections " + ", ".join(f"`{n}`" for n in SECTIONS_3D) + "; the mass model is "
+            "the solid sphere (`mass` may be left out), `gravity` is `[gx, gy, gz]`, and the other sections read "
+            "as above. Axes: x along the cut, y across, z up (a 2D scene is the x-z plane of a 3D one).", "",
+            "### `particles` (3D)", "", _table(PARTICLE_3D, "particles[k]."), "",
+            "### `walls` (3D): a plane", "", _table(PLANE, "walls[k]."), "",
+            "### `walls` (3D): a triangle mesh", "", _table(MESH, "walls[k]."), ""]
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -275,6 +316,8 @@ def _type(k):
         return {"enum": [v.strip() for v in k.allowed.split("|")]}
     if k.kind == "vector2":
         return {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2}
+    if k.kind == "vector3":
+        return {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3}
     if k.kind == "auto_number":
         return {"anyOf": [{"type": "number", "exclusiveMinimum": 0}, {"const": "auto"}]}
     if k.kind == "mapping":
@@ -305,8 +348,19 @@ def json_schema():
     geometry); the schema is what an editor can check as one types."""
     props = {}
     for s in SECTIONS:
-        if s.shape == "scalar":
+        if s.name == "dimensions":
+            props[s.name] = {"enum": [2, 3], "description": s.doc}
+        elif s.shape == "scalar":
             props[s.name] = dict(_type(s.keys[0]), description=s.doc)
+        elif s.name == "gravity":
+            props[s.name] = {"anyOf": [_type(s.keys[0]), _type(Key("gravity", "vector3"))],
+                             "description": s.doc + " ([gx, gy, gz] in 3D)"}
+        elif s.name == "particles":
+            props[s.name] = {"type": "array", "items": {"anyOf": [_object(s.keys), _object(PARTICLE_3D)]},
+                             "description": s.doc}
+        elif s.name == "walls":
+            props[s.name] = {"type": "array", "description": s.doc + "; in 3D planes and meshes",
+                             "items": {"anyOf": [_object(s.keys), _object(PLANE), _object(MESH)]}}
         elif s.shape == "vector2":
             props[s.name] = dict(_type(s.keys[0]), description=s.doc)
         elif s.shape == "named":
@@ -328,6 +382,9 @@ def json_schema():
         else:
             props[s.name] = dict(_object(s.keys), description=s.doc)
     return {"$schema": "https://json-schema.org/draft/2020-12/schema",
-            "title": "native_model scene", "description": "A scene of the 2D modified DEM (SI units).",
+            "title": "native_model scene", "description": "A scene of the modified DEM, 2D or 3D (SI units).",
             "type": "object", "additionalProperties": False, "properties": props,
-            "required": [s.name for s in SECTIONS if s.required]}
+            "if": {"properties": {"dimensions": {"const": 3}}, "required": ["dimensions"]},
+            "then": {"required": ["name", "time", "materials", "particles"],
+                     "propertyNames": {"enum": list(SECTIONS_3D)}},
+            "else": {"required": [s.name for s in SECTIONS if s.required]}}

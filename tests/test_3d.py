@@ -10,8 +10,11 @@ import numpy as np
 import pytest
 import yaml
 
-from native_model import SceneError, Simulation, scene_from_dict
-from native_model.simulation3d import Simulation3D
+from pathlib import Path
+
+from native_model import SceneError, Simulation, Simulation3D, load_scene, scene_from_dict
+
+ROOT = Path(__file__).resolve().parents[1]
 
 R, RHO = 1e-3, 2650.0
 M = 4.0 / 3.0 * math.pi * R ** 3 * RHO
@@ -155,23 +158,6 @@ def test_a_sphere_at_rest_on_a_plane_overlaps_m_g_over_kn():
     assert res.timeseries["wall0_fz"][-1] == pytest.approx(-M * 9.81, rel=1e-6)
 
 
-def _two_triangles(path):
-    import meshio
-    pts = np.array([[-0.01, -0.01, 0.0], [0.01, -0.01, 0.0], [0.01, 0.01, 0.0], [-0.01, 0.01, 0.0]])
-    meshio.write_points_cells(str(path), pts, [("triangle", np.array([[0, 1, 2], [0, 2, 3]]))],
-                              file_format="stl")
-
-
-def test_a_sphere_at_rest_on_a_mesh_across_its_joint_touches_it_once(tmp_path):
-    _two_triangles(tmp_path / "floor.stl")
-    # the centre above the diagonal shared by both triangles
-    wall = {"kind": "mesh", "file": str(tmp_path / "floor.stl"), "material": "wall"}
-    sim, res, expect = _rest([wall], R)
-    assert res.timeseries["n_contacts"].max() == 1          # once, not once per triangle
-    assert R - sim.particles.pos[0, 2] == pytest.approx(expect, rel=1e-6)
-    assert res.timeseries["wall0_fz"][-1] == pytest.approx(-M * 9.81, rel=1e-6)
-
-
 def test_an_elastic_cloud_keeps_its_energy():
     """Frictionless, undamped spheres in a box of six planes: kinetic + elastic energy constant
     (leapfrog with linear springs: the error is O(dt^2) and does not drift; 1e-3 here)."""
@@ -222,41 +208,20 @@ def test_the_energy_budget_closes_with_friction_damping_and_rolling():
     assert np.abs(total - total[0]).max() < 1e-2 * scale
 
 
-# ---------------------------------------------------------------- 2D inside 3D
-def as_3d(d):
-    """A 2D scene dict laid in the x-z plane: y -> z, omega -> -omega_y, a floor segment -> a plane."""
-    out = {k: v for k, v in d.items() if k not in ("mass", "particles", "walls", "gravity")}
-    out["dimensions"] = 3
-    g = d.get("gravity", [0.0, 0.0])
-    out["gravity"] = [g[0], 0.0, g[1]]
-    out["particles"] = []
-    for p in d["particles"]:
-        q = {"x": p["x"], "y": 0.0, "z": p["y"], "r": p["r"], "material": p["material"],
-             "vx": p.get("vx", 0.0), "vz": p.get("vy", 0.0), "omega": [0.0, -p.get("omega", 0.0), 0.0]}
-        if "fixed" in p:
-            q["fixed"] = p["fixed"]
-        out["particles"].append(q)
-    out["walls"] = []
-    for w in d.get("walls", []):
-        (ax, ay), (bx, by) = w["from"], w["to"]
-        assert ay == by and bx > ax                  # the verification floors: horizontal, elements above
-        out["walls"].append({"kind": "plane", "point": [0.0, 0.0, ay], "normal": [0.0, 0.0, 1.0],
-                             "material": w["material"]})
-    return out
+# ---------------------------------------------------------------- 2D inside 3D, the shipped scenes
+EXPECTED = yaml.safe_load(open(ROOT / "scenes/verification3d/expected.yaml"))
 
 
 @pytest.mark.parametrize("name", ["normal_damped", "oblique_sliding", "oblique_sticking", "rolling", "two_disks"])
 def test_a_2d_scene_laid_in_the_x_z_plane_gives_the_2d_result(name):
-    path = f"scenes/verification/{name}.yaml"
-    d = yaml.safe_load(open(path))
-    if name == "two_disks":
-        d["time"]["duration"] = 4e-3         # the impact and the link's pull (enough to compare)
-    sim2 = Simulation(scene_from_dict(d, source=path))
+    """scenes/verification3d/NAME.yaml is scenes/verification/NAME.yaml laid in the x-z plane
+    (make_verification3d.as_3d): the same final state, the same rows, to round-off."""
+    sim2 = Simulation(load_scene(ROOT / f"scenes/verification/{name}.yaml"))
     r2 = sim2.run()
-    sim3 = Simulation3D(scene_from_dict(as_3d(d), source=path))
+    sim3 = Simulation3D(load_scene(ROOT / f"scenes/verification3d/{name}.yaml"))
     r3 = sim3.run()
     v2, v3 = sim2.vsync, sim3.vsync
-    # round-off: the 3D sums carry zeros the 2D ones do not (1e-9 relative, 1e-12 of the scale)
+    # round-off: the 3D sums carry zeros and a normalisation the 2D ones do not (1e-9 relative)
     tol = dict(rel=1e-9, abs=1e-12 * max(np.abs(v2).max(), 1.0))
     assert v3[:, 0] == pytest.approx(v2[:, 0], **tol)
     assert v3[:, 2] == pytest.approx(v2[:, 1], **tol)
@@ -265,6 +230,35 @@ def test_a_2d_scene_laid_in_the_x_z_plane_gives_the_2d_result(name):
     assert sim3.particles.pos[:, [0, 2]] == pytest.approx(sim2.particles.pos, rel=1e-9, abs=1e-15)
     for c in ("kinetic_energy", "elastic_energy", "dissipated_energy", "n_contacts", "n_links"):
         assert r3.timeseries[c] == pytest.approx(r2.timeseries[c], rel=1e-8, abs=1e-18)
+    if name in EXPECTED:           # and the analytic answer (the 2D tests' tolerance: 1 %)
+        e = EXPECTED[name]
+        for k, col in (("vx", 0), ("vz", 2), ("wy", 4)):
+            assert v3[0, col] == pytest.approx(e[k], rel=1e-2, abs=1e-2 * max(abs(e["vx"]), abs(e["vz"])) / R
+                                               if k == "wy" else 1e-2 * max(abs(e["vx"]), abs(e["vz"])))
+
+
+def test_the_cli_runs_a_3d_scene_into_the_result_layout(tmp_path):
+    """python -m native_model run on the shipped mesh scene: final.csv with x, y, z and the spins,
+    timeseries.csv with the mesh's three force components, meta.json ok; the sphere rests at
+    m g / k_n on the joint of the two triangles, touching once."""
+    import json
+    import subprocess
+    import sys
+    import pandas as pd
+    out = tmp_path / "rest"
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", "scenes/verification3d/rest_on_mesh.yaml",
+                        "--out", str(out), "--quiet"], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["status"] == "ok" and meta["dimensions"] == 3
+    final = pd.read_csv(out / "final.csv")
+    assert list(final.columns) == ["id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed"]
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert {"wall0_fx", "wall0_fy", "wall0_fz"} <= set(ts.columns)
+    e = EXPECTED["rest_on_mesh"]
+    assert ts["n_contacts"].max() == e["n_contacts"]
+    assert R - final["z"][0] == pytest.approx(e["overlap"], rel=1e-6)
+    assert ts["wall0_fz"].iloc[-1] == pytest.approx(-M * 9.81, rel=1e-6)
 
 
 # ---------------------------------------------------------------- bad input: one line, exit 2

@@ -320,7 +320,7 @@ def test_a_damaged_resume_state_is_refused(tmp_path, saved_state, damage):
 
 # ------------------------------------------------------------------ the scripts that write scenes
 @pytest.mark.parametrize("script", ["scenes/make_scenes.py", "scenes/make_verification.py",
-                                    "scenes/bench/make_bench.py"])
+                                    "scenes/make_verification3d.py", "scenes/bench/make_bench.py"])
 def test_scene_writers_take_help_and_check(script, tmp_path):
     before = {p: p.stat().st_mtime_ns for p in (ROOT / "scenes").rglob("*.yaml")}
     h = subprocess.run([sys.executable, script, "--help"], cwd=ROOT, capture_output=True, text=True)

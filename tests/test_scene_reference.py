@@ -12,7 +12,7 @@ import pytest
 from native_model import scene, scene_keys as K
 from native_model import builders
 from native_model.laws import ALWAYS, LAWS
-from native_model.scene import read_yaml
+from native_model.scene import read_yaml, three
 
 ROOT = Path(__file__).resolve().parents[1]
 SCENES = sorted(p for p in (ROOT / "scenes").rglob("*.yaml") if p.name != "expected.yaml")
@@ -44,6 +44,7 @@ def test_every_section_and_choice_is_the_validators():
     assert set(K.required(K.MATERIAL)) == {k for law in ALWAYS for k in LAWS[law].required}
     assert set(K.names(K.MATERIAL)) == {"density"} | {k for law in LAWS.values() for k in law.keys} | {"kr", "mu_r"}
     assert list(scene.STAGE_KINDS) == list(K.STAGES)
+    assert list(three.SECTIONS_3D) == list(K.SECTIONS_3D)          # a 3D scene's sections, in order
 
 
 def test_schema_command_prints_a_valid_schema():

@@ -34,6 +34,7 @@ __all__ = ["Scene", "SceneError", "SECTIONS", "load_scene", "scene_from_dict", "
 # name -> (parser, required).  Order matters: materials before what refers to them.
 SECTIONS = {
     "name": (parse_name, True),
+    "dimensions": (lambda v, ctx, out: None, False),      # 2 here (3 goes to three.scene3_from_dict first)
     "mass": (parse_mass, True),
     "gravity": (parse_gravity, False),
     "time": (parse_time, True),
@@ -64,7 +65,6 @@ def scene_from_dict(data, source="<dict>"):
         ctx.fail("dimensions", f"must be 2 or 3, got {dims!r}", "write dimensions: 3 for spheres, or leave it out (2)")
     if dims == 3:
         return scene3_from_dict(data, source)
-    data = {k: v for k, v in data.items() if k != "dimensions"}
     _refuse_3d_keys(data, ctx)
     for key in data:
         if key not in SECTIONS:

@@ -9,10 +9,12 @@ materials, pairs, links, integrator, tangential, neighbor, checks) are parsed by
 the generators (block, roots, blade, stages) are 2D's only so far and refused by name.
 """
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 
+from .. import scene_keys as K
 from ..kernel3d.state import PLANE, TRIANGLE
 from .checks import Checks, MIN_WALL_LENGTH, material_ref
 from . import checks as limits
@@ -20,10 +22,8 @@ from .model3d import Scene3
 from .sections import (parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
                        parse_neighbor, parse_output, parse_pairs, parse_tangential, parse_time)
 
-PARTICLE_KEYS_3D = ("x", "y", "z", "r", "material", "vx", "vy", "vz", "omega", "fixed")
-PLANE_KEYS = ("kind", "point", "normal", "material", "velocity")
-MESH_KEYS = ("kind", "file", "material", "velocity")
-NOT_YET_3D = ("block", "roots", "blade", "stages")
+PARTICLE_KEYS_3D = K.names(K.PARTICLE_3D)
+NOT_YET_3D = tuple(s.name for s in K.SECTIONS if s.name not in K.SECTIONS_3D)
 MIN_TRIANGLE_AREA = MIN_WALL_LENGTH ** 2
 
 
@@ -61,7 +61,7 @@ def parse_particles3(v, ctx, out):
         key = f"particles[{k}]"
         if isinstance(p, dict) and "theta" in p:
             ctx.fail(f"{key}.theta", "a 2D key in a 3D scene (spheres carry no orientation)", "remove theta")
-        ctx.mapping(p, key, PARTICLE_KEYS_3D, ("x", "y", "z", "r", "material"))
+        ctx.mapping(p, key, PARTICLE_KEYS_3D, K.required(K.PARTICLE_3D))
         for c, name in enumerate("xyz"):
             xyz[k, c] = ctx.number(p[name], f"{key}.{name}")
             if f"v{name}" in p:
@@ -90,7 +90,9 @@ def read_mesh(path, ctx, key):
     if not path.is_file():
         ctx.fail(f"{key}.file", f"{path} does not exist", "give the mesh's path relative to the scene file")
     try:
-        mesh = meshio.read(str(path))
+        with warnings.catch_warnings(), np.errstate(all="ignore"):    # meshio probes an ASCII STL as binary
+            warnings.simplefilter("ignore", RuntimeWarning)
+            mesh = meshio.read(str(path))
     except Exception as exc:          # meshio raises its own ReadError, and ValueError/KeyError on bad bytes
         ctx.fail(f"{key}.file", f"{path} cannot be read as a mesh ({type(exc).__name__}: "
                  f"{str(exc).splitlines()[0] if str(exc) else ''})", "give an STL (ASCII or binary) or another "
@@ -121,8 +123,8 @@ def parse_walls3(v, ctx, out):
         if not isinstance(w, dict) or w.get("kind") not in ("plane", "mesh"):
             ctx.fail(f"{key}.kind", f"must be plane or mesh, got {w.get('kind') if isinstance(w, dict) else w!r}",
                      "write kind: plane or kind: mesh")
-        ctx.mapping(w, key, PLANE_KEYS if w["kind"] == "plane" else MESH_KEYS,
-                    ("kind", "point", "normal", "material") if w["kind"] == "plane" else ("kind", "file", "material"))
+        table = K.PLANE if w["kind"] == "plane" else K.MESH
+        ctx.mapping(w, key, K.names(table), K.required(table))
         m = material_ref(w["material"], f"{key}.material", ctx, out)
         if out["materials"][w["material"]].get("kt", 0.0) > 0.0:
             ctx.fail(f"materials.{w['material']}.kt", "a wall material carries no tension",
@@ -172,7 +174,7 @@ def parse_walls3(v, ctx, out):
                face_body=np.array(body, np.int64), wall_names=names)
 
 
-SECTIONS_3D = {
+SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them equal)
     "name": (parse_name, True),
     "dimensions": (lambda v, ctx, out: None, True),
     "mass": (parse_mass3, False),
