@@ -24,7 +24,8 @@ from .result import RunResult
 from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
 from .simulation import link_extension
 from .stability import WARN_FRACTION, auto_dt, contact_bounds, limiting
-from .state import BONDED, empty_broken, grow
+from .simulation import _threading_layer
+from .state import BONDED, empty_broken, grow, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
 
 FINAL_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed")
@@ -35,12 +36,9 @@ class Simulation3D:
     """One 3D scene's state and its run (the same options as :class:`Simulation`)."""
 
     def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
-        if int(threads) > 1:
-            raise SceneError(scene.source, "--threads", "the 3D engine runs on one thread so far",
-                             "leave --threads at 1 for a 3D scene")
         self.scene = scene
         self.progress = progress
-        self.threads = 1
+        self.threads = max(1, int(threads))
         mass, inertia = scene.masses()
         bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
         if bad.any():
@@ -108,6 +106,7 @@ class Simulation3D:
         self.acc = np.zeros(4)
         self.meas = np.zeros(K.NMEAS)
         self.vsync = np.zeros((n, 6))
+        self.thread_buffers = thread_work(self.threads, n, K.NMEAS, dim=3)
         self.steps_done = 0
         self.compile_seconds = None
         self.step_seconds = 0.0
@@ -119,7 +118,7 @@ class Simulation3D:
     # ------------------------------------------------------------ kernels
     def _loop_args(self, nsteps, measure, drift_last):
         return (self.particles, self.faces, self.pairs, self.scratch, self.wpairs, self.wscratch, self.broken,
-                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync,
+                self.P, self.PW, self.settings, self.ctrl, self.acc, self.meas, self.vsync, self.thread_buffers,
                 nsteps, measure, drift_last)
 
     def compile(self):
@@ -143,6 +142,8 @@ class Simulation3D:
     def _advance(self, nsteps, measure=True, drift_last=True):
         """Advance nsteps, growing the contact lists as needed; False on a non-finite state."""
         self.compile()
+        if self.threads > 1:
+            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
         left = nsteps
         loop = K.advance3_for(self.settings)
         while left > 0:
@@ -270,7 +271,8 @@ class Simulation3D:
             "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles, "status": status,
             "message": message, "warnings": self.warnings, "laws": self.scene.laws, "mass_model": "sphere",
             "slider_limits": self.scene.slider_limits, "arm": self.scene.arm,
-            "local_damping": self.scene.local_damping, "threads": 1, "numba_version": numba.__version__,
+            "local_damping": self.scene.local_damping, "threads": self.threads, "numba_version": numba.__version__,
+            "threading_layer": _threading_layer() if self.threads > 1 else None,
             "neighbor_rebuilds": int(self.ctrl[K.C_NREBUILDS]), "walls": self.scene.wall_names,
         }
 

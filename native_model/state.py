@@ -89,15 +89,17 @@ class ThreadWork(NamedTuple):
     kick: np.ndarray         # (chunks, 3) int64 a block's elements: [lo, first kicked in the region, hi)
 
 
-def thread_work(chunks, n, nmeas):
+def thread_work(chunks, n, nmeas, dim=2):
+    """The threads' buffers; dim 3: a block's force and torque buffers are (n, 3) (the 3D engine)."""
     c = max(int(chunks), 1)
+    tshape = () if dim == 2 else (3,)
     if c == 1:               # the serial loop writes straight into the particle arrays
-        return ThreadWork(np.zeros((1, 1, 2)), np.zeros((1, 1)), np.zeros((1, 1)), np.zeros((1, 4)),
+        return ThreadWork(np.zeros((1, 1, dim)), np.zeros((1, 1) + tshape), np.zeros((1, 1)), np.zeros((1, 4)),
                           np.zeros((1, nmeas)), np.zeros((1, 5)), np.zeros(2, np.int64), np.array([[1, 0]], np.int64),
                           np.zeros((1, 3), np.int64))
     side = np.zeros((c, 2), np.int64)
     side[:, 0] = 1               # empty until plan_split has run
-    return ThreadWork(np.zeros((c, n, 2)), np.zeros((c, n)), np.zeros((c, n)), np.zeros((c, 4)),
+    return ThreadWork(np.zeros((c, n, dim)), np.zeros((c, n) + tshape), np.zeros((c, n)), np.zeros((c, 4)),
                       np.zeros((c, nmeas)), np.zeros((c, 5)), np.zeros(c + 1, np.int64), side,
                       np.zeros((c, 3), np.int64))
 

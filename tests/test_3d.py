@@ -304,3 +304,33 @@ def test_a_3d_key_in_a_2d_scene_names_dimensions(part, key):
     with pytest.raises(SceneError, match="dimensions: 3") as e:
         scene_from_dict(d, source="s.yaml")
     assert key in str(e.value)
+
+
+# ---------------------------------------------------------------- threads
+def _cloud(n_side=5, seed=2):
+    rng = np.random.default_rng(seed)
+    parts = []
+    for a in range(n_side):
+        for b in range(n_side):
+            for c in range(n_side):
+                u, v, w = rng.normal(0, 0.05, 3)
+                parts.append({"x": 2.05 * R * a, "y": 2.05 * R * b, "z": 2.05 * R * c + R, "r": R, "material": "soil",
+                              "vx": float(u), "vy": float(v), "vz": float(w)})
+    m = mats(kn=1e4, ks=2.5e3, eta_n=0.05, eta_s=0.02, mu=0.5, kr=1e-6, mu_r=0.1, kt=500.0, cd=0.1)
+    return scene3(parts, m, [FLOOR], dt=5e-6, duration=0.01, every=0.001, gravity=(0, 0, -9.81))
+
+
+def test_threads_give_the_same_bits_run_after_run_and_the_serial_physics():
+    """Two threads: the blocks' sums are added in block order, so a rerun gives the same bits; the
+    sums' order differs from one thread's, so the state agrees with it to round-off grown over
+    2000 steps of collisions only (2.5e-10 m measured: held to 1e-6 of a radius)."""
+    runs = []
+    for threads in (2, 2, 1):
+        sim = Simulation3D(_cloud(), threads=threads)
+        res = sim.run()
+        runs.append((sim.particles.pos.copy(), sim.vsync.copy(), res.timeseries["elastic_energy"]))
+    assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
+    assert np.array_equal(runs[0][2], runs[1][2])
+    assert runs[0][0] == pytest.approx(runs[2][0], rel=0, abs=1e-6 * R)
+    assert runs[0][2] == pytest.approx(runs[2][2], rel=1e-6)
+    assert runs[0][2].max() > 0                  # the cloud's elements did touch

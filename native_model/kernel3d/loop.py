@@ -5,7 +5,10 @@ import math
 
 import numpy as np
 
-from ..jit import njit
+from numba import prange
+
+from ..jit import njit, njit_parallel
+from ..kernel.threads import _reduce_blocks, _zero_chunk, plan_split
 from ..neighbors import copy_pairs, copy_wall_pairs, transfer_pairs, transfer_wall_pairs
 from .faces import face_step
 from .integrate import drift3, kick_drift3
@@ -45,18 +48,38 @@ def rebuild_lists3(p, faces, pairs, scratch, wp, wscratch, broken, reach, skin, 
     return OK
 
 
+@njit_parallel
+def pairs_split3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                 acc, meas, tw):
+    """The pair forces over the threads: one block of the pair list each (2D's plan_split: blocks
+    of equal work cut where i changes), its elements' shares past the next block's first i into
+    its buffers; the blocks' sums added in block order (the same bits every run)."""
+    nb = tw.F.shape[0]
+    for b in prange(nb):
+        _zero_chunk(tw.acc[b], tw.meas[b])      # (a slice assigned inside prange was not zeroed: measured)
+        pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                     tw.acc[b], tw.meas[b], p.force, p.torque, p.fcontact, tw.F[b], tw.T[b], tw.FC[b],
+                     tw.side[b, 0], tw.bounds[b], tw.bounds[b + 1])
+    _reduce_blocks(tw, nb, measure, acc, meas)
+
+
 @njit
 def _step3(p, faces, pairs, wp, P, PW, dt, g, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm,
-           measure, acc, meas, vsync, do_drift, lim, lam):
-    pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
-                 acc, meas)
-    if faces.kind.shape[0] > 0:
+           measure, acc, meas, vsync, tw, do_drift, lim, lam):
+    if faces.kind.shape[0] > 0:        # first: the faces write straight into the particle arrays
         face_step(p, faces, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
-    return kick_drift3(p, faces, dt, g, measure, meas, vsync, do_drift, lim, lam, acc)
+    if tw.F.shape[0] > 1:
+        pairs_split3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                     acc, meas, tw)
+    else:
+        pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
+                     acc, meas, p.force, p.torque, p.fcontact, p.force, p.torque, p.fcontact, p.pos.shape[0],
+                     0, pairs.n[0])
+    return kick_drift3(p, faces, dt, g, measure, meas, vsync, tw, do_drift, lim, lam, acc)
 
 
 @njit
-def _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
+def _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync, tw,
               nsteps, measure_first, drift_last, use_tension, use_rolling):
     """Advance ``nsteps`` steps; returns (steps_done, status), as ``kernel/loop.py: _advance``."""
     dt = settings[S_DT]
@@ -75,11 +98,15 @@ def _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, c
         ctrl[C_PENDING_DRIFT] = 0
         if drift3(p, faces, dt, lim):
             ctrl[C_REBUILD] = 1
+    if tw.F.shape[0] > 1:             # the pair list may have been replaced between calls
+        plan_split(pairs, tw)
     for step in range(nsteps):
         if ctrl[C_REBUILD]:
             status = rebuild_lists3(p, faces, pairs, scratch, wp, wscratch, broken, reach, skin, ctrl)
             if status != OK:
                 return step, status
+            if tw.F.shape[0] > 1:
+                plan_split(pairs, tw)
         measure = measure_first and step == 0
         if measure:
             meas[:] = 0.0
@@ -87,13 +114,13 @@ def _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, c
         do_drift = not (step == nsteps - 1 and not drift_last)
         if measure:
             work, finite, reb = _step3(p, faces, pairs, wp, P, PW, dt, g, use_tension, relink, use_rolling, form,
-                                       cap_dashpot, contact_arm, True, acc, meas, vsync, do_drift, lim, lam)
+                                       cap_dashpot, contact_arm, True, acc, meas, vsync, tw, do_drift, lim, lam)
             meas[M_DISS] = acc[DISS]
             meas[M_WORK] = acc[WORK] + 0.5 * work
             meas[M_NBROKEN] = acc[NBROKEN]
         else:
             work, finite, reb = _step3(p, faces, pairs, wp, P, PW, dt, g, use_tension, relink, use_rolling, form,
-                                       cap_dashpot, contact_arm, False, acc, meas, vsync, do_drift, lim, lam)
+                                       cap_dashpot, contact_arm, False, acc, meas, vsync, tw, do_drift, lim, lam)
         if not finite:
             return step, NONFINITE
         if not do_drift:
@@ -110,29 +137,29 @@ def _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, c
 # keeps module-level functions only)
 @njit
 def advance3_contact(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
-                     nsteps, measure_first, drift_last):
-    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
+                     tw, nsteps, measure_first, drift_last):
+    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync, tw,
                      nsteps, measure_first, drift_last, False, False)
 
 
 @njit
 def advance3_tension(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
-                     nsteps, measure_first, drift_last):
-    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
+                     tw, nsteps, measure_first, drift_last):
+    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync, tw,
                      nsteps, measure_first, drift_last, True, False)
 
 
 @njit
 def advance3_rolling(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
-                     nsteps, measure_first, drift_last):
-    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
+                     tw, nsteps, measure_first, drift_last):
+    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync, tw,
                      nsteps, measure_first, drift_last, False, True)
 
 
 @njit
 def advance3_tension_rolling(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas,
-                             vsync, nsteps, measure_first, drift_last):
-    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync,
+                             vsync, tw, nsteps, measure_first, drift_last):
+    return _advance3(p, faces, pairs, scratch, wp, wscratch, broken, P, PW, settings, ctrl, acc, meas, vsync, tw,
                      nsteps, measure_first, drift_last, True, True)
 
 

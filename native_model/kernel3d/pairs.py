@@ -57,24 +57,42 @@ def _push(F, T, i, sgn, fx, fy, fz, tx, ty, tz):
     T[i, 2] += tz
 
 
+@njit_inline
+def _push_j(F, T, SF, ST, j, split, fx, fy, fz, tx, ty, tz):
+    """Element j's share: into F, T below ``split``, else into the block's buffers SF, ST (as
+    ``kernel/pairs.py``: the elements from the next block's first i on are another block's)."""
+    if j < split:
+        _push(F, T, j, -1.0, fx, fy, fz, tx, ty, tz)
+    else:
+        _push(SF, ST, j, -1.0, fx, fy, fz, tx, ty, tz)
+
+
+@njit_inline
+def _push_fc(FC, SFC, j, split, fm):
+    if j < split:
+        FC[j] += fm
+    else:
+        SFC[j] += fm
+
+
 @njit
 def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
-                 acc, meas):
-    """Contact and link forces of every pair into p.force, p.torque (and p.fcontact when
-    measuring); use_tension and use_rolling are compile-time constants (the entry points)."""
+                 acc, meas, F, T, FC, SF, ST, SFC, split, lo, hi):
+    """Contact and link forces of pairs lo..hi-1 into F, T (and FC when measuring), element j's
+    share from ``split`` on into SF, ST, SFC (a thread's block; the serial loop passes the
+    particle arrays twice and split = N); use_tension and use_rolling are compile-time
+    constants (the entry points)."""
     pos = p.pos
     vel = p.vel
     om = p.omega
     rad = p.radius
     mat = p.material
-    F = p.force
-    T = p.torque
     diss = 0.0
     elastic = 0.0
     ncontact = 0
     nlink = 0
     maxov = 0.0
-    for k_ in range(pairs.n[0]):
+    for k_ in range(lo, hi):
         k = np.uint64(k_)
         i = pairs.i[k]
         j = pairs.j[k]
@@ -149,7 +167,7 @@ def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_da
             cy = nz * ftx - nx * ftz
             cz = nx * fty - ny * ftx
             _push(F, T, i, 1.0, fx, fy, fz, -ai * cx, -ai * cy, -ai * cz)
-            _push(F, T, j, -1.0, fx, fy, fz, -aj * cx, -aj * cy, -aj * cz)
+            _push_j(F, T, SF, ST, j, split, fx, fy, fz, -aj * cx, -aj * cy, -aj * cz)
             if use_rolling:
                 if P[mi, mj, KR] > 0.0:
                     kr = P[mi, mj, KR]
@@ -165,7 +183,7 @@ def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_da
                     pairs.mr[k, 2] = mz
                     diss += dr
                     _push(F, T, i, 0.0, 0.0, 0.0, 0.0, -mx, -my, -mz)
-                    _push(F, T, j, 0.0, 0.0, 0.0, 0.0, mx, my, mz)
+                    _push_j(F, T, SF, ST, j, split, 0.0, 0.0, 0.0, mx, my, mz)
                     if measure:
                         elastic += 0.5 * (mx * mx + my * my + mz * mz) / kr
             if measure:
@@ -174,11 +192,12 @@ def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_da
                 if overlap / min(rad[i], rad[j]) > maxov:
                     maxov = overlap / min(rad[i], rad[j])
                 fm = math.sqrt(fn * fn + ftx * ftx + fty * fty + ftz * ftz)
-                p.fcontact[i] += fm
-                p.fcontact[j] += fm
+                FC[i] += fm
+                _push_fc(FC, SFC, j, split, fm)
         elif use_tension:
-            diss, elastic = linked_apart3(p, pairs, k, P, i, j, mi, mj, dist, sum_r, nx, ny, nz, vtx, vty, vtz,
-                                          ai, aj, dt, relink, measure, acc, diss, elastic)
+            diss, elastic = linked_apart3(pairs, k, P, i, j, mi, mj, dist, sum_r, nx, ny, nz, vtx, vty, vtz,
+                                          ai, aj, dt, relink, measure, acc, diss, elastic,
+                                          F, T, FC, SF, ST, SFC, split)
         if use_tension and measure and (pairs.flags[k] & BONDED):
             nlink += 1
     acc[DISS] += diss
@@ -191,8 +210,8 @@ def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_da
 
 
 @njit_inline
-def linked_apart3(p, pairs, k, P, i, j, mi, mj, dist, sum_r, nx, ny, nz, vtx, vty, vtz, ai, aj, dt, relink,
-                  measure, acc, diss, elastic):
+def linked_apart3(pairs, k, P, i, j, mi, mj, dist, sum_r, nx, ny, nz, vtx, vty, vtz, ai, aj, dt, relink,
+                  measure, acc, diss, elastic, F, T, FC, SF, ST, SFC, split):
     """A linked pair apart: the Maxwell link along n (the 2D law), cut past the reach
     (1 + c_d)(r_i + r_j) or its strength; a bond's shear as a vector.  Returns (diss, elastic)."""
     shear = P[mi, mj, FS_MAX] > 0.0
@@ -239,13 +258,13 @@ def linked_apart3(p, pairs, k, P, i, j, mi, mj, dist, sum_r, nx, ny, nz, vtx, vt
         pairs.es[k, 1] = ey
         pairs.es[k, 2] = ez
         pairs.flags[k] |= TOUCHING
-    _push(p.force, p.torque, i, 1.0, fx, fy, fz, -ai * cx, -ai * cy, -ai * cz)
-    _push(p.force, p.torque, j, -1.0, fx, fy, fz, -aj * cx, -aj * cy, -aj * cz)
+    _push(F, T, i, 1.0, fx, fy, fz, -ai * cx, -ai * cy, -ai * cz)
+    _push_j(F, T, SF, ST, j, split, fx, fy, fz, -aj * cx, -aj * cy, -aj * cz)
     if measure:
         elastic += 0.5 * ft * ft / kt
         fm = math.sqrt(ft * ft + ftx * ftx + fty * fty + ftz * ftz)
         if shear:
             elastic += 0.5 * (ex * ex + ey * ey + ez * ez) / P[mi, mj, KS]
-        p.fcontact[i] += fm
-        p.fcontact[j] += fm
+        FC[i] += fm
+        _push_fc(FC, SFC, j, split, fm)
     return diss, elastic
