@@ -13,6 +13,7 @@ import yaml
 from pathlib import Path
 
 from native_model import SceneError, Simulation, Simulation3D, load_scene, scene_from_dict
+from native_model.scene import parse_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -334,3 +335,15 @@ def test_threads_give_the_same_bits_run_after_run_and_the_serial_physics():
     assert runs[0][0] == pytest.approx(runs[2][0], rel=0, abs=1e-6 * R)
     assert runs[0][2] == pytest.approx(runs[2][2], rel=1e-6)
     assert runs[0][2].max() > 0                  # the cloud's elements did touch
+
+
+def test_the_example_scene_of_docs_three_d_runs():
+    """The YAML block of docs/three_d.md is a valid 3D scene (its mesh is the shipped floor.stl) and
+    runs: the sphere settles on the plane and the moving floor (both at z = 0) drags it along x."""
+    text = (ROOT / "docs/three_d.md").read_text()
+    block = text.split("```yaml\n", 1)[1].split("```", 1)[0]
+    d = parse_yaml(block, "docs/three_d.md")
+    sim = Simulation3D(scene_from_dict(d, source=str(ROOT / "scenes/verification3d/docs_example.yaml")))
+    res = sim.run()
+    assert res.status == "ok" and res.timeseries["n_contacts"][-1] == 2
+    assert sim.vsync[0, 0] > 0.0                      # the mesh moving at +0.1 m/s pulls the sphere along
