@@ -16,6 +16,8 @@ COLUMN_UNITS = {
     # final.csv
     "id": "", "material": "", "x": "m", "y": "m", "r": "m", "vx": "m/s", "vy": "m/s",
     "omega": "rad/s", "theta": "rad", "fixed": "1",
+    # a 3D run's final.csv and wall forces
+    "z": "m", "vz": "m/s", "wx": "rad/s", "wy": "rad/s", "wz": "rad/s",
 }
 PER_DEPTH = ("kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy", "external_work",
              "blade_fx", "blade_fy")
@@ -28,6 +30,8 @@ def units_block(columns, depth):
             "per_depth": [c for c in columns if c in PER_DEPTH]}
 
 FINAL_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", "fixed")
+# a 3D run's final.csv (x along the cut, y across, z up; the spin vector, no orientation)
+FINAL_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed")
 
 
 def out_of_plane_depth(mass_model, thickness, radii):

@@ -8,13 +8,14 @@ import sys
 import time
 from pathlib import Path
 
+from .deck3d import deck3
 from .template import base_commands, blade_commands, deck, stl, staged_deck
 
 ROOT = Path(__file__).resolve().parent.parent
 from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402  (the rules every engine shares)
 from engine_rules.options import option_problem  # noqa: E402
 from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
-from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block  # noqa: E402
+from engine_rules.units import FINAL_COLUMNS, FINAL_COLUMNS_3D, out_of_plane_depth, units_block  # noqa: E402
 
 CAPABILITIES = json.loads((Path(__file__).parent / "capabilities.json").read_text())
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
@@ -26,6 +27,8 @@ STAGE_KINDS = ("consolidation", "form_links", "settle", "cutting")
 
 def capabilities(path, scene):
     """Refuse, with one line, what this adapter cannot express."""
+    if scene.get("dimensions", 2) not in CAPABILITIES["dimensions"]:
+        refuse(path, f"dimensions {scene['dimensions']!r} is not one this adapter runs", "give a 2D or 3D scene")
     missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS]
     if missing:
         refuse(path, f"scene uses {', '.join(missing)}: this LIGGGHTS build has no breakable bonds or tension "
@@ -43,7 +46,11 @@ def capabilities(path, scene):
     if scene.get("blade") and scene["blade"].get("ramp", 0.0) > 0:
         refuse(path, "blade.ramp > 0: the LIGGGHTS adapter moves the blade at constant speed (move/mesh linear)",
                "set blade.ramp: 0 for a LIGGGHTS cross-check")
-    moving = [p["id"] for p in scene["particles"] if p["fixed"] and (p["vx"] or p["vy"] or p["omega"])]
+    if scene.get("dimensions", 2) == 3:
+        moving = [p["id"] for p in scene["particles"]
+                  if p["fixed"] and (p["vx"] or p["vy"] or p["vz"] or any(p["omega"]))]
+    else:
+        moving = [p["id"] for p in scene["particles"] if p["fixed"] and (p["vx"] or p["vy"] or p["omega"])]
     if moving:
         refuse(path, f"fixed elements with a prescribed velocity (particles[{moving[0]}])",
                "give fixed elements zero velocity for LIGGGHTS")
@@ -194,7 +201,13 @@ def run(args):
             table.setdefault((a, b), {"kn": 1.0, "ks": 1.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.0})
     dt = scene["time"]["dt"]
     stages = scene.get("stages") or []
-    if stages:
+    three_d = scene.get("dimensions", 2) == 3
+    if three_d:
+        steps = max(1, int(round(scene["time"]["duration"] / dt)))
+        every = max(1, int(round(scene["output"]["every"] / dt)))
+        files = deck3(scene, types, table, dt, steps, every)
+        kinds = ["run"]
+    elif stages:
         plan = []
         for st in stages:
             if st["kind"] == "form_links":
@@ -237,6 +250,8 @@ def run(args):
         print(f"error: {path}: liggghts failed: {meta['message']}; see {work / 'log.liggghts'}", file=sys.stderr)
         return 1
     blocks = parse_thermo(work / "log.liggghts")
+    if three_d:
+        return finish3d(out, scene, blocks, work, types, dt, steps, wall, meta)
     write_timeseries(out, scene, blocks, kinds, work, dt)
     atoms = read_dump(work / "final.dump")
     base = set(json.loads((work / "base.json").read_text())) if (work / "base.json").exists() else set()
@@ -254,6 +269,31 @@ def run(args):
     meta.update(status="ok", steps=steps, wall_seconds=wall, step_seconds=loop_seconds(work / "log.liggghts"))
     if stages:
         meta.update(stages=infos, block=scene.get("block"), blade=scene.get("blade"))
+    (out / "meta.json").write_text(json.dumps(meta, indent=2))
+    return 0
+
+
+def finish3d(out, scene, blocks, work, types, dt, steps, wall, meta):
+    """timeseries.csv (2D's columns but the stage; LIGGGHTS reports no elastic or dissipated energy)
+    and final.csv in the 3D layout (x, y, z, v, the spin vector) of a 3D run."""
+    cols = COLUMNS[:-1]
+    with open(out / "timeseries.csv", "w") as fh:
+        fh.write(",".join(cols) + "\n")
+        for r in blocks[0]:
+            row = {"t": r["Step"] * dt, "kinetic_energy": r["KinEng"] + r["rke"], "elastic_energy": float("nan"),
+                   "potential_energy": r["pe"], "dissipated_energy": float("nan"), "external_work": float("nan"),
+                   "n_contacts": int(round(r["ncont"] / 2)), "n_links": 0, "n_links_broken": 0,
+                   "max_overlap_ratio": float("nan")}
+            fh.write(",".join(fmt(row[c]) for c in cols) + "\n")
+    names = {k + 1: m for k, m in enumerate(types)}
+    with open(out / "final.csv", "w") as fh:
+        fh.write(",".join(FINAL_COLUMNS_3D) + "\n")
+        for a, p in zip(read_dump(work / "final.dump"), scene["particles"]):
+            aid, typ, x, y, z, vx, vy, vz, wx, wy, wz, rad = a
+            fh.write(",".join([str(int(aid) - 1), names[int(typ)], x, y, z, rad, vx, vy, vz, wx, wy, wz,
+                               str(int(p["fixed"]))]) + "\n")
+    meta.update(status="ok", steps=steps, wall_seconds=wall, step_seconds=loop_seconds(work / "log.liggghts"),
+                dimensions=3, units=units_block(cols + FINAL_COLUMNS_3D, None))
     (out / "meta.json").write_text(json.dumps(meta, indent=2))
     return 0
 

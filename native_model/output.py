@@ -6,7 +6,9 @@ DIR/timeseries.csv  one row per output interval (SI units):
     stage; with a blade also blade_x, blade_y (front face, tip height) and
     blade_fx, blade_fy (force of the elements on the blade, the mean over the
     interval that ends at the row; 0 at the first row of the cut)
-DIR/final.csv       id, material, x, y, r, vx, vy, omega, theta, fixed
+DIR/final.csv       id, material, x, y, r, vx, vy, omega, theta, fixed (a 3D run: id, material,
+                    x, y, z, r, vx, vy, vz, wx, wy, wz, fixed; its timeseries.csv has no stage
+                    and each wall's force wall<k>_fx, _fy, _fz: docs/three_d.md)
 DIR/meta.json       engine, engine_version, scene, dt, steps, wall_seconds,
                     step_seconds (the engine's own step loop: no start-up,
                     scene building, output or rows), n_particles, status ("running" while it runs, "ok" only
@@ -34,6 +36,8 @@ TIMESERIES_COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy
                       "dissipated_energy", "external_work", "n_contacts", "n_links",
                       "n_links_broken", "max_overlap_ratio")
 FINAL_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", "fixed")
+# a 3D run (dimensions: 3): x along the cut, y across, z up; the spin vector, no orientation
+FINAL_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed")
 
 
 def fmt(v):

@@ -19,7 +19,7 @@ import numpy as np
 from . import __version__, kernel3d as K
 from .errors import SceneError, UnstableRun
 from .materials import pair_tables
-from .output import ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
+from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
 from .result import RunResult
 from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
 from .simulation import link_extension
@@ -28,7 +28,6 @@ from .simulation import _threading_layer
 from .state import BONDED, empty_broken, grow, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
 
-FINAL_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fixed")
 PROGRESS_EVERY = 5.0
 
 

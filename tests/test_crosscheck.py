@@ -206,3 +206,77 @@ def test_a_bond_made_across_a_gap_is_stress_free_there_in_both_engines(tmp_path,
         print(f"{eng}: vx {p['vx']:.6g} m/s, analytic {expected:.6g} m/s")
         assert p["vx"] == pytest.approx(expected, rel=0.01), eng      # measured: 1e-4 native, 3e-3 YADE
         assert abs(p["x"]) < gap, eng                                  # still apart
+
+
+# ------------------------------------------------------------------ 3D: native against LIGGGHTS
+def _verification3d(name):
+    from native_model.scene import read_yaml
+    return read_yaml(ROOT / "scenes" / "verification3d" / f"{name}.yaml")
+
+
+def run_engine3(engine, d, tmp, source):
+    """A 3D scene dict on native or LIGGGHTS; returns (exit code, final DataFrame or None, stderr)."""
+    from native_model import Simulation3D
+    sim = Simulation3D(scene_from_dict(d, str(source)))
+    scene_json = tmp / f"{d['name']}.json"
+    scene_json.write_text(json.dumps(resolved_scene(sim)))
+    out = tmp / f"{d['name']}_{engine}"
+    if engine == "native":
+        sim.run(out)
+        return 0, pd.read_csv(out / "final.csv"), ""
+    cmd = [sys.executable, "-m", f"{engine}_scripts", "run", str(scene_json), "--out", str(out)] if engine == "liggghts" \
+        else ["yade", "-n", "-x", str(ROOT / "yade_scripts" / "run_scene.py"), str(scene_json), "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    return p.returncode, (pd.read_csv(out / "final.csv") if p.returncode == 0 else None), p.stderr
+
+
+def _oblique_3d():
+    """oblique_sliding with its tangential velocity 30 deg off x, in the floor's plane."""
+    d = _verification3d("oblique_sliding")
+    d["name"] = "oblique_sliding_30deg"
+    p = d["particles"][0]
+    p["vx"], p["vy"] = 0.25 * math.cos(math.radians(30)), 0.25 * math.sin(math.radians(30))
+    return d
+
+
+def _rest_on_mesh_shared_conventions():
+    d = _verification3d("rest_on_mesh")
+    d["tangential"] = {"arm": "contact_point", "slider_limits": "spring"}
+    return d
+
+
+CASES_3D = {name: (lambda name=name: _verification3d(name))
+            for name in ("normal_damped", "oblique_sliding", "oblique_sticking", "rolling")}
+CASES_3D["oblique_sliding_30deg"] = _oblique_3d
+CASES_3D["rest_on_mesh"] = _rest_on_mesh_shared_conventions
+
+
+@pytest.mark.parametrize("name", list(CASES_3D))
+def test_3d_native_and_liggghts_agree_on_spheres_planes_and_meshes(tmp_path, name):
+    """The 3D verification scenes (and a slide 30 deg off x; a sphere at rest on an STL floor's
+    joint) on native and LIGGGHTS in 3D, no plane constraint: every velocity and spin component
+    within 1 % of the scale (LIGGGHTS' planes are two-triangle meshes here), the rest overlap
+    within 1 %."""
+    d = CASES_3D[name]()
+    src = ROOT / "scenes" / "verification3d" / f"{name}.yaml"
+    res = {}
+    for eng in ("native", "liggghts"):
+        rc, final, err = run_engine3(eng, d, tmp_path, src)
+        assert rc == 0, f"{eng} {name}: {err}"
+        res[eng] = final.iloc[0]
+    a, b = res["native"], res["liggghts"]
+    vscale = max(abs(a[k]) for k in ("vx", "vy", "vz")) + 1e-9
+    for k in ("vx", "vy", "vz"):
+        assert abs(a[k] - b[k]) <= 1e-2 * vscale, (name, k, a[k], b[k])
+    wscale = max(abs(a[k]) for k in ("wx", "wy", "wz")) + vscale / R * 1e-3
+    for k in ("wx", "wy", "wz"):
+        assert abs(a[k] - b[k]) <= 1e-2 * wscale, (name, k, a[k], b[k])
+    if name == "rest_on_mesh":
+        assert R - b["z"] == pytest.approx(R - a["z"], rel=1e-2)
+
+
+def test_yade_refuses_a_3d_scene_in_one_line(tmp_path):
+    d = _verification3d("oblique_sliding")
+    rc, _, err = run_engine3("yade", d, tmp_path, ROOT / "scenes/verification3d/oblique_sliding.yaml")
+    lines = [l for l in err.strip().splitlines() if l.startswith("error:")]
+    assert rc == 2 and len(lines) == 1 and "3D scene" in lines[0], err

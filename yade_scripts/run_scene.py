@@ -65,6 +65,9 @@ def main():
         scene = json.load(open(scene_path))
     except (OSError, ValueError) as exc:
         refuse(scene_path, f"cannot read the resolved scene ({exc})", "write it with python -m native_model resolve")
+    if scene.get("dimensions", 2) not in CAPABILITIES.get("dimensions", [2]):
+        refuse(scene_path, "a 3D scene (dimensions: 3): this YADE adapter runs 2D scenes (spheres held in the "
+               "x-z plane) so far", "run it on the native engine or LIGGGHTS")
     bonded = "maxwell_tension" in scene["laws"]
     missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS | BOND_LAWS]
     if missing:

@@ -9,6 +9,8 @@ def can_run(engine, scene, resolved, caps):
     engine's capabilities.json.  The native engine runs everything."""
     if engine == "native":
         return True, ""
+    if getattr(scene, "dimensions", 2) not in caps.get("dimensions", [2]):
+        return False, f"a {scene.dimensions}D scene"
     missing = [law for law in scene.laws if law not in caps["laws"]]
     bond = [law for law in missing if law in caps.get("bond_laws", ())]
     if bond and bond == missing:
@@ -22,8 +24,11 @@ def can_run(engine, scene, resolved, caps):
         return False, f"mass model {scene.mass_model}"
     if scene.stages and not caps["stages"]:
         return False, "staged scene"
-    if not caps["moving_fixed_elements"] and any(
-            f and (vx or vy or w) for f, vx, vy, w in zip(scene.fixed, scene.vx, scene.vy, scene.omega)):
+    if getattr(scene, "dimensions", 2) == 3:
+        moving = (scene.fixed & ((scene.vel != 0).any(axis=1) | (scene.omega != 0).any(axis=1))).any()
+    else:
+        moving = any(f and (vx or vy or w) for f, vx, vy, w in zip(scene.fixed, scene.vx, scene.vy, scene.omega))
+    if not caps["moving_fixed_elements"] and moving:
         return False, "fixed elements with a prescribed velocity"
     why = option_problem(resolved(), caps)
     if why:
