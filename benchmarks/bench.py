@@ -138,7 +138,7 @@ def _median_run(runs):
 def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
               repeat_external=1):
     """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows."""
-    from native_model import Simulation, resolved_scene, scene_from_dict
+    from native_model import Simulation, Simulation3D, resolved_scene, scene_from_dict
     import yaml
     rows = []
     bounds = []
@@ -156,6 +156,9 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
     if full:
         cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2"),
                       None))
+        # the 3D bench: the paper's block 40 mm across, 63,504 spheres in FCC, dense from the first step
+        # (YADE's adapter is 2D so far)
+        cases.append(("settle3d_63504", BENCH / "settle3d_63504.yaml", ("native1", "native2", "liggghts"), steps))
     for name, path, which, nsteps in cases:
         d = yaml.safe_load(path.read_text())
         if "stages" not in d:
@@ -166,8 +169,9 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
         scene_file = work / f"{name}.yaml"
         scene_file.write_text(yaml.safe_dump(d))
         scene_json = work / f"{name}.json"
-        scene_json.write_text(json.dumps(resolved_scene(Simulation(scene_from_dict(d, str(path)),
-                                                                   allow_unstable_dt=True))))
+        engine = Simulation3D if d.get("dimensions", 2) == 3 else Simulation
+        scene_json.write_text(json.dumps(resolved_scene(engine(scene_from_dict(d, str(path)),
+                                                               allow_unstable_dt=True))))
         runs = {}
         bound = []           # the machine's 2-thread bound, taken after each 2-thread native run
         # the native runs interleaved (1 thread, 2 threads, 1 thread, ...): a slow spell of the
@@ -230,13 +234,14 @@ def report(rows, bounds=()):
     rate = {(r["scene"], r["engine"], r["threads"]): r["element_steps_per_s"] for r in rows}
     bound = {r["scene"]: (r["machine_compute_2_over_1"], r["machine_stream_2_over_1"]) for r in rows
              if r.get("machine_stream_2_over_1")}
-    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856"):
+    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle3d_63504"):
         n1 = rate.get((sc, "native", 1))
         for other in ("yade", "liggghts"):
             o = rate.get((sc, other, 1))
             if n1 and o:
                 lines.append(f"{sc}: native (1 thread) / {other} = {n1 / o:.1f}x")
-    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle_45984", "paper_fig09_full"):
+    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle_45984", "paper_fig09_full",
+               "settle3d_63504"):
         a, b = rate.get((sc, "native", 1)), rate.get((sc, "native", 2))
         if a and b:
             m = bound.get(sc)

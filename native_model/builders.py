@@ -244,3 +244,46 @@ def blade_polygon(front_x, tip_y, thickness, tip_angle_deg, height, bevel="back"
     """The blade's segments (from, to), counter-clockwise (``blade_points``)."""
     pts = blade_points(front_x, tip_y, thickness, tip_angle_deg, height, bevel)
     return [(pts[k], pts[(k + 1) % len(pts)]) for k in range(len(pts))]
+
+
+# --------------------------------------------------------------- 3D (x along the cut, y across, z up)
+def fcc_block(origin, size, radius):
+    """Sphere centres of a face-centred cubic packing (the densest packing of equal spheres, each
+    touching 12) filling the box origin + [0, L] x [0, W] x [0, H]: the cubic cell of side
+    2 sqrt(2) r with its four sites, the spheres inside the box.  Returns (x, y, z, r) arrays in
+    site order (x fastest, then y, then z)."""
+    a = 2.0 * math.sqrt(2.0) * radius
+    x0, y0, z0 = origin
+    L, W, H = size
+    basis = np.array([[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]]) * a
+    n = [int(math.floor((s_ - 2.0 * radius) / a)) + 2 for s_ in (L, W, H)]
+    ii, jj, kk = np.meshgrid(np.arange(n[0]), np.arange(n[1]), np.arange(n[2]), indexing="ij")
+    cells = np.stack([ii, jj, kk], -1).reshape(-1, 3) * a
+    pts = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3) + radius
+    inside = np.all(pts <= np.array([L, W, H]) - radius + 1e-12 * radius, axis=1)
+    pts = pts[inside]
+    order = np.lexsort((pts[:, 0], pts[:, 1], pts[:, 2]))
+    pts = pts[order]
+    return pts[:, 0] + x0, pts[:, 1] + y0, pts[:, 2] + z0, np.full(len(pts), float(radius))
+
+
+def jitter_block3(x, y, z, r, jitter, seed):
+    """The 3D jittered packing (as jitter_block): each sphere shrinks to r (1 - jitter u) and moves
+    by up to what it lost, uniformly in a ball (its new sphere stays inside the old)."""
+    rng = np.random.default_rng(seed)
+    n = len(x)
+    r_new = r * (1.0 - float(jitter) * rng.uniform(0.0, 1.0, n))
+    reach = (r - r_new) * np.cbrt(rng.uniform(0.0, 1.0, n))
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    return x + reach * d[:, 0], y + reach * d[:, 1], z + reach * d[:, 2], r_new
+
+
+def container_planes(origin, size):
+    """The 3D container: the floor and four sides as one-sided planes [(point, normal, tag)], the
+    normals into the block."""
+    x0, y0, z0 = origin
+    L, W, _ = size
+    return [((x0, y0, z0), (0.0, 0.0, 1.0), "container_bottom"),
+            ((x0, y0, z0), (1.0, 0.0, 0.0), "container_side"), ((x0 + L, y0, z0), (-1.0, 0.0, 0.0), "container_side"),
+            ((x0, y0, z0), (0.0, 1.0, 0.0), "container_side"), ((x0, y0 + W, z0), (0.0, -1.0, 0.0), "container_side")]

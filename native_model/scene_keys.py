@@ -88,9 +88,20 @@ MESH = (
     Key("velocity", "vector3", "m/s", [0.0, 0.0, 0.0], "[vx, vy, vz]", "the mesh moves at this velocity"),
 )
 
+BLOCK_3D = (
+    Key("packing", "enum", "", REQUIRED, "fcc", "fcc: the face-centred cubic lattice (12 contacts a sphere)"),
+    Key("origin", "vector3", "m", [0.0, 0.0, 0.0], "[x, y, z]", "the corner at the lowest x, y, z"),
+    Key("size", "vector3", "m", REQUIRED, "[length, width, height] > 0", "the box the spheres fill"),
+    _num("radius", "m", REQUIRED, "> 0", "sphere radius"),
+    Key("seed", "integer", "", "none", ">= 0", "the jitter's random seed"),
+    _num("jitter", "-", "none", "0 to < 0.5 (with seed)", "each sphere shrunk by up to jitter x r and moved within its site"),
+    Key("material", "string", "", REQUIRED, "an element material"),
+    Key("container", "mapping", "", "none", "{material}", "the floor and four sides, one-sided planes"),
+)
+
 # the sections a 3D scene may hold (the others are 2D generators: refused by name)
 SECTIONS_3D = ("name", "dimensions", "mass", "gravity", "time", "output", "materials", "particles", "walls",
-               "pairs", "links", "integrator", "tangential", "neighbor", "checks")
+               "block", "pairs", "links", "integrator", "tangential", "neighbor", "checks")
 
 CONTAINER = (
     Key("material", "string", "", REQUIRED, "a wall material"),
@@ -298,7 +309,10 @@ def reference_markdown():
             "as above. Axes: x along the cut, y across, z up (a 2D scene is the x-z plane of a 3D one).", "",
             "### `particles` (3D)", "", _table(PARTICLE_3D, "particles[k]."), "",
             "### `walls` (3D): a plane", "", _table(PLANE, "walls[k]."), "",
-            "### `walls` (3D): a triangle mesh", "", _table(MESH, "walls[k]."), ""]
+            "### `walls` (3D): a triangle mesh", "", _table(MESH, "walls[k]."), "",
+            "### `block` (3D)", "", _table(BLOCK_3D, "block."), "",
+            "`block.container` (3D): `material` (**required**, a wall material): the floor z = origin and the "
+            "four sides x = origin, origin + length and y = origin, origin + width, one-sided planes.", ""]
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -377,14 +391,16 @@ def json_schema():
             straight = _object(ROOTS, {"architecture": {"const": "straight"}})
             props[s.name] = {"description": s.doc, "anyOf": [straight, arch]}
         elif s.name == "block":
-            props[s.name] = dict(_object(BLOCK, {"container": dict(_object(CONTAINER), description="floor and sides")}),
-                                 description=s.doc)
+            props[s.name] = {"description": s.doc, "anyOf": [
+                _object(BLOCK, {"container": dict(_object(CONTAINER), description="floor and sides")}),
+                _object(BLOCK_3D, {"container": dict(_object(CONTAINER[:1]), description="floor and four sides")})]}
         else:
             props[s.name] = dict(_object(s.keys), description=s.doc)
     return {"$schema": "https://json-schema.org/draft/2020-12/schema",
             "title": "native_model scene", "description": "A scene of the modified DEM, 2D or 3D (SI units).",
             "type": "object", "additionalProperties": False, "properties": props,
             "if": {"properties": {"dimensions": {"const": 3}}, "required": ["dimensions"]},
-            "then": {"required": ["name", "time", "materials", "particles"],
+            "then": {"required": ["name", "time", "materials"],
+                     "anyOf": [{"required": ["particles"]}, {"required": ["block"]}],
                      "propertyNames": {"enum": list(SECTIONS_3D)}},
             "else": {"required": [s.name for s in SECTIONS if s.required]}}

@@ -23,7 +23,7 @@ from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesW
 from .result import RunResult
 from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
 from .simulation import link_extension
-from .stability import WARN_FRACTION, auto_dt, contact_bounds, limiting
+from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
 from .state import BONDED, empty_broken, grow, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
@@ -47,6 +47,8 @@ class Simulation3D:
                              "give a radius in metres and the material a density in kg/m^3")
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
+        if scene.block is not None:         # a packed FCC block: its spheres are held by up to 12 contacts
+            self.bounds += lattice_bounds(scene, self.P, mass, inertia)
         lim = limiting(self.bounds) if self.bounds else None
         self.dt_bound = lim.dt_bound if lim else math.inf
         self.dt_auto = scene.dt == "auto"

@@ -49,6 +49,7 @@ WARN_FRACTION = 0.6
 class ContactBound:
     contact: str          # e.g. "soil-soil", "soil-root(fixed)", "soil-wall"
     kind: str             # normal | tangential | tension | rolling (k in N m/rad, m_eff = I_eff in kg m^2)
+                          # | lattice (2D hex) | lattice_fcc (3D) assembly bounds
     k: float              # N/m
     c: float              # N s/m (inf allowed for the tension dashpot)
     m_eff: float          # kg
@@ -61,6 +62,9 @@ class ContactBound:
     def describe(self):
         if self.kind == "lattice":
             return (f"packed hex lattice of {self.contact} contacts (six an element, k = max(k_n, k_t) = "
+                    f"{self.k:g} N/m, eta_n={self.c:g} N s/m, m={self.m_eff:.3g} kg)")
+        if self.kind == "lattice_fcc":
+            return (f"packed FCC lattice of {self.contact} contacts (twelve a sphere, k = max(k_n, k_t) = "
                     f"{self.k:g} N/m, eta_n={self.c:g} N s/m, m={self.m_eff:.3g} kg)")
         if self.kind == "tension":
             term = "plain spring" if math.isinf(self.c) else f"eta_t={self.c:g} N s/m"
@@ -190,7 +194,8 @@ def contact_bounds(scene, P, PW, mass, inertia):
 def auto_dt(bounds):
     """What dt: auto takes: AUTO_FRACTION of each one-contact bound, AUTO_LATTICE_FRACTION of each
     lattice bound, the smallest of them."""
-    return min((AUTO_LATTICE_FRACTION if b.kind == "lattice" else AUTO_FRACTION) * b.dt_bound for b in bounds)
+    return min((AUTO_LATTICE_FRACTION if b.kind.startswith("lattice") else AUTO_FRACTION) * b.dt_bound
+               for b in bounds)
 
 
 def limiting(bounds):
@@ -246,24 +251,77 @@ def _lattice_matrices(kn, ks, m, I_over_r2, nq=24):
 def lattice_bound(kn, ks, cn, cs, m, I_over_r2, tol=1e-4):
     """Largest stable step of the packed hex lattice of equal elements (mass m, I / r^2) with these
     contacts: bisection on the largest spectral radius of A(q) over the zone (see above)."""
-    MK = _lattice_matrices(kn, ks, m, I_over_r2)
-    MC = _lattice_matrices(cn, cs, m, I_over_r2)
-    eye = np.broadcast_to(np.eye(3), MK.shape)
+    return _bisect_lattice(_lattice_matrices(kn, ks, m, I_over_r2), _lattice_matrices(cn, cs, m, I_over_r2),
+                           spring_dashpot_bound(kn, cn, m), tol)
+
+
+def _bisect_lattice(MK, MC, hi, tol):
+    """The largest h <= hi with the leapfrog map A(q) of every wave vector stable (bisection);
+    hi: the one-contact bound (the lattice is never less strict than one contact)."""
+    eye = np.broadcast_to(np.eye(MK.shape[-1]), MK.shape)
 
     def unstable(h):
         G = eye - h * MC
         A = np.block([[eye - h * h * MK, h * G], [-h * MK, G]])
         return np.abs(np.linalg.eigvals(A)).max() > 1.0 + 1e-7
 
-    hi = spring_dashpot_bound(kn, cn, m)            # the lattice is never less strict than one contact
     if not math.isfinite(hi):
         return math.inf
     return bisect_stable(unstable, 0.0, hi, tol)
 
 
+# The 3D counterpart: the face-centred cubic lattice (12 contacts a sphere, the densest packing of
+# equal spheres).  Six degrees of freedom a site, (u, s = r theta) with generalized masses m and
+# I / r^2; a contact's normal row b_n = (n, 0), its two tangential rows b_t = (t, n x t) for the
+# tangent plane's basis t (the contact point moves by u_i - u_j + (s_i + s_j) x n), the neighbour's
+# (-n, 0) and (-t, n x t).  Neighbour c sits at integer multiples (i, j, k) of the primitive vectors
+# (0, 1, 1)/2, (1, 0, 1)/2, (1, 1, 0)/2 of the cubic cell; its phase is 2 pi (u i + v j + w k) over
+# an nq^3 grid of the zone.
+_FCC = np.array([(a, b, 0) for a in (1, -1) for b in (1, -1)] + [(a, 0, b) for a in (1, -1) for b in (1, -1)]
+                + [(0, a, b) for a in (1, -1) for b in (1, -1)], float)
+_FCC_IJK = np.rint(np.linalg.solve(np.array([[0, 1, 1], [1, 0, 1], [1, 1, 0]], float).T, _FCC.T).T).astype(int)
+
+
+def _fcc_rows():
+    n = _FCC / np.linalg.norm(_FCC, axis=1)[:, None]
+    ref = np.where(np.abs(n[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    t1 = np.cross(n, ref)
+    t1 /= np.linalg.norm(t1, axis=1)[:, None]
+    t2 = np.cross(n, t1)
+    z = np.zeros_like(n)
+    bn_i, bn_j = np.concatenate([n, z], 1), np.concatenate([-n, z], 1)
+    bt_i = [np.concatenate([t, np.cross(n, t)], 1) for t in (t1, t2)]
+    bt_j = [np.concatenate([-t, np.cross(n, t)], 1) for t in (t1, t2)]
+    return bn_i, bn_j, bt_i, bt_j
+
+
+def _fcc_matrices(kn, ks, m, I_over_r2, nq=12):
+    """M^-1 K(q) of the FCC lattice for an nq^3 grid of the zone (q = 0 left out): (nq^3 - 1, 6, 6)."""
+    bn_i, bn_j, bt_i, bt_j = _fcc_rows()
+    u = np.arange(nq) / nq
+    g = np.stack(np.meshgrid(u, u, u, indexing="ij"), -1).reshape(-1, 3)[1:]
+    phase = np.exp(2j * math.pi * (g @ _FCC_IJK.T))                          # (Q, 12)
+    own = kn * np.einsum("ca,cb->ab", bn_i, bn_i) + ks * sum(np.einsum("ca,cb->ab", b, b) for b in bt_i)
+    cross = kn * np.einsum("ca,cb->cab", bn_i, bn_j) + ks * sum(
+        np.einsum("ca,cb->cab", bi, bj) for bi, bj in zip(bt_i, bt_j))
+    K = own[None] + np.einsum("qc,cab->qab", phase, cross)
+    minv = np.array([1.0 / m] * 3 + [1.0 / I_over_r2] * 3)
+    return minv[None, :, None] * K
+
+
+@functools.lru_cache(maxsize=256)
+def fcc_lattice_bound(kn, ks, cn, cs, m, I_over_r2, tol=1e-4):
+    """Largest stable step of the FCC lattice of equal spheres with these contacts (as lattice_bound)."""
+    return _bisect_lattice(_fcc_matrices(kn, ks, m, I_over_r2), _fcc_matrices(cn, cs, m, I_over_r2),
+                           spring_dashpot_bound(kn, cn, m), tol)
+
+
 def lattice_bounds(scene, P, mass, inertia):
-    """The hex-lattice bound of every element-element contact type of a block (ContactBound,
-    kind "lattice"), each with the lightest free element of the two materials."""
+    """The lattice bound of every element-element contact type of a block (ContactBound, kind
+    "lattice"), each with the lightest free element of the two materials: the hex lattice's for a
+    2D block, the FCC lattice's for a 3D one."""
+    three_d = getattr(scene, "dimensions", 2) == 3
+    bound, kind = (fcc_lattice_bound, "lattice_fcc") if three_d else (lattice_bound, "lattice")
     free = ~scene.fixed
     out = []
     names = list(scene.material_names)
@@ -277,7 +335,7 @@ def lattice_bounds(scene, P, mass, inertia):
             if vals[KN] <= 0.0:
                 continue
             kn = float(max(vals[KN], vals[KT]))
-            h = lattice_bound(kn, float(vals[KS]), float(vals[ETA_N]), float(vals[ETA_S]), m, ir2)
+            h = bound(kn, float(vals[KS]), float(vals[ETA_N]), float(vals[ETA_S]), m, ir2)
             zeta = vals[ETA_N] / (2.0 * math.sqrt(kn * m))
-            out.append(ContactBound(f"{names[a]}-{names[b]}", "lattice", kn, vals[ETA_N], m, zeta, h))
+            out.append(ContactBound(f"{names[a]}-{names[b]}", kind, kn, vals[ETA_N], m, zeta, h))
     return out

@@ -272,7 +272,9 @@ BAD = [
     ({"gravity": [0, -9.81]}, "gravity", "2D pair"),
     ({"particles": [{"x": 0, "y": 0, "z": 0.002, "r": R, "material": "soil", "omega": 3.0}]},
      "particles[0].omega", "2D spin"),
-    ({"block": {}}, "block", "3D engine does not have"),
+    ({"roots": {}}, "roots", "3D engine does not have"),
+    ({"block": {"packing": "hex", "size": [0.01, 0.01, 0.01], "radius": R, "material": "soil"}}, "block.packing",
+     "not a 3D packing"),
 ]
 
 
@@ -347,3 +349,64 @@ def test_the_example_scene_of_docs_three_d_runs():
     res = sim.run()
     assert res.status == "ok" and res.timeseries["n_contacts"][-1] == 2
     assert sim.vsync[0, 0] > 0.0                      # the mesh moving at +0.1 m/s pulls the sphere along
+
+
+# ---------------------------------------------------------------- the assembly bound (FCC)
+def _packed_fcc(damping, dt, squeeze=0.97, steps=3000):
+    """An FCC block of r = 1 mm spheres (Table-3-like springs, dashpots x ``damping``) squeezed by
+    3 % inside a rim of fixed spheres (every free sphere held by twelve contacts, at rest), no
+    gravity, stirred by 1e-5 m/s of noise."""
+    from native_model.builders import fcc_block
+    x, y, z, _ = fcc_block((0.0, 0.0, 0.0), (0.016, 0.016, 0.016), R)
+    lo, hi = np.array([x.min(), y.min(), z.min()]), np.array([x.max(), y.max(), z.max()])
+    p = np.c_[x, y, z]
+    rim = ((p < lo + 1.5 * R) | (p > hi - 1.5 * R)).any(axis=1)
+    rng = np.random.default_rng(1)
+    parts = [{"x": float(a * squeeze), "y": float(b * squeeze), "z": float(c * squeeze), "r": R, "material": "soil",
+              **({"fixed": True} if e else dict(zip(("vx", "vy", "vz"), map(float, rng.normal(0, 1e-5, 3)))))}
+             for a, b, c, e in zip(x, y, z, rim)]
+    m = mats(kn=1200.0, ks=300.0, eta_n=0.02 * damping, eta_s=0.01 * damping, mu=0.75)
+    d = {"name": "fcc", "dimensions": 3, "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt},
+         "materials": m, "particles": parts, "checks": {"initial_overlap_tolerance": 0.2}}
+    return Simulation3D(scene_from_dict(d, "<packed fcc>"), allow_unstable_dt=True), int((~rim).sum())
+
+
+def _grows3(damping, dt):
+    sim, _ = _packed_fcc(damping, dt)
+    ok = sim.advance(3000)
+    v = float(np.abs(sim.particles.vel).max())
+    return not (ok and math.isfinite(v) and v < 1e-3)       # the noise grew a hundredfold: unstable
+
+
+@pytest.mark.parametrize("damping", [0.0, 1.0])
+def test_a_packed_fcc_block_blows_up_just_above_the_fcc_lattice_bound(damping):
+    """stability.fcc_lattice_bound (the FCC lattice's plane waves, six degrees of freedom a sphere)
+    against the blow-up of a squeezed FCC block with a fixed rim: stable at 0.98 of the bound,
+    unstable at 1.25 of it; the one-contact bound is ~3x too optimistic here."""
+    from native_model.stability import fcc_lattice_bound, spring_dashpot_bound
+    b = fcc_lattice_bound(1200.0, 300.0, 0.02 * damping, 0.01 * damping, M, 0.4 * M)
+    assert spring_dashpot_bound(1200.0, 0.02 * damping, M) > 2.5 * b
+    _, free = _packed_fcc(damping, b)
+    assert free > 50
+    assert not _grows3(damping, 0.98 * b)
+    assert _grows3(damping, 1.25 * b)
+
+
+def test_a_3d_block_scene_is_bounded_by_its_fcc_lattice():
+    """A 3D block (fcc, in a container of planes) gets the FCC bound: dt auto takes half of it, a dt
+    between it and the one-contact bound is refused naming the lattice."""
+    d = {"name": "blk", "dimensions": 3, "gravity": [0, 0, -9.81], "time": {"dt": "auto", "duration": 1e-3},
+         "output": {"every": 1e-3}, "materials": mats(kn=1e4, ks=2.5e3, eta_n=0.05, eta_s=0.02, mu=0.5),
+         "block": {"packing": "fcc", "size": [0.01, 0.008, 0.006], "radius": R, "material": "soil",
+                   "container": {"material": "wall"}, "jitter": 0.02, "seed": 3}}
+    sim = Simulation3D(scene_from_dict(d, "<blk>"))
+    lat = [b for b in sim.bounds if b.kind == "lattice_fcc"]
+    one = min(b.dt_bound for b in sim.bounds if not b.kind.startswith("lattice"))
+    assert lat and sim.dt_bound == min(b.dt_bound for b in lat) < 0.5 * one
+    assert sim.dt == pytest.approx(0.5 * sim.dt_bound, rel=1e-12)
+    assert len(sim.scene.wall_names) == 5 and sim.scene.n_particles > 20
+    res = sim.run()
+    assert res.status == "ok" and res.timeseries["n_contacts"][-1] > 0
+    d["time"]["dt"] = 0.5 * (sim.dt_bound + one)
+    with pytest.raises(SceneError, match="packed FCC lattice"):
+        Simulation3D(scene_from_dict(d, "<blk>"))

@@ -46,6 +46,7 @@ class Scene3:
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
     snapshot_every: Optional[float] = None
+    block: Optional[dict] = None        # the generated block's info (fcc: its lattice bound applies)
     raw: dict = field(default_factory=dict, repr=False)
     mass_model: str = "sphere"
     dimensions: int = 3

@@ -6,7 +6,8 @@ soil) and ``{kind: mesh, file: PATH.stl, material, velocity}`` (a triangle mesh 
 its path relative to the scene file; one contact per element per mesh).  Axes: x along the cut, y
 across, z up.  The mass model is the solid sphere.  The 2D sections that carry over (time, output,
 materials, pairs, links, integrator, tangential, neighbor, checks) are parsed by 2D's own parsers;
-the generators (block, roots, blade, stages) are 2D's only so far and refused by name.
+a ``block`` is an FCC lattice (jittered or not) in a container of planes; the other generators
+(roots, blade, stages) are 2D's only so far and refused by name.
 """
 import math
 import warnings
@@ -14,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import scene_keys as K
+from .. import builders, scene_keys as K
 from ..kernel3d.state import PLANE, TRIANGLE
-from .checks import Checks, MIN_WALL_LENGTH, material_ref
+from .checks import Checks, MIN_WALL_LENGTH, check_seed, material_ref
 from . import checks as limits
 from .model3d import Scene3
 from .sections import (parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
@@ -174,6 +175,66 @@ def parse_walls3(v, ctx, out):
                face_body=np.array(body, np.int64), wall_names=names)
 
 
+def parse_block3(v, ctx, out):
+    """A 3D block: an FCC lattice filling a box, jittered or not, and its container of planes."""
+    ctx.mapping(v, "block", K.names(K.BLOCK_3D), K.required(K.BLOCK_3D))
+    if v["packing"] != "fcc":
+        ctx.fail("block.packing", f"{v['packing']!r} is not a 3D packing", "use fcc (poured blocks come later)")
+    origin = vector3(ctx, v.get("origin", [0.0, 0.0, 0.0]), "block.origin")
+    size = vector3(ctx, v["size"], "block.size")
+    radius = ctx.number(v["radius"], "block.radius", 0.0, strict=True)
+    if min(size) < 2.0 * radius:
+        ctx.fail("block.size", f"{size} m holds no sphere of radius {radius:g} m",
+                 "give a size of several element diameters, or a smaller radius")
+    mat = material_ref(v["material"], "block.material", ctx, out)
+    if "density" not in out["materials"][v["material"]]:
+        ctx.fail(f"materials.{v['material']}.density", "missing: free elements need a density", "add density (kg/m^3)")
+    a = 2.0 * math.sqrt(2.0) * radius
+    count = 4.0 * np.prod([s_ / a + 2.0 for s_ in size])
+    if not count <= limits.MAX_ELEMENTS:
+        ctx.fail("block", f"would make {count:.3g} spheres, more than one run takes ({limits.MAX_ELEMENTS})",
+                 "give a smaller block or a larger radius")
+    info = {"packing": "fcc", "origin": origin, "size": size, "radius": radius, "material": v["material"]}
+    x, y, z, r = builders.fcc_block(origin, size, radius)
+    if ("seed" in v) != ("jitter" in v):
+        have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
+        ctx.fail(f"block.{have}", f"a block with {have} needs {lack} too (a jittered lattice)",
+                 "give both, e.g. jitter: 0.05, seed: 1, or neither")
+    if "jitter" in v:
+        jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
+        if jitter >= 0.5:
+            ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
+        seed = check_seed(v["seed"], ctx)
+        info.update(jitter=jitter, seed=seed)
+        x, y, z, r = builders.jitter_block3(x, y, z, r, jitter, seed)
+    n0 = len(out["r"])
+    out["x"] = np.concatenate([out["x"], x])
+    out["y"] = np.concatenate([out["y"], y])
+    out["z"] = np.concatenate([out["z"], z])
+    out["r"] = np.concatenate([out["r"], r])
+    out["vel"] = np.vstack([out["vel"], np.zeros((len(x), 3))])
+    out["omega"] = np.vstack([out["omega"], np.zeros((len(x), 3))])
+    out["material"] = np.concatenate([out["material"], np.full(len(x), mat, np.int32)])
+    out["fixed"] = np.concatenate([out["fixed"], np.zeros(len(x), bool)])
+    info["elements"] = [n0, len(out["r"])]
+    if "container" in v:
+        c = ctx.mapping(v["container"], "block.container", ("material",), ("material",))
+        cmat = material_ref(c["material"], "block.container.material", ctx, out)
+        if out["materials"][c["material"]].get("kt", 0.0) > 0.0:
+            ctx.fail(f"materials.{c['material']}.kt", "a wall material carries no tension", "remove kt")
+        for point, normal, tag in builders.container_planes(origin, size):
+            body = len(out["wall_names"])
+            out["face_kind"] = np.append(out["face_kind"], np.uint8(PLANE))
+            for key, val in (("face_a", point), ("face_b", point), ("face_c", point), ("face_normal", normal),
+                             ("face_vel", (0.0, 0.0, 0.0))):
+                out[key] = np.vstack([out[key], np.array(val, float)[None]])
+            out["wall_material"] = np.append(out["wall_material"], np.int32(cmat))
+            out["face_body"] = np.append(out["face_body"], body)
+            out["wall_names"].append(f"block.container ({tag} plane {body})")
+        info["container"] = {"material": c["material"]}
+    out["block"] = info
+
+
 SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them equal)
     "name": (parse_name, True),
     "dimensions": (lambda v, ctx, out: None, True),
@@ -182,8 +243,9 @@ SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them
     "time": (parse_time, True),
     "output": (parse_output, False),
     "materials": (parse_materials, True),
-    "particles": (parse_particles3, True),
+    "particles": (parse_particles3, False),
     "walls": (parse_walls3, False),
+    "block": (parse_block3, False),
     "pairs": (parse_pairs, False),
     "links": (parse_links, False),
     "integrator": (parse_integrator, False),
@@ -204,6 +266,8 @@ def scene3_from_dict(data, source="<dict>"):
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS_3D)}")
     out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent)}
     for key, (parser, required) in SECTIONS_3D.items():
+        if key == "particles" and key not in data:
+            parse_particles3([], ctx, out)
         if key == "walls" and key not in data:
             parse_walls3([], ctx, out)
         if key in data:
@@ -215,7 +279,7 @@ def scene3_from_dict(data, source="<dict>"):
         elif required:
             ctx.fail(key, "missing", f"add the {key} section")
     if len(out["r"]) == 0:
-        ctx.fail("particles", "the scene has no elements", "list particles")
+        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
     if "duration" not in out:
         ctx.fail("time.duration", "missing", "add duration (s)")
     if "output_every" not in out:

@@ -1,6 +1,7 @@
 """Write the benchmark scenes (every engine runs them): the paper's hex block of 2856 elements
 and a 16x larger one of 45,984 (96 rows of 240/239), settling under gravity in their container, no tension, sphere
-mass, no stages.
+mass, no stages; and the 3D bench, the paper's 120 x 80 mm block 40 mm across as an FCC packing (every sphere touching twelve: dense from the first step) of
+63,504 spheres of r = 1 mm settling in a container of planes (native and LIGGGHTS: YADE's adapter is 2D so far).
 
     python scenes/bench/make_bench.py
 """
@@ -23,10 +24,22 @@ def scene(name, size, rows, steps=2000, dt=1.0e-6):
                       "material": "soil", "container": {"material": "wall"}}}
 
 
+def scene3d(name, size, steps=2000, dt=1.0e-6):
+    return {"name": name, "dimensions": 3, "gravity": [0.0, 0.0, -9.81],
+            "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 4},
+            "materials": MATS, "tangential": {"slider_limits": "spring", "arm": "contact_point"},
+            "block": {"packing": "fcc", "size": list(size), "radius": 1.0e-3,
+                      "material": "soil", "container": {"material": "wall"}}}
+
+
 def files():
-    return {HERE / f"{name}.yaml": "# Written by scenes/bench/make_bench.py\n"
-            + yaml.safe_dump(scene(name, size, rows), sort_keys=False, default_flow_style=None)
-            for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45984", (0.48, 0.32), 192))}
+    out = {HERE / f"{name}.yaml": "# Written by scenes/bench/make_bench.py\n"
+           + yaml.safe_dump(scene(name, size, rows), sort_keys=False, default_flow_style=None)
+           for name, size, rows in (("settle_2856", (0.12, 0.08), 48), ("settle_45984", (0.48, 0.32), 192))}
+    out[HERE / "settle3d_63504.yaml"] = ("# Written by scenes/bench/make_bench.py\n"
+                                         + yaml.safe_dump(scene3d("settle3d_63504", (0.12, 0.04, 0.08)),
+                                                          sort_keys=False, default_flow_style=None))
+    return out
 
 
 if __name__ == "__main__":
