@@ -25,6 +25,7 @@ from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
 from .simulation import link_extension
 from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
+from .snapshots import write_links, write_snapshot3
 from .state import BONDED, empty_broken, grow, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
 
@@ -112,6 +113,7 @@ class Simulation3D:
         self.compile_seconds = None
         self.step_seconds = 0.0
         self.energy_start = None
+        self.snapshots = 0
         self._check_budget()
         self._rebuild_now()
         self._check_initial_overlaps()
@@ -278,8 +280,12 @@ class Simulation3D:
         }
 
     # ------------------------------------------------------------ run
-    def _record(self, rows, writer):
+    def _record(self, rows, writer, out=None):
         row = self.row()
+        every = self.scene.snapshot_every
+        if out is not None and every is not None and row["t"] >= self.snapshots * every - 0.5 * self.dt:
+            write_snapshot3(self, out / "snapshots", self.snapshots, row["t"])   # the first row at or
+            self.snapshots += 1                                                # after each multiple
         if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
             return f"non-finite state near t = {row['t']:.6g} s (dt = {self.dt:.3g} s): the integration blew up"
         total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
@@ -327,7 +333,7 @@ class Simulation3D:
                 if not self._advance(1, measure=True, drift_last=False):
                     problem = f"non-finite state near t = {self.steps_done * self.dt:.6g} s: the integration blew up"
                     break
-                problem = self._record(rows, writer)
+                problem = self._record(rows, writer, out)
                 if problem or self.steps_done >= total:
                     break
                 n = min(every, total - self.steps_done)
@@ -349,6 +355,7 @@ class Simulation3D:
                 for r in self.final_rows():
                     fh.write(",".join(r[c] if isinstance(r[c], str) else fmt(r[c]) for c in FINAL_COLUMNS_3D)
                              + "\n")
+            write_links(self, out / "links.csv")
             write_meta(out / "meta.json", self.meta(status, wall, problem or ""))
         cols = self.columns()
         result = RunResult(status=status, timeseries={c: np.array([r[c] for r in rows]) for c in cols},

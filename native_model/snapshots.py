@@ -4,6 +4,9 @@ DIR/snapshots/snap_NNNN.csv   id, material, x, y, r, vx, vy, omega, theta, fcont
 DIR/snapshots/snap_NNNN.vtu   the same as point data on vertices (ParaView: Glyph -> Sphere, scale by r)
 DIR/snapshots/index.csv       index, t, stage, blade_x
 DIR/links.csv                 i, j, force (intact tensile links at the end; force > 0 in tension)
+
+A 3D run's snapshots (``write_snapshot3``): id, material, x, y, z, r, vx, vy, vz, wx, wy, wz, fcontact, and
+the VTU's points in 3D with the velocity and spin vectors; index.csv without the stage and blade.
 """
 from pathlib import Path
 
@@ -12,6 +15,7 @@ import numpy as np
 from .output import fmt
 
 SNAPSHOT_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", "fcontact")
+SNAPSHOT_COLUMNS_3D = ("id", "material", "x", "y", "z", "r", "vx", "vy", "vz", "wx", "wy", "wz", "fcontact")
 
 
 def write_snapshot(sim, folder, index, row):
@@ -47,6 +51,32 @@ def _write_vtu(path, sim):
                                    "omega": sim.vsync[:, 2].copy(), "theta": p.theta.copy(),
                                    "fcontact": p.fcontact.copy()})
     mesh.write(str(path))
+
+
+def write_snapshot3(sim, folder, index, t):
+    """A 3D run's snapshot ``index`` at time t (s): CSV, VTU and its line of index.csv."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    p, v = sim.particles, sim.vsync
+    names = sim.scene.material_names
+    stem = folder / f"snap_{index:04d}"
+    with open(stem.with_suffix(".csv"), "w") as fh:
+        fh.write(",".join(SNAPSHOT_COLUMNS_3D) + "\n")
+        for k in range(len(p.radius)):
+            fh.write(",".join([str(k), names[p.material[k]]] + [fmt(c) for c in p.pos[k]] + [fmt(p.radius[k])]
+                              + [fmt(c) for c in v[k]] + [fmt(p.fcontact[k])]) + "\n")
+    import meshio
+    n = len(p.radius)
+    meshio.Mesh(p.pos.copy(), [("vertex", np.arange(n).reshape(-1, 1))],
+                point_data={"radius": p.radius.copy(), "material": p.material.astype(np.int32),
+                            "velocity": v[:, :3].copy(), "omega": v[:, 3:].copy(),
+                            "fcontact": p.fcontact.copy()}).write(str(stem.with_suffix(".vtu")))
+    idx = folder / "index.csv"
+    new = not idx.exists()
+    with open(idx, "a") as fh:
+        if new:
+            fh.write("index,t\n")
+        fh.write(f"{index},{fmt(t)}\n")
 
 
 def write_links(sim, path):

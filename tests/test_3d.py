@@ -258,6 +258,8 @@ def test_the_cli_runs_a_3d_scene_into_the_result_layout(tmp_path):
     assert {"wall0_fx", "wall0_fy", "wall0_fz"} <= set(ts.columns)
     e = EXPECTED["rest_on_mesh"]
     assert ts["n_contacts"].max() == e["n_contacts"]
+    # snapshots: none asked for, none written; links.csv (no links here) has its header
+    assert not (out / "snapshots").exists() and (out / "links.csv").read_text() == "i,j,force\n"
     assert R - final["z"][0] == pytest.approx(e["overlap"], rel=1e-6)
     assert ts["wall0_fz"].iloc[-1] == pytest.approx(-M * 9.81, rel=1e-6)
 
@@ -410,3 +412,22 @@ def test_a_3d_block_scene_is_bounded_by_its_fcc_lattice():
     d["time"]["dt"] = 0.5 * (sim.dt_bound + one)
     with pytest.raises(SceneError, match="packed FCC lattice"):
         Simulation3D(scene_from_dict(d, "<blk>"))
+
+
+def test_3d_snapshots_open_in_pandas_and_meshio(tmp_path):
+    """output.snapshot_every in a 3D scene: CSV and VTU snapshots at its multiples (the first row at
+    or after each), the VTU's points the spheres' centres in 3D with their velocity vectors."""
+    import meshio
+    import pandas as pd
+    d = parse_yaml((ROOT / "scenes/verification3d/rolling.yaml").read_text(), "rolling")
+    d["output"] = {"every": d["time"]["duration"] / 40, "snapshot_every": d["time"]["duration"] / 4}
+    sim = Simulation3D(scene_from_dict(d, "rolling"))
+    sim.run(tmp_path / "r")
+    snaps = tmp_path / "r" / "snapshots"
+    idx = pd.read_csv(snaps / "index.csv")
+    assert len(idx) == 5 and idx["t"].iloc[-1] == pytest.approx(d["time"]["duration"], rel=1e-6)
+    last = pd.read_csv(snaps / "snap_0004.csv")
+    mesh = meshio.read(snaps / "snap_0004.vtu")
+    assert mesh.points[0] == pytest.approx(last[["x", "y", "z"]].iloc[0].to_numpy())
+    assert mesh.point_data["velocity"][0] == pytest.approx(last[["vx", "vy", "vz"]].iloc[0].to_numpy())
+    assert last["x"].iloc[0] == pytest.approx(sim.particles.pos[0, 0])
