@@ -1,7 +1,9 @@
 """The LIGGGHTS input deck for a resolved 3D scene (``dimensions: 3``): LIGGGHTS' own axes (x along
 the cut, y across, z up), no plane constraint; planes become two-triangle meshes large enough to
-hold every element, meshes are written out as STL, moving walls move with ``move/mesh linear``."""
+hold every element (one triangle each, engine_rules/planes.py), meshes are written out as STL, moving walls move with ``move/mesh linear``."""
 import math
+
+from engine_rules.planes import plane_inradius, plane_triangle
 
 from .template import KEYS, TABLES, THERMO, wall_gran
 
@@ -22,28 +24,6 @@ FINAL_DUMP_3D = "id type x y z vx vy vz omegax omegay omegaz radius"
 DUMP_FORMAT_3D = 'modify format "%d %d' + " %.17g" * 10 + '"'
 
 
-def _unit(v):
-    n = math.sqrt(sum(c * c for c in v))
-    return [c / n for c in v]
-
-
-def _cross(a, b):
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
-
-def plane_triangles(point, normal, centre, half):
-    """A square of side 2 half in the plane (point, normal), centred at centre's projection on it,
-    as two triangles whose normal is the plane's (a mesh is two-sided: the elements are in front)."""
-    n = _unit(normal)
-    d = sum((c - p) * k for c, p, k in zip(centre, point, n))
-    c0 = [c - d * k for c, k in zip(centre, n)]
-    t = _unit(_cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0]))
-    u = _cross(n, t)
-    corner = [[c0[k] + half * (sa * t[k] + sb * u[k]) for k in range(3)]
-              for sa, sb in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
-    return [(corner[0], corner[1], corner[2]), (corner[0], corner[2], corner[3])]
-
-
 def stl3(name, triangles):
     facets = "".join("facet normal 0 0 0\nouter loop\n" + "".join(f"vertex {v[0]!r} {v[1]!r} {v[2]!r}\n" for v in t)
                      + "endloop\nendfacet\n" for t in triangles)
@@ -51,19 +31,17 @@ def stl3(name, triangles):
 
 
 def wall_meshes(scene, duration):
-    """[(fix id, material, velocity, triangles)]: each wall entry as a mesh; a plane as a square that
-    covers every element's reach and the run's travel."""
+    """[(fix id, material, velocity, triangles)]: each wall entry as a mesh; a plane as one triangle
+    that covers every element's reach and the run's travel (engine_rules/planes.py)."""
     parts = scene["particles"]
     rmax = max(p["r"] for p in parts)
     lo = [min(p[c] for p in parts) for c in "xyz"]
     hi = [max(p[c] for p in parts) for c in "xyz"]
     centre = [0.5 * (a + b) for a, b in zip(lo, hi)]
-    half = 0.5 * max(b - a for a, b in zip(lo, hi)) + 20 * rmax
     out = []
     for k, w in enumerate(scene["walls"]):
-        travel = duration * math.sqrt(sum(v * v for v in w["velocity"]))
         if w["kind"] == "plane":
-            tris = plane_triangles(w["point"], w["normal"], centre, half + travel)
+            tris = [plane_triangle(w["point"], w["normal"], centre, plane_inradius(parts, w["velocity"], duration, rmax))]
         else:
             tris = w["triangles"]
         out.append((f"wall{k}", w["material"], w["velocity"], tris))

@@ -208,7 +208,7 @@ def test_a_bond_made_across_a_gap_is_stress_free_there_in_both_engines(tmp_path,
         assert abs(p["x"]) < gap, eng                                  # still apart
 
 
-# ------------------------------------------------------------------ 3D: native against LIGGGHTS
+# ------------------------------------------------------------------ 3D: native against LIGGGHTS and YADE
 def _verification3d(name):
     from native_model.scene import read_yaml
     return read_yaml(ROOT / "scenes" / "verification3d" / f"{name}.yaml")
@@ -252,31 +252,37 @@ CASES_3D["rest_on_mesh"] = _rest_on_mesh_shared_conventions
 
 
 @pytest.mark.parametrize("name", list(CASES_3D))
-def test_3d_native_and_liggghts_agree_on_spheres_planes_and_meshes(tmp_path, name):
+def test_3d_native_liggghts_and_yade_agree_on_spheres_planes_and_meshes(tmp_path, name):
     """The 3D verification scenes (and a slide 30 deg off x; a sphere at rest on an STL floor's
-    joint) on native and LIGGGHTS in 3D, no plane constraint: every velocity and spin component
-    within 1 % of the scale (LIGGGHTS' planes are two-triangle meshes here), the rest overlap
-    within 1 %."""
+    joint) on native, LIGGGHTS and YADE in 3D, no blocked degrees of freedom: every velocity and
+    spin component within 1 % of the scale (the adapters' planes are one large triangle each); at
+    rest on the mesh's joint the overlap m g / k_n within 1 % on LIGGGHTS, which touches a mesh
+    once as native does, and half of it on YADE, which touches each of the two facets."""
     d = CASES_3D[name]()
     src = ROOT / "scenes" / "verification3d" / f"{name}.yaml"
     res = {}
-    for eng in ("native", "liggghts"):
+    for eng in ("native", "liggghts", "yade"):
         rc, final, err = run_engine3(eng, d, tmp_path, src)
         assert rc == 0, f"{eng} {name}: {err}"
         res[eng] = final.iloc[0]
-    a, b = res["native"], res["liggghts"]
+    a = res["native"]
     vscale = max(abs(a[k]) for k in ("vx", "vy", "vz")) + 1e-9
-    for k in ("vx", "vy", "vz"):
-        assert abs(a[k] - b[k]) <= 1e-2 * vscale, (name, k, a[k], b[k])
     wscale = max(abs(a[k]) for k in ("wx", "wy", "wz")) + vscale / R * 1e-3
-    for k in ("wx", "wy", "wz"):
-        assert abs(a[k] - b[k]) <= 1e-2 * wscale, (name, k, a[k], b[k])
+    for eng in ("liggghts", "yade"):
+        b = res[eng]
+        for k in ("vx", "vy", "vz"):
+            assert abs(a[k] - b[k]) <= 1e-2 * vscale, (eng, name, k, a[k], b[k])
+        for k in ("wx", "wy", "wz"):
+            assert abs(a[k] - b[k]) <= 1e-2 * wscale, (eng, name, k, a[k], b[k])
     if name == "rest_on_mesh":
-        assert R - b["z"] == pytest.approx(R - a["z"], rel=1e-2)
+        assert R - res["liggghts"]["z"] == pytest.approx(R - a["z"], rel=1e-2)
+        assert R - res["yade"]["z"] == pytest.approx(0.5 * (R - a["z"]), rel=1e-2)
 
 
-def test_yade_refuses_a_3d_scene_in_one_line(tmp_path):
+def test_the_adapters_refuse_a_3d_scene_with_links_in_one_line(tmp_path):
     d = _verification3d("oblique_sliding")
-    rc, _, err = run_engine3("yade", d, tmp_path, ROOT / "scenes/verification3d/oblique_sliding.yaml")
-    lines = [l for l in err.strip().splitlines() if l.startswith("error:")]
-    assert rc == 2 and len(lines) == 1 and "3D scene" in lines[0], err
+    d["materials"]["soil"].update(kt=800.0, cd=0.1)
+    for eng in ("yade", "liggghts"):
+        rc, _, err = run_engine3(eng, d, tmp_path, ROOT / "scenes/verification3d/oblique_sliding.yaml")
+        lines = [l for l in err.strip().splitlines() if l.startswith("error:")]
+        assert rc == 2 and len(lines) == 1 and "maxwell_tension" in lines[0], err

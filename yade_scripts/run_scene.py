@@ -7,7 +7,8 @@
 # engine_rules package (standard library only too).
 #
 # What it expresses: the conventional DEM (linear spring + dashpot + Coulomb slider) with
-# ViscElMat + Law2_ScGeom_ViscElPhys_Basic, 2D by blockedDOFs = 'zXY' and the scene's own mass and
+# ViscElMat + Law2_ScGeom_ViscElPhys_Basic, 2D by blockedDOFs = 'zXY' (a 3D scene: free spheres,
+# planes and meshes as facets, main3d) and the scene's own mass and
 # inertia, walls and the blade as facets, the stages consolidation / form_links (container sides
 # removed, fixed base) / settle / cutting.  It refuses, with one line and exit code 2, scenes with
 # tensile links (YADE has no tensile dashpot; ViscEl no tension) or rolling resistance.
@@ -42,8 +43,9 @@ sys.path.insert(0, os.path.dirname(_HERE))
 from engine_rules.bonds import bond_problem  # noqa: E402
 from engine_rules.adapter_io import fmt, num, refuse  # noqa: E402
 from engine_rules.options import option_problem  # noqa: E402
+from engine_rules.planes import plane_inradius, plane_triangle  # noqa: E402
 from engine_rules.placement import base_elements, blade_start, cutting_duration  # noqa: E402
-from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block  # noqa: E402
+from engine_rules.units import FINAL_COLUMNS, FINAL_COLUMNS_3D, out_of_plane_depth, units_block  # noqa: E402
 SUPPORTED_LAWS = set(CAPABILITIES["laws"])
 BOND_LAWS = set(CAPABILITIES["bond_laws"])      # expressed as CohFrict bonds when bond_problem allows
 COLUMNS = ("t", "kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy",
@@ -66,8 +68,15 @@ def main():
     except (OSError, ValueError) as exc:
         refuse(scene_path, f"cannot read the resolved scene ({exc})", "write it with python -m native_model resolve")
     if scene.get("dimensions", 2) not in CAPABILITIES.get("dimensions", [2]):
-        refuse(scene_path, "a 3D scene (dimensions: 3): this YADE adapter runs 2D scenes (spheres held in the "
-               "x-z plane) so far", "run it on the native engine or LIGGGHTS")
+        refuse(scene_path, f"dimensions {scene.get('dimensions')!r} is not one this adapter runs", "give a 2D or 3D scene")
+    if scene.get("dimensions", 2) == 3:
+        if "maxwell_tension" in scene["laws"] or "rolling_resistance" in scene["laws"]:
+            refuse(scene_path, f"a 3D scene with {', '.join(l for l in scene['laws'] if l not in SUPPORTED_LAWS)}: "
+                   "this YADE adapter runs 3D scenes with ViscEl contacts only so far", "run it on the native engine")
+        why = option_problem(scene, CAPABILITIES)
+        if why:
+            refuse(scene_path, f"YADE cannot run this scene: {why}", "run it on the native engine")
+        return main3d(scene, scene_path, out)
     bonded = "maxwell_tension" in scene["laws"]
     missing = [law for law in scene["laws"] if law not in SUPPORTED_LAWS | BOND_LAWS]
     if missing:
@@ -380,6 +389,136 @@ def main():
     meta.update(steps=O.iter, wall_seconds=time.time() - t0, step_seconds=step_seconds, status=status,
                 message=message)
     write_meta()
+    if status != "ok":
+        sys.stderr.write(f"unstable: {scene_path}: {message}\n")
+        sys.exit(3)
+
+
+def main3d(scene, scene_path, out):
+    """A 3D scene (dimensions: 3): spheres free in every direction, planes as two large facets and
+    meshes as their facets, ViscEl contacts (element-wall values by the same override as 2D), one
+    run.  Note: YADE touches each facet of a mesh on its own (a sphere on the joint of two has two
+    contacts); native and LIGGGHTS touch a mesh once."""
+    os.makedirs(out, exist_ok=True)
+    rng = random.Random(0)
+    mats = {}
+    pair = {tuple(p["materials"]): p for p in scene["contact_pairs"]}
+    for name, m in scene["materials"].items():
+        own = pair.get((name, name)) or scene["materials"][name]
+        mats[name] = O.materials.append(ViscElMat(
+            kn=2 * num(own["kn"]), ks=2 * num(own["ks"]), cn=2 * num(own["eta_n"]), cs=2 * num(own["eta_s"]),
+            frictionAngle=math.atan(num(own["mu"])), density=float(m.get("density", 1000.0)), label=name))
+    wall_params = {tuple(p["materials"]): p for p in scene["wall_pairs"]}
+    particles = scene["particles"]
+    ids = []
+    for p in particles:
+        b = utils.sphere((p["x"], p["y"], p["z"]), p["r"], material=mats[p["material"]],
+                         color=(rng.random(), rng.random(), rng.random()), fixed=False)
+        b.state.mass = p["mass"]
+        b.state.inertia = (p["inertia"],) * 3
+        b.state.vel = (p["vx"], p["vy"], p["vz"])
+        b.state.angVel = tuple(p["omega"])
+        b.state.blockedDOFs = "xyzXYZ" if p["fixed"] else ""
+        ids.append(O.bodies.append(b))
+    rmax = max(p["r"] for p in particles)
+    lo = [min(p[c] for p in particles) for c in "xyz"]
+    hi = [max(p[c] for p in particles) for c in "xyz"]
+    centre = [0.5 * (a + b) for a, b in zip(lo, hi)]
+    duration = scene["time"]["duration"]
+    wall_material = {}
+    for w in scene["walls"]:
+        if w["kind"] == "plane":
+            tris = [plane_triangle(w["point"], w["normal"], centre,
+                                   plane_inradius(particles, w["velocity"], duration, rmax))]
+        else:
+            tris = w["triangles"]
+        for t in tris:
+            f = utils.facet([tuple(v) for v in t], material=mats[w["material"]], color=(0.5, 0.5, 0.5), wire=False)
+            f.state.vel = tuple(w["velocity"])
+            wall_material[O.bodies.append(f)] = w["material"]
+    particle_material = {bid: p["material"] for bid, p in zip(ids, particles)}
+    g = scene["gravity"]
+    dt = scene["time"]["dt"]
+    O.dt = dt
+
+    def wall_override3():
+        for bid, m in wall_material.items():
+            for i in O.interactions.withBody(bid):
+                if not i.isReal:
+                    continue
+                vals = wall_params[(particle_material[i.id2 if i.id1 == bid else i.id1], m)]
+                if i.phys.kn != num(vals["kn"]):
+                    i.phys.kn, i.phys.ks = num(vals["kn"]), num(vals["ks"])
+                    i.phys.cn, i.phys.cs = num(vals["eta_n"]), num(vals["eta_s"])
+                    i.phys.tangensOfFrictionAngle = num(vals["mu"])
+    __import__("builtins").wall_override3 = wall_override3
+    O.engines = [
+        ForceResetter(),
+        InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], label="collider"),
+        InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=False), Ig2_Facet_Sphere_ScGeom()],
+                        [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()]),
+        PyRunner(command="wall_override3()", iterPeriod=1),
+        NewtonIntegrator(damping=float(scene.get("integrator", {}).get("local_damping", 0.0)), gravity=tuple(g)),
+    ]
+    cols = COLUMNS[:-1]
+    ts = open(os.path.join(out, "timeseries.csv"), "w")
+    ts.write(",".join(cols) + "\n")
+
+    def row3():
+        ke = pe = el = 0.0
+        nc = 0
+        for bid in ids:
+            b = O.bodies[bid]
+            if b.state.blockedDOFs == "xyzXYZ":
+                continue
+            v, w = b.state.vel, b.state.angVel
+            ke += 0.5 * b.state.mass * (v[0] ** 2 + v[1] ** 2 + v[2] ** 2) + 0.5 * b.state.inertia[0] * (
+                w[0] ** 2 + w[1] ** 2 + w[2] ** 2)
+            pe -= b.state.mass * (g[0] * b.state.pos[0] + g[1] * b.state.pos[1] + g[2] * b.state.pos[2])
+        for i in O.interactions:
+            if i.isReal and i.geom.penetrationDepth > 0:
+                nc += 1
+                fs = i.phys.shearForce
+                el += 0.5 * i.phys.kn * i.geom.penetrationDepth ** 2 + (
+                    0.5 * (fs[0] ** 2 + fs[1] ** 2 + fs[2] ** 2) / i.phys.ks if i.phys.ks > 0 else 0.0)
+        r = {"t": O.iter * dt, "kinetic_energy": ke, "elastic_energy": el, "potential_energy": pe,
+             "dissipated_energy": float("nan"), "external_work": float("nan"), "n_contacts": nc, "n_links": 0,
+             "n_links_broken": 0, "max_overlap_ratio": float("nan")}
+        ts.write(",".join(fmt(r[c]) for c in cols) + "\n")
+        return math.isfinite(ke) and math.isfinite(el)
+
+    meta = {"engine": "yade", "engine_version": "2023.02a", "dimensions": 3, "scene": scene["name"], "dt": dt,
+            "steps": 0, "wall_seconds": 0.0, "n_particles": len(particles), "status": "running",
+            "laws": scene["laws"], "mass_model": "sphere", "threads": 1,
+            "units": units_block(cols + FINAL_COLUMNS_3D, None)}
+    t0 = time.time()
+    step_seconds = 0.0
+    n_steps = max(1, int(round(duration / dt)))
+    every = max(1, int(round(scene["output"]["every"] / dt)))
+    status, message, done = "ok", "", 0
+    while done < n_steps:
+        if not row3():
+            status, message = "unstable", f"non-finite energy at t = {O.iter * dt:.6g} s"
+            break
+        n = min(every, n_steps - done)
+        t_loop = time.perf_counter()
+        run_steps(n)
+        step_seconds += time.perf_counter() - t_loop
+        done += n
+    if status == "ok":
+        row3()
+    ts.close()
+    with open(os.path.join(out, "final.csv"), "w") as fh:
+        fh.write(",".join(FINAL_COLUMNS_3D) + "\n")
+        for k, (bid, p) in enumerate(zip(ids, particles)):
+            b = O.bodies[bid]
+            fh.write(",".join([str(k), p["material"]] + [fmt(b.state.pos[c]) for c in range(3)] + [fmt(p["r"])]
+                              + [fmt(b.state.vel[c]) for c in range(3)] + [fmt(b.state.angVel[c]) for c in range(3)]
+                              + [str(int(p["fixed"]))]) + "\n")
+    meta.update(steps=O.iter, wall_seconds=time.time() - t0, step_seconds=step_seconds, status=status,
+                message=message)
+    with open(os.path.join(out, "meta.json"), "w") as fh:
+        json.dump(meta, fh, indent=2, sort_keys=True)
     if status != "ok":
         sys.stderr.write(f"unstable: {scene_path}: {message}\n")
         sys.exit(3)
