@@ -157,10 +157,15 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
         cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2"),
                       None))
         # the 3D bench: the paper's block 40 mm across, 63,504 spheres in FCC, dense from the first step
-        # (YADE's adapter is 2D so far)
-        cases.append(("settle3d_63504", BENCH / "settle3d_63504.yaml", ("native1", "native2", "liggghts"), steps))
+        cases.append(("settle3d_63504", BENCH / "settle3d_63504.yaml", ("native1", "native2", "liggghts", "yade"),
+                      steps))
+        # and the dense 3D cut: a plane-strain blade (an STL box) pushed through the same block
+        cases.append(("cut3d_63504", BENCH / "cut3d_63504.yaml", ("native1", "native2", "liggghts", "yade"), steps))
     for name, path, which, nsteps in cases:
         d = yaml.safe_load(path.read_text())
+        for w in d.get("walls", []):        # a mesh's file is relative to its scene: the copy runs elsewhere
+            if isinstance(w, dict) and w.get("kind") == "mesh":
+                w["file"] = str((path.parent / w["file"]).resolve())
         if "stages" not in d:
             d["time"]["duration"] = nsteps * d["time"]["dt"]
             d["output"]["every"] = d["time"]["duration"] / 4
@@ -234,14 +239,14 @@ def report(rows, bounds=()):
     rate = {(r["scene"], r["engine"], r["threads"]): r["element_steps_per_s"] for r in rows}
     bound = {r["scene"]: (r["machine_compute_2_over_1"], r["machine_stream_2_over_1"]) for r in rows
              if r.get("machine_stream_2_over_1")}
-    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle3d_63504"):
+    for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle3d_63504", "cut3d_63504"):
         n1 = rate.get((sc, "native", 1))
         for other in ("yade", "liggghts"):
             o = rate.get((sc, other, 1))
             if n1 and o:
                 lines.append(f"{sc}: native (1 thread) / {other} = {n1 / o:.1f}x")
     for sc in ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856", "settle_45984", "paper_fig09_full",
-               "settle3d_63504"):
+               "settle3d_63504", "cut3d_63504"):
         a, b = rate.get((sc, "native", 1)), rate.get((sc, "native", 2))
         if a and b:
             m = bound.get(sc)

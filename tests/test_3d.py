@@ -327,16 +327,19 @@ def _cloud(n_side=5, seed=2):
 
 def test_threads_give_the_same_bits_run_after_run_and_the_serial_physics():
     """Two threads: the blocks' sums are added in block order, so a rerun gives the same bits; the
-    sums' order differs from one thread's, so the state agrees with it to round-off grown over
-    2000 steps of collisions only (2.5e-10 m measured: held to 1e-6 of a radius)."""
+    sums' order differs from one thread's, so the state agrees with it to round-off, which the
+    collisions amplify (measured: 0 after 500 steps, 8e-17 m after 1000, 4e-9 m after 2000): held
+    to 1e-9 of a radius after 1000 steps."""
     runs = []
     for threads in (2, 2, 1):
-        sim = Simulation3D(_cloud(), threads=threads)
+        sc = _cloud()
+        sc.duration = 0.005
+        sim = Simulation3D(sc, threads=threads)
         res = sim.run()
         runs.append((sim.particles.pos.copy(), sim.vsync.copy(), res.timeseries["elastic_energy"]))
     assert np.array_equal(runs[0][0], runs[1][0]) and np.array_equal(runs[0][1], runs[1][1])
     assert np.array_equal(runs[0][2], runs[1][2])
-    assert runs[0][0] == pytest.approx(runs[2][0], rel=0, abs=1e-6 * R)
+    assert runs[0][0] == pytest.approx(runs[2][0], rel=0, abs=1e-9 * R)
     assert runs[0][2] == pytest.approx(runs[2][2], rel=1e-6)
     assert runs[0][2].max() > 0                  # the cloud's elements did touch
 

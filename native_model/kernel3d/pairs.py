@@ -117,9 +117,10 @@ def pair_forces3(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_da
         ny = 0.0
         nz = 0.0
         if dist > 0.0:
-            nx = dx / dist
-            ny = dy / dist
-            nz = dz / dist
+            inv = 1.0 / dist
+            nx = dx * inv
+            ny = dy * inv
+            nz = dz * inv
         h = 0.5 * (sum_r - dist) if contact_arm else 0.0
         ai = max(rad[i] - h, 0.0)
         aj = max(rad[j] - h, 0.0)
