@@ -5,7 +5,7 @@ import math
 
 from engine_rules.planes import plane_inradius, plane_triangle
 
-from .template import KEYS, TABLES, THERMO, wall_gran
+from .template import THERMO, contact_law, wall_gran
 
 HEADER3 = """# written by liggghts_scripts from {name} (3D)
 atom_style granular
@@ -66,13 +66,7 @@ def deck3(scene, types, table, dt, steps, every):
     meshes = wall_meshes(scene, duration)
     lo, hi = _domain(scene, meshes, duration)
     lines = [HEADER3.format(name=scene["name"], lo=lo, hi=hi, ntypes=len(types), skin=0.5 * rmax)]
-    n = len(types)
-    for fix_id, name, key in zip(("m1", "m2", "m3", "m4", "m5"), TABLES, KEYS):
-        vals = " ".join(repr(table[(a, b)][key]) for a in types for b in types)
-        lines.append(f"fix {fix_id} all property/global {name} peratomtypepair {n} {vals}")
-    lines.append("pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on")
-    lines.append("pair_coeff * *")
-    lines.append(f"timestep {dt!r}")
+    lines += contact_law(types, table, dt)
     g = math.sqrt(sum(c * c for c in scene["gravity"]))
     if g > 0:
         gx, gy, gz = (c / g for c in scene["gravity"])

@@ -80,19 +80,27 @@ def _domain(scene, rmax):
     return xlo, xhi, zlo, zhi
 
 
-def _common(scene, types, table, dt, rmax, meshes):
-    """Box, laws, gravity, static walls, elements, integration and thermo (a list of lines)."""
-    parts = scene["particles"]
-    xlo, xhi, zlo, zhi = _domain(scene, rmax)
-    lines = [HEADER.format(name=scene["name"], xlo=xlo, xhi=xhi, ylo=-4 * rmax, yhi=4 * rmax, zlo=zlo,
-                           zhi=zhi, ntypes=len(types), skin=0.5 * rmax)]
+def contact_law(types, table, dt):
+    """The contact law's lines: the per-type-pair tables (hooke/stiffness, absolute damping), the
+    pair style and the time step (2D and 3D decks alike)."""
     n = len(types)
+    lines = []
     for fix_id, name, key in zip(("m1", "m2", "m3", "m4", "m5"), TABLES, KEYS):
         vals = " ".join(repr(table[(a, b)][key]) for a in types for b in types)
         lines.append(f"fix {fix_id} all property/global {name} peratomtypepair {n} {vals}")
     lines.append("pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on")
     lines.append("pair_coeff * *")
     lines.append(f"timestep {dt!r}")
+    return lines
+
+
+def _common(scene, types, table, dt, rmax, meshes):
+    """Box, laws, gravity, static walls, elements, integration and thermo (a list of lines)."""
+    parts = scene["particles"]
+    xlo, xhi, zlo, zhi = _domain(scene, rmax)
+    lines = [HEADER.format(name=scene["name"], xlo=xlo, xhi=xhi, ylo=-4 * rmax, yhi=4 * rmax, zlo=zlo,
+                           zhi=zhi, ntypes=len(types), skin=0.5 * rmax)]
+    lines += contact_law(types, table, dt)
     gx, gy = scene["gravity"]
     g = math.hypot(gx, gy)
     if g > 0:

@@ -48,6 +48,82 @@ def link_extension(P, r_min, formed_at=0.0):
     return float(ext[linked].max())
 
 
+def checked_masses(scene):
+    """(mass, inertia) of a scene's elements; a free element whose radius gives no positive finite
+    mass is one line naming it."""
+    mass, inertia = scene.masses()
+    bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise SceneError(scene.source, f"particles[{k}]", f"radius {scene.r[k]:.3g} m gives the mass "
+                         f"{mass[k]:.3g} kg ({scene.mass_model} model), not a positive finite number",
+                         "give a radius in metres (elements of 1e-9 to 1e3 m make sense)")
+    return mass, inertia
+
+
+def time_step(scene, bounds, allow_unstable_dt):
+    """(dt, dt_bound, dt_auto, warnings): the scene's step (auto: a fraction of the bounds), checked
+    against the smallest of the contact and lattice bounds (a dt past it is refused in one line
+    unless allow_unstable_dt)."""
+    lim = limiting(bounds) if bounds else None
+    dt_bound = lim.dt_bound if lim else math.inf
+    dt_auto = scene.dt == "auto"
+    if dt_auto:
+        if not math.isfinite(dt_bound):
+            raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
+                             "give dt in s")
+        dt = auto_dt(bounds)
+    else:
+        dt = float(scene.dt)
+        if dt > dt_bound and not allow_unstable_dt:
+            raise SceneError(
+                scene.source, "time.dt",
+                f"{dt:.3g} s exceeds the stable limit {dt_bound:.3g} s of the {lim.describe()}",
+                f"set time.dt <= {dt_bound:.3g} (dt: auto picks {auto_dt(bounds):.3g})"
+                + (" or use the disk mass model" if scene.mass_model == "sphere" and getattr(scene, "dimensions", 2) == 2
+                   else ""))
+    warnings = []
+    if lim is not None and WARN_FRACTION * dt_bound < dt <= dt_bound:
+        warnings.append(
+            f"time.dt = {dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
+            f"{dt_bound:.3g} s; an element held by several contacts may still go unstable")
+    return dt, dt_bound, dt_auto, warnings
+
+
+def grow_for(sim, status):
+    """Grow the contact list an overflow status names (the pair or wall lists, or the broken set)
+    to twice what the kernel needed (sim.ctrl[C_NEEDED]); shared by the 2D and 3D engines."""
+    need = int(sim.ctrl[kernel.C_NEEDED])
+    if status == kernel.PAIR_OVERFLOW:
+        sim.pairs, sim.scratch = grow(sim.pairs, 2 * need), grow(sim.scratch, 2 * need)
+    elif status == kernel.WALL_OVERFLOW:
+        sim.wpairs, sim.wscratch = grow(sim.wpairs, 2 * need), grow(sim.wscratch, 2 * need)
+    elif status == kernel.BROKEN_OVERFLOW:
+        sim.broken = grow(sim.broken, 2 * len(sim.broken.keys))
+    else:
+        raise AssertionError(status)
+
+
+def pair_overlap_problem(sim, dist):
+    """The one-line error of a start whose element pairs sit on one point or overlap past the
+    tolerance (dist: the pairs' centre distances), or None."""
+    p, s = sim.particles, sim.scene
+    n = sim.pairs.n[0]
+    i, j = sim.pairs.i[:n], sim.pairs.j[:n]
+    if n and dist.min() <= 1e-12 * float(p.radius.min()):
+        k = int(np.argmin(dist))
+        return SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                          "sit at the same point (no contact normal)", "move one of them")
+    ov = (p.radius[i] + p.radius[j] - dist) / np.minimum(p.radius[i], p.radius[j])
+    tol = s.initial_overlap_tolerance
+    if n and ov.max() > tol:
+        k = int(np.argmax(ov))
+        return SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
+                          f"overlap by {ov[k]:.3g} of the smaller radius at the start (tolerance {tol:g})",
+                          "move them apart, or raise checks.initial_overlap_tolerance")
+    return None
+
+
 class Simulation:
     """One scene's state and its run.
 
@@ -59,40 +135,13 @@ class Simulation:
         self.scene = scene
         self.progress = progress
         self.threads = max(1, int(threads))
-        mass, inertia = scene.masses()
-        bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise SceneError(scene.source, f"particles[{k}]", f"radius {scene.r[k]:.3g} m gives the mass "
-                             f"{mass[k]:.3g} kg ({scene.mass_model} model), not a positive finite number",
-                             "give a radius in metres (elements of 1e-9 to 1e3 m make sense)")
+        mass, inertia = checked_masses(scene)
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
         # a block is a packed assembly: its elements are held by up to six contacts (stability.py)
         if scene.block is not None:
             self.bounds += lattice_bounds(scene, self.P, mass, inertia)
-        lim = limiting(self.bounds) if self.bounds else None
-        self.dt_bound = lim.dt_bound if lim else math.inf
-        self.dt_auto = scene.dt == "auto"
-        if self.dt_auto:
-            if not math.isfinite(self.dt_bound):
-                raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
-                                 "give dt in s")
-            self.dt = auto_dt(self.bounds)
-        else:
-            self.dt = float(scene.dt)
-            if self.dt > self.dt_bound and not allow_unstable_dt:
-                raise SceneError(
-                    scene.source, "time.dt",
-                    f"{self.dt:.3g} s exceeds the stable limit {self.dt_bound:.3g} s of the "
-                    f"{lim.describe()}",
-                    f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {auto_dt(self.bounds):.3g})"
-                    + (" or use the disk mass model" if scene.mass_model == "sphere" else ""))
-        self.warnings = []
-        if lim is not None and WARN_FRACTION * self.dt_bound < self.dt <= self.dt_bound:
-            self.warnings.append(
-                f"time.dt = {self.dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
-                f"{self.dt_bound:.3g} s; an element held by several contacts may still go unstable")
+        self.dt, self.dt_bound, self.dt_auto, self.warnings = time_step(scene, self.bounds, allow_unstable_dt)
 
         n = scene.n_particles
         free = ~scene.fixed
@@ -195,15 +244,7 @@ class Simulation:
         return self._entry_for[2]
 
     def _grow_for(self, status):
-        need = int(self.ctrl[kernel.C_NEEDED])
-        if status == kernel.PAIR_OVERFLOW:
-            self.pairs, self.scratch = grow(self.pairs, 2 * need), grow(self.scratch, 2 * need)
-        elif status == kernel.WALL_OVERFLOW:
-            self.wpairs, self.wscratch = grow(self.wpairs, 2 * need), grow(self.wscratch, 2 * need)
-        elif status == kernel.BROKEN_OVERFLOW:
-            self.broken = grow(self.broken, 2 * len(self.broken.keys))
-        else:
-            raise AssertionError(status)
+        grow_for(self, status)
 
     def _advance(self, nsteps, measure=True, drift_last=True):
         """Advance nsteps, growing contact buffers as needed. Returns False on NaN/inf."""
@@ -237,18 +278,9 @@ class Simulation:
         tol = s.initial_overlap_tolerance
         n = self.pairs.n[0]
         i, j = self.pairs.i[:n], self.pairs.j[:n]
-        d = np.hypot(*(p.pos[j] - p.pos[i]).T)
-        if n and d.min() <= 1e-12 * float(p.radius.min()):
-            k = int(np.argmin(d))
-            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
-                             "sit at the same point (no contact normal)", "move one of them")
-        ov = (p.radius[i] + p.radius[j] - d) / np.minimum(p.radius[i], p.radius[j])
-        if n and ov.max() > tol:
-            k = int(np.argmax(ov))
-            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
-                             f"overlap by {ov[k]:.3g} of the smaller radius at the start "
-                             f"(tolerance {tol:g})",
-                             "move them apart, or raise checks.initial_overlap_tolerance")
+        problem = pair_overlap_problem(self, np.hypot(*(p.pos[j] - p.pos[i]).T))
+        if problem is not None:
+            raise problem
         for k in range(self.wpairs.n[0]):
             e, w = self.wpairs.i[k], self.wpairs.w[k]
             a, b = self.walls.a[w], self.walls.b[w]

@@ -22,11 +22,11 @@ from .materials import pair_tables
 from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
 from .result import RunResult
 from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
-from .simulation import link_extension
-from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
+from .simulation import checked_masses, grow_for, link_extension, pair_overlap_problem, time_step
+from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
 from .snapshots import write_links, write_snapshot3
-from .state import BONDED, empty_broken, grow, thread_work
+from .state import BONDED, empty_broken, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
 
 PROGRESS_EVERY = 5.0
@@ -39,37 +39,12 @@ class Simulation3D:
         self.scene = scene
         self.progress = progress
         self.threads = max(1, int(threads))
-        mass, inertia = scene.masses()
-        bad = ~scene.fixed & ~((mass > 0) & np.isfinite(mass) & (inertia > 0) & np.isfinite(inertia))
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise SceneError(scene.source, f"particles[{k}]", f"radius {scene.r[k]:.3g} m gives the mass "
-                             f"{mass[k]:.3g} kg, not a positive finite number",
-                             "give a radius in metres and the material a density in kg/m^3")
+        mass, inertia = checked_masses(scene)
         self.P, self.PW = pair_tables(scene.materials, scene.material_names, scene.pair_overrides)
         self.bounds = contact_bounds(scene, self.P, self.PW, mass, inertia)
         if scene.block is not None:         # a packed FCC block: its spheres are held by up to 12 contacts
             self.bounds += lattice_bounds(scene, self.P, mass, inertia)
-        lim = limiting(self.bounds) if self.bounds else None
-        self.dt_bound = lim.dt_bound if lim else math.inf
-        self.dt_auto = scene.dt == "auto"
-        if self.dt_auto:
-            if not math.isfinite(self.dt_bound):
-                raise SceneError(scene.source, "time.dt", "auto needs at least one contact type with a bound",
-                                 "give dt in s")
-            self.dt = auto_dt(self.bounds)
-        else:
-            self.dt = float(scene.dt)
-            if self.dt > self.dt_bound and not allow_unstable_dt:
-                raise SceneError(scene.source, "time.dt",
-                                 f"{self.dt:.3g} s exceeds the stable limit {self.dt_bound:.3g} s of the "
-                                 f"{lim.describe()}",
-                                 f"set time.dt <= {self.dt_bound:.3g} (dt: auto picks {auto_dt(self.bounds):.3g})")
-        self.warnings = []
-        if lim is not None and WARN_FRACTION * self.dt_bound < self.dt <= self.dt_bound:
-            self.warnings.append(
-                f"time.dt = {self.dt:.3g} s is above {WARN_FRACTION:g} of the one-contact bound "
-                f"{self.dt_bound:.3g} s; an element held by several contacts may still go unstable")
+        self.dt, self.dt_bound, self.dt_auto, self.warnings = time_step(scene, self.bounds, allow_unstable_dt)
         n = scene.n_particles
         free = ~scene.fixed
         pos = np.ascontiguousarray(np.column_stack([scene.x, scene.y, scene.z]), dtype=np.float64)
@@ -132,15 +107,7 @@ class Simulation3D:
         return self.compile_seconds
 
     def _grow_for(self, status):
-        need = int(self.ctrl[K.C_NEEDED])
-        if status == K.PAIR_OVERFLOW:
-            self.pairs, self.scratch = grow(self.pairs, 2 * need), grow(self.scratch, 2 * need)
-        elif status == K.WALL_OVERFLOW:
-            self.wpairs, self.wscratch = grow(self.wpairs, 2 * need), grow(self.wscratch, 2 * need)
-        elif status == K.BROKEN_OVERFLOW:
-            self.broken = grow(self.broken, 2 * len(self.broken.keys))
-        else:
-            raise AssertionError(status)
+        grow_for(self, status)
 
     def _advance(self, nsteps, measure=True, drift_last=True):
         """Advance nsteps, growing the contact lists as needed; False on a non-finite state."""
@@ -189,17 +156,9 @@ class Simulation3D:
         tol = s.initial_overlap_tolerance
         n = self.pairs.n[0]
         i, j = self.pairs.i[:n], self.pairs.j[:n]
-        d = np.linalg.norm(p.pos[j] - p.pos[i], axis=1)
-        if n and d.min() <= 1e-12 * float(p.radius.min()):
-            k = int(np.argmin(d))
-            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
-                             "sit at the same point (no contact normal)", "move one of them")
-        ov = (p.radius[i] + p.radius[j] - d) / np.minimum(p.radius[i], p.radius[j])
-        if n and ov.max() > tol:
-            k = int(np.argmax(ov))
-            raise SceneError(s.source, f"particles[{i[k]}] and particles[{j[k]}]",
-                             f"overlap by {ov[k]:.3g} of the smaller radius at the start (tolerance {tol:g})",
-                             "move them apart, or raise checks.initial_overlap_tolerance")
+        problem = pair_overlap_problem(self, np.linalg.norm(p.pos[j] - p.pos[i], axis=1))
+        if problem is not None:
+            raise problem
         from .kernel3d.geometry import face_gap
         for k in range(self.wpairs.n[0]):
             e, w = int(self.wpairs.i[k]), int(self.wpairs.w[k])

@@ -24,9 +24,12 @@ HAVE_LIGGGHTS = shutil.which("liggghts") is not None
 R = 1e-3
 
 
-def run_engine(engine, d, tmp):
-    """Run a scene dict on an engine; returns (exit code, final DataFrame or None, stderr)."""
-    sim = Simulation(scene_from_dict(d, f"<{d['name']}>"))
+def run_engine(engine, d, tmp, source=None):
+    """Run a scene dict (2D or 3D; ``source``: where its mesh files are relative to) on an engine;
+    returns (exit code, final DataFrame or None, stderr)."""
+    from native_model import Simulation3D
+    engine_class = Simulation3D if d.get("dimensions", 2) == 3 else Simulation
+    sim = engine_class(scene_from_dict(d, str(source or f"<{d['name']}>")))
     scene_json = tmp / f"{d['name']}.json"
     scene_json.write_text(json.dumps(resolved_scene(sim)))
     out = tmp / f"{d['name']}_{engine}"
@@ -214,22 +217,6 @@ def _verification3d(name):
     return read_yaml(ROOT / "scenes" / "verification3d" / f"{name}.yaml")
 
 
-def run_engine3(engine, d, tmp, source):
-    """A 3D scene dict on native or LIGGGHTS; returns (exit code, final DataFrame or None, stderr)."""
-    from native_model import Simulation3D
-    sim = Simulation3D(scene_from_dict(d, str(source)))
-    scene_json = tmp / f"{d['name']}.json"
-    scene_json.write_text(json.dumps(resolved_scene(sim)))
-    out = tmp / f"{d['name']}_{engine}"
-    if engine == "native":
-        sim.run(out)
-        return 0, pd.read_csv(out / "final.csv"), ""
-    cmd = [sys.executable, "-m", f"{engine}_scripts", "run", str(scene_json), "--out", str(out)] if engine == "liggghts" \
-        else ["yade", "-n", "-x", str(ROOT / "yade_scripts" / "run_scene.py"), str(scene_json), "--out", str(out)]
-    p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-    return p.returncode, (pd.read_csv(out / "final.csv") if p.returncode == 0 else None), p.stderr
-
-
 def _oblique_3d():
     """oblique_sliding with its tangential velocity 30 deg off x, in the floor's plane."""
     d = _verification3d("oblique_sliding")
@@ -262,7 +249,7 @@ def test_3d_native_liggghts_and_yade_agree_on_spheres_planes_and_meshes(tmp_path
     src = ROOT / "scenes" / "verification3d" / f"{name}.yaml"
     res = {}
     for eng in ("native", "liggghts", "yade"):
-        rc, final, err = run_engine3(eng, d, tmp_path, src)
+        rc, final, err = run_engine(eng, d, tmp_path, src)
         assert rc == 0, f"{eng} {name}: {err}"
         res[eng] = final.iloc[0]
     a = res["native"]
@@ -283,6 +270,6 @@ def test_the_adapters_refuse_a_3d_scene_with_links_in_one_line(tmp_path):
     d = _verification3d("oblique_sliding")
     d["materials"]["soil"].update(kt=800.0, cd=0.1)
     for eng in ("yade", "liggghts"):
-        rc, _, err = run_engine3(eng, d, tmp_path, ROOT / "scenes/verification3d/oblique_sliding.yaml")
+        rc, _, err = run_engine(eng, d, tmp_path, ROOT / "scenes/verification3d/oblique_sliding.yaml")
         lines = [l for l in err.strip().splitlines() if l.startswith("error:")]
         assert rc == 2 and len(lines) == 1 and "maxwell_tension" in lines[0], err

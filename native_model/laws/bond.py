@@ -1,5 +1,6 @@
 """Shear capacity of a bond (YADE CohFrictMat's fragile cohesive contact)."""
 from ..jit import njit
+from .tangential import capped_spring_3d
 
 
 @njit
@@ -36,13 +37,11 @@ def bond_shear_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, fs_max, mu, f_n):
     dux = vx * dt
     duy = vy * dt
     duz = vz * dt
-    tx = ex + ks * dux
-    ty = ey + ks * duy
-    tz = ez + ks * duz
     cap = fs_max + mu * f_n
     if cap < 0.0:
         cap = 0.0
-    if tx * tx + ty * ty + tz * tz > cap * cap:
+    tx, ty, tz, _, broken = capped_spring_3d(ex, ey, ez, dux, duy, duz, ks, cap)
+    if broken:
         return 0.0, 0.0, 0.0, ex, ey, ez, 0.0, False
     fx = tx + eta_s * vx
     fy = ty + eta_s * vy

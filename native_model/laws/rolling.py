@@ -4,9 +4,8 @@ Like YADE's ``momentRotationLaw`` and LIGGGHTS' ``rolling_friction epsd``: a
 rolling spring k_r (N m/rad) on the relative rotation of the two elements,
 capped at mu_r r_eff f_n.
 """
-import math
-
 from ..jit import njit
+from .tangential import capped_spring_3d
 
 
 @njit
@@ -34,17 +33,5 @@ def rolling_resistance_3d(mx, my, mz, dx, dy, dz, kr, mu_r, r_eff, f_n):
     (dx, dy, dz): the relative rotation of i against j in the last step with its twist about the
     normal taken out (YADE's momentRotationLaw without twist).  The cap limits the magnitude.
     Returns (m_x, m_y, m_z, dissipated)."""
-    tx = mx + kr * dx
-    ty = my + kr * dy
-    tz = mz + kr * dz
-    cap = mu_r * r_eff * f_n
-    mag2 = tx * tx + ty * ty + tz * tz
-    if mag2 > cap * cap:
-        s = cap / math.sqrt(mag2)
-        nx_ = tx * s
-        ny_ = ty * s
-        nz_ = tz * s
-        lost = 0.5 * ((mx + nx_) * (dx - (nx_ - mx) / kr) + (my + ny_) * (dy - (ny_ - my) / kr)
-                      + (mz + nz_) * (dz - (nz_ - mz) / kr))
-        return nx_, ny_, nz_, lost
-    return tx, ty, tz, 0.0
+    tx, ty, tz, lost, _ = capped_spring_3d(mx, my, mz, dx, dy, dz, kr, mu_r * r_eff * f_n)
+    return tx, ty, tz, lost

@@ -39,6 +39,28 @@ def tangential_history_slider(e_old, v_s, dt, ks, eta_s, mu, f_n, cap_dashpot):
 
 
 @njit
+def capped_spring_3d(ox, oy, oz, dx, dy, dz, k, cap):
+    """A vector spring's step (3D): the trial o + k d, and when its magnitude passes ``cap`` the
+    spring held at the cap along its own direction.  Returns (s_x, s_y, s_z, lost, capped): the new
+    spring, the energy the slip took, (o + s)/2 . (d - (s - o)/k), and whether it was capped (the
+    slider slides, the rolling contact rolls, the bond breaks).  Shared by the 3D forms of the
+    tangential slider, rolling resistance and a bond's shear."""
+    tx = ox + k * dx
+    ty = oy + k * dy
+    tz = oz + k * dz
+    mag2 = tx * tx + ty * ty + tz * tz
+    if mag2 > cap * cap:
+        s = cap / math.sqrt(mag2)
+        tx *= s
+        ty *= s
+        tz *= s
+        lost = 0.5 * ((ox + tx) * (dx - (tx - ox) / k) + (oy + ty) * (dy - (ty - oy) / k)
+                      + (oz + tz) * (dz - (tz - oz) / k))
+        return tx, ty, tz, lost, True
+    return tx, ty, tz, 0.0, False
+
+
+@njit
 def tangential_history_slider_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, mu, f_n, cap_dashpot):
     """The same law for a tangential spring that is a vector in the contact's tangent plane (3D).
 
@@ -51,21 +73,10 @@ def tangential_history_slider_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, mu, f_n,
     dux = vx * dt
     duy = vy * dt
     duz = vz * dt
-    tx = ex + ks * dux
-    ty = ey + ks * duy
-    tz = ez + ks * duz
     cap = mu * f_n
-    mag2 = tx * tx + ty * ty + tz * tz
-    if mag2 > cap * cap:
-        s = cap / math.sqrt(mag2)
-        nx_ = tx * s
-        ny_ = ty * s
-        nz_ = tz * s
-        sx = dux - (nx_ - ex) / ks
-        sy = duy - (ny_ - ey) / ks
-        sz = duz - (nz_ - ez) / ks
-        lost = 0.5 * ((ex + nx_) * sx + (ey + ny_) * sy + (ez + nz_) * sz)
-        return nx_, ny_, nz_, nx_, ny_, nz_, lost
+    tx, ty, tz, lost, sliding = capped_spring_3d(ex, ey, ez, dux, duy, duz, ks, cap)
+    if sliding:
+        return tx, ty, tz, tx, ty, tz, lost
     fx = tx + eta_s * vx
     fy = ty + eta_s * vy
     fz = tz + eta_s * vz

@@ -19,7 +19,7 @@ from ..errors import SceneError
 from . import checks
 from .blade import BLADE_CONTACTS, parse_blade
 from .block import parse_block
-from .checks import Checks
+from .checks import Checks, check_run_time, parse_sections
 from .model import MASS_MODELS, Scene
 from .reader import parse_yaml, read_yaml
 from .roots import ROOT_FORMS, parse_roots
@@ -70,31 +70,9 @@ def scene_from_dict(data, source="<dict>"):
         if key not in SECTIONS:
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS)}")
     out = {"thickness": None, "gravity": np.zeros(2)}
-    for key, (parser, required) in SECTIONS.items():
-        if key == "particles" and key not in data:
-            parse_particles([], ctx, out)
-        if key == "walls" and key not in data:
-            parse_walls([], ctx, out)
-        if key in data:
-            try:
-                parser(data[key], ctx, out)
-            except SceneError:
-                raise
-            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
-                    IndexError) as exc:   # a shape no validator foresaw: still one line, naming the section
-                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", "see README: Scene format")
-        elif required:
-            ctx.fail(key, "missing", f"add the {key} section (see README: Scene format)")
-    if len(out["r"]) == 0:
-        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
+    parse_sections(SECTIONS, data, ctx, out, "README: Scene format")
     if not out.get("stages"):
-        if "duration" not in out:
-            ctx.fail("time.duration", "missing", "add duration (s), or stages")
-        if "output_every" not in out:
-            ctx.fail("output.every", "missing", "add every (s) to output, or stages")
-        if out["output_every"] > out["duration"]:
-            ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
-                     "make output.every <= time.duration")
+        check_run_time(out, ctx, or_stages=True)
     elif "duration" in out:
         ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
     out.setdefault("duration", None)

@@ -72,3 +72,36 @@ def check_seed(seed, ctx):
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0 or seed >= 2 ** 63:
         ctx.fail("block.seed", f"must be a non-negative integer, got {seed!r}", "write seed: 1")
     return seed
+
+
+def parse_sections(sections, data, ctx, out, see, empty=("particles", "walls")):
+    """Run each section's parser, in the table's order, on what the scene gives: a section in
+    ``empty`` that is left out is parsed as an empty list, a required one left out is one line, and a
+    shape no parser foresaw is one line naming the section (``see``: where the format is told)."""
+    for key, (parser, required) in sections.items():
+        if key in data:
+            try:
+                parser(data[key], ctx, out)
+            except SceneError:
+                raise
+            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
+                    IndexError) as exc:   # a shape no validator foresaw: still one line, naming the section
+                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", f"see {see}")
+        elif key in empty:
+            parser([], ctx, out)
+        elif required:
+            ctx.fail(key, "missing", f"add the {key} section (see {see})")
+    if len(out["r"]) == 0:
+        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
+
+
+def check_run_time(out, ctx, or_stages):
+    """A run without stages needs its duration and output interval, the interval within the run."""
+    tail = ", or stages" if or_stages else ""
+    if "duration" not in out:
+        ctx.fail("time.duration", "missing", f"add duration (s){tail}")
+    if "output_every" not in out:
+        ctx.fail("output.every", "missing", f"add every (s) to output{tail}")
+    if out["output_every"] > out["duration"]:
+        ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
+                 "make output.every <= time.duration")

@@ -17,7 +17,7 @@ import numpy as np
 
 from .. import builders, scene_keys as K
 from ..kernel3d.state import PLANE, TRIANGLE
-from .checks import Checks, MIN_WALL_LENGTH, check_seed, material_ref
+from .checks import Checks, MIN_WALL_LENGTH, check_run_time, check_seed, material_ref, parse_sections
 from . import checks as limits
 from .model3d import Scene3
 from .sections import (parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
@@ -265,28 +265,8 @@ def scene3_from_dict(data, source="<dict>"):
         if key not in SECTIONS_3D:
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS_3D)}")
     out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent)}
-    for key, (parser, required) in SECTIONS_3D.items():
-        if key == "particles" and key not in data:
-            parse_particles3([], ctx, out)
-        if key == "walls" and key not in data:
-            parse_walls3([], ctx, out)
-        if key in data:
-            try:
-                parser(data[key], ctx, out)
-            except (TypeError, ValueError, OverflowError, ZeroDivisionError, KeyError, AttributeError,
-                    IndexError) as exc:
-                ctx.fail(key, f"cannot be read ({type(exc).__name__}: {exc})", "see docs/scene_reference.md")
-        elif required:
-            ctx.fail(key, "missing", f"add the {key} section")
-    if len(out["r"]) == 0:
-        ctx.fail("particles", "the scene has no elements", "list particles or add a block")
-    if "duration" not in out:
-        ctx.fail("time.duration", "missing", "add duration (s)")
-    if "output_every" not in out:
-        ctx.fail("output.every", "missing", "add every (s) to output")
-    if out["output_every"] > out["duration"]:
-        ctx.fail("output.every", f"{out['output_every']:g} s is longer than time.duration",
-                 "make output.every <= time.duration")
+    parse_sections(SECTIONS_3D, data, ctx, out, "docs/scene_reference.md")
+    check_run_time(out, ctx, or_stages=False)
     out.pop("_source_dir")
     for k in ("thickness", "mass_model", "initial_links"):
         out.pop(k, None)
