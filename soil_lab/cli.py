@@ -1,6 +1,8 @@
 """python -m soil_lab SCENE.yaml --material soil --out DIR  (also: python -m native_model lab ...)
    python -m soil_lab calibrate SCENE.yaml --phi 28 --c 12000 --delta 11,21 --out DIR
        (the springs' stiffness, k_t and mu for a soil, the tool's mu for its delta)
+   python -m soil_lab pooled DIR/calibration.json
+       (the knobs a fit of all the search's peaks at once gives for the target, with its intervals)
 
 The scene's material in a virtual soil laboratory: biaxial tests at three confining stresses and a
 second rate, direct tension (when the material has links), the soil sliding on the tool's
@@ -18,6 +20,8 @@ import math
 import os
 import sys
 from pathlib import Path
+
+import numpy as np
 
 from native_model import SceneError, UnstableRun
 
@@ -237,10 +241,39 @@ def calibrate_main(argv, prog):
     return _run(go, args.scene)
 
 
+def pooled_main(argv, prog):
+    """python -m soil_lab pooled RECORD.json [--phi P --c C] [--out FILE.json]: the knobs a pooled fit of
+    a calibration's runs gives for the target (soil_lab/pooled.py), and phi and c there with their intervals."""
+    ap = argparse.ArgumentParser(prog=f"{prog} pooled", description=pooled_main.__doc__.split(":", 1)[1].strip())
+    ap.add_argument("record", help="a calibration record (calibration.json)")
+    ap.add_argument("--phi", type=float, help="target friction angle (deg; default the record's)")
+    ap.add_argument("--c", type=float, help="target cohesion (Pa; default the record's)")
+    ap.add_argument("--out", help="write the fit as JSON here")
+    args = ap.parse_args(argv)
+    from .pooled import pooled, pooled_line
+    try:
+        rec = json.loads(Path(args.record).read_text())
+        out = pooled(rec, args.phi, args.c)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        print(f"error: {args.record}: cannot fit ({type(exc).__name__}: {exc}); give a calibration.json that "
+              "`soil_lab calibrate` wrote, with three knob pairs at its last springs' scale", file=sys.stderr)
+        return 2
+    except np.linalg.LinAlgError:
+        print(f"error: {args.record}: the runs do not determine the fit (a knob that never moved); give a "
+              "record whose runs vary both knobs", file=sys.stderr)
+        return 2
+    print(pooled_line(out))
+    if args.out:
+        Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
+    return 0
+
+
 def main(argv=None, prog="soil_lab"):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv[:1] == ["calibrate"]:
         return calibrate_main(argv[1:], prog)
+    if argv[:1] == ["pooled"]:
+        return pooled_main(argv[1:], prog)
     ap = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     ap.add_argument("scene")
     ap.add_argument("--material", default="soil", help="the element material to test (default soil)")

@@ -638,3 +638,66 @@ def test_a_soil_found_on_lucky_packings_fails_its_verification(monkeypatch):
         assert v["verified"] is verified and (rec["status"] == "reached") is verified
         assert verified or "outside" in rec["why"]
         assert ("**verified**" in markdown({**rec, "command": ""})) is verified
+
+
+def _synthetic_record(noise, rng, kt_true=30000.0, mu_true=0.12):
+    """A calibration record whose runs' peaks follow a known Mohr-Coulomb law in (k_t, mu_r):
+    tan(45 + phi/2)^2 = N, K = 2 c sqrt(N), log N and log K linear in the knobs' logs, with a
+    relative scatter ``noise`` on each peak (8 packings, 3 stresses a run)."""
+    n = lambda kt, mu: math.exp(math.log(2.2) + 0.3 * math.log(kt / kt_true) + 0.25 * math.log(mu / mu_true))
+    k = lambda kt, mu: math.exp(math.log(4.0e4) + 0.9 * math.log(kt / kt_true) - 0.02 * math.log(mu / mu_true))
+    runs = []
+    for kt, mu in ((34500.0, 0.034), (69000.0, 0.034), (34500.0, 0.068), (31130.0, 0.106), (29870.0, 0.162)):
+        tests = [{"pressure": p, "seed": sd, "sigma3_peak": p, "sigma1_peak": (n(kt, mu) * p + k(kt, mu)) * (1 + noise * rng.normal())}
+                 for p in (1000.0, 4000.0, 16000.0) for sd in range(1, 9)]
+        runs.append({"kt": kt, "mu_r": mu, "stiffness_scale": 145.0, "tests": tests})
+    N0, K0 = 2.2, 4.0e4
+    phi = math.degrees(2 * math.atan(math.sqrt(N0)) - math.pi / 2)
+    c = K0 / (2 * math.sqrt(N0))
+    return {"knobs": ["stiffness_scale", "kt", "mu_r"], "history": runs,
+            "target": {"friction_angle_deg": phi, "cohesion_pa": c}}, phi, c
+
+
+def test_the_pooled_fit_recovers_the_knobs_of_a_known_law():
+    """soil_lab.pooled on a search's runs whose peaks follow a known law: without scatter it finds
+    the law's knobs for the target (1e-6) and a zero-width interval; with 4 % scatter on every peak
+    the knobs near the law's and the interval around the target, narrower than the last run's alone."""
+    from soil_lab.pooled import pooled
+    rng = np.random.default_rng(4)
+    rec, phi, c = _synthetic_record(0.0, rng)
+    out = pooled(rec)
+    assert out["kt"] == pytest.approx(30000.0, rel=1e-6) and out["mu_r"] == pytest.approx(0.12, rel=1e-6)
+    assert out["friction_angle_deg"]["ci95"] == pytest.approx([phi, phi], abs=1e-6)
+    assert out["tests"] == 120 and out["runs"] == 5
+    rec, phi, c = _synthetic_record(0.04, rng)
+    out = pooled(rec)
+    # k_t is well determined; mu_r moves N by its 0.25 power only (as measured on the wet end), so
+    # its value is loose (over 10 seeds of this record: k_t within 2 %, mu_r within 41 %)
+    assert out["kt"] == pytest.approx(30000.0, rel=0.05) and out["mu_r"] == pytest.approx(0.12, rel=0.5)
+    lo, hi = out["friction_angle_deg"]["ci95"]
+    # one run alone (the last: 24 peaks): its line's slope and the phi interval it gives
+    t = rec["history"][-1]["tests"]
+    (slope, _), cov = np.polyfit([x["sigma3_peak"] for x in t], [x["sigma1_peak"] for x in t], 1, cov=True)
+    phi_of = lambda n: math.degrees(2 * math.atan(math.sqrt(n)) - math.pi / 2)
+    one = phi_of(slope + 1.96 * math.sqrt(cov[0, 0])) - phi_of(slope - 1.96 * math.sqrt(cov[0, 0]))
+    assert lo < phi < hi and hi - lo < one, (lo, hi, one)       # 0.52-0.98 of it over 10 seeds
+    lo, hi = out["cohesion_pa"]["ci95"]
+    assert lo < c < hi
+
+
+def test_pooled_on_a_record_that_cannot_fit_is_one_line(tmp_path):
+    import subprocess
+    import sys
+    rec, _, _ = _synthetic_record(0.0, np.random.default_rng(1))
+    rec["history"] = rec["history"][:2]
+    f = tmp_path / "calibration.json"
+    f.write_text(json.dumps(rec))
+    p = subprocess.run([sys.executable, "-m", "soil_lab", "pooled", str(f)], capture_output=True, text=True)
+    lines = p.stderr.strip().splitlines()
+    assert p.returncode == 2 and len(lines) == 1 and "2 knob pairs" in lines[0]
+    rec["history"] = _synthetic_record(0.0, np.random.default_rng(1))[0]["history"]
+    f.write_text(json.dumps(rec))
+    p = subprocess.run([sys.executable, "-m", "soil_lab", "pooled", str(f), "--out", str(tmp_path / "o.json")],
+                       capture_output=True, text=True)
+    assert p.returncode == 0 and "pooled fit of 120 peaks" in p.stdout
+    assert json.loads((tmp_path / "o.json").read_text())["kt"] == pytest.approx(30000.0, rel=1e-6)
