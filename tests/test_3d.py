@@ -128,7 +128,9 @@ def test_a_linked_pair_oscillates_at_sqrt_kt_over_m_eff(axis):
     parts[0]["x"] += 1e-9 * n[0]
     parts[0]["y"] += 1e-9 * n[1]
     parts[0]["z"] += 1e-9 * n[2]
-    sc = scene3(parts, mats(kt=kt, cd=cd), dt=dt, duration=1.2 * math.pi / w)
+    # a rolling spring too weak to matter (no spin here): the run shares the links-and-rolling step
+    # loop the energy-budget and thread tests compile, one compile fewer for the suite
+    sc = scene3(parts, mats(kt=kt, cd=cd, kr=1e-12, mu_r=1e-6), dt=dt, duration=1.2 * math.pi / w)
     sim = Simulation3D(sc)
     seps = []
     for _ in range(int(1.2 * math.pi / w / dt)):
