@@ -104,6 +104,38 @@ def grow_for(sim, status):
         raise AssertionError(status)
 
 
+def advance_growing(sim, call, nsteps, measure, drift_last):
+    """Advance nsteps through ``call(left, measure, drift_last) -> (done, status)`` (a step loop),
+    growing a contact list and calling again after an overflow; the first step alone measures.
+    Returns False on a non-finite state (2D and 3D engines alike)."""
+    left = nsteps
+    while left > 0:
+        try:
+            done, status = call(left, measure, drift_last)
+        except ZeroDivisionError:        # two elements driven onto one point: the state blew up
+            return False
+        if done > 0:
+            measure = False
+        left -= done
+        if status == kernel.NONFINITE:
+            return False
+        if status != kernel.OK:
+            grow_for(sim, status)
+    return True
+
+
+def rebuild_growing(sim, rebuild):
+    """Rebuild the neighbour lists now (``rebuild() -> status``), growing a list as often as needed;
+    non-finite positions are one line."""
+    while True:
+        status = rebuild()
+        if status == kernel.OK:
+            return
+        if status == kernel.NONFINITE:
+            raise SceneError(sim.scene.source, "particles", "positions are not finite", "")
+        grow_for(sim, status)
+
+
 def pair_overlap_problem(sim, dist):
     """The one-line error of a start whose element pairs sit on one point or overlap past the
     tolerance (dist: the pairs' centre distances), or None."""
@@ -243,35 +275,14 @@ class Simulation:
             self._entry_for = (step_loop, buffers, step_loop.overloads[sig].entry_point)
         return self._entry_for[2]
 
-    def _grow_for(self, status):
-        grow_for(self, status)
-
     def _advance(self, nsteps, measure=True, drift_last=True):
         """Advance nsteps, growing contact buffers as needed. Returns False on NaN/inf."""
-        left = nsteps
-        while left > 0:
-            try:
-                done, status = self._call(left, measure, drift_last)
-            except ZeroDivisionError:        # two elements driven onto one point: the state blew up
-                return False
-            if done > 0:
-                measure = False
-            left -= done
-            if status == kernel.NONFINITE:
-                return False
-            if status != kernel.OK:
-                self._grow_for(status)
-        return True
+        return advance_growing(self, self._call, nsteps, measure, drift_last)
 
     def _rebuild_now(self):
-        while True:
-            status = kernel.rebuild_lists(self.particles, self.walls, self.pairs, self.scratch, self.wpairs,
-                                          self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
-            if status == kernel.OK:
-                return
-            if status == kernel.NONFINITE:
-                raise SceneError(self.scene.source, "particles", "positions are not finite", "")
-            self._grow_for(status)
+        rebuild_growing(self, lambda: kernel.rebuild_lists(self.particles, self.walls, self.pairs, self.scratch,
+                                                           self.wpairs, self.wscratch, self.broken, self.reach,
+                                                           self.skin, self.ctrl))
 
     def _check_initial_overlaps(self):
         p, s = self.particles, self.scene

@@ -21,8 +21,10 @@ from .errors import SceneError, UnstableRun
 from .materials import pair_tables
 from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
 from .result import RunResult
-from .run.limits import MAX_ELEMENT_STEPS, MAX_ROWS, MAX_STEPS
-from .simulation import checked_masses, grow_for, link_extension, pair_overlap_problem, time_step
+from .run.limits import check_budget
+from .run.record import runaway_energy
+from .simulation import (advance_growing, checked_masses, link_extension, pair_overlap_problem,
+                         rebuild_growing, time_step)
 from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
 from .snapshots import write_links, write_snapshot3
@@ -89,7 +91,7 @@ class Simulation3D:
         self.step_seconds = 0.0
         self.energy_start = None
         self.snapshots = 0
-        self._check_budget()
+        check_budget(self)
         self._rebuild_now()
         self._check_initial_overlaps()
 
@@ -106,50 +108,24 @@ class Simulation3D:
             self.compile_seconds = time.perf_counter() - t0
         return self.compile_seconds
 
-    def _grow_for(self, status):
-        grow_for(self, status)
-
     def _advance(self, nsteps, measure=True, drift_last=True):
         """Advance nsteps, growing the contact lists as needed; False on a non-finite state."""
         self.compile()
         if self.threads > 1:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        left = nsteps
         loop = K.advance3_for(self.settings)
-        while left > 0:
+
+        def call(left, measure, drift_last):
             t0 = time.perf_counter()
-            done, status = loop(*self._loop_args(left, measure, drift_last))
+            out = loop(*self._loop_args(left, measure, drift_last))
             self.step_seconds += time.perf_counter() - t0
-            if done > 0:
-                measure = False
-            left -= done
-            if status == K.NONFINITE:
-                return False
-            if status != K.OK:
-                self._grow_for(status)
-        return True
+            return out
+        return advance_growing(self, call, nsteps, measure, drift_last)
 
     def _rebuild_now(self):
-        while True:
-            status = K.rebuild_lists3(self.particles, self.faces, self.pairs, self.scratch, self.wpairs,
-                                      self.wscratch, self.broken, self.reach, self.skin, self.ctrl)
-            if status == K.OK:
-                return
-            if status == K.NONFINITE:
-                raise SceneError(self.scene.source, "particles", "positions are not finite", "")
-            self._grow_for(status)
-
-    def _check_budget(self):
-        s = self.scene
-        steps = s.duration / self.dt
-        rows = steps / max(1.0, round(s.output_every / self.dt))
-        if not (steps <= MAX_STEPS and steps * s.n_particles <= MAX_ELEMENT_STEPS):
-            raise SceneError(s.source, "time", f"the run would take {steps:.3g} steps of {self.dt:.3g} s",
-                             f"the limit is {MAX_STEPS:.0e} steps and {MAX_ELEMENT_STEPS:.0e} element-steps: "
-                             "shorten the run or raise dt")
-        if not rows <= MAX_ROWS:
-            raise SceneError(s.source, "output.every", f"the run would write {rows:.3g} rows",
-                             f"write at most {MAX_ROWS:.0e}: raise output.every")
+        rebuild_growing(self, lambda: K.rebuild_lists3(self.particles, self.faces, self.pairs, self.scratch,
+                                                       self.wpairs, self.wscratch, self.broken, self.reach,
+                                                       self.skin, self.ctrl))
 
     def _check_initial_overlaps(self):
         p, s = self.particles, self.scene
@@ -247,22 +223,11 @@ class Simulation3D:
             self.snapshots += 1                                                # after each multiple
         if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
             return f"non-finite state near t = {row['t']:.6g} s (dt = {self.dt:.3g} s): the integration blew up"
-        total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
-                 + row["dissipated_energy"] - row["external_work"])
-        if self.energy_start is None:
-            self.energy_start = {"total": total, "pe": row["potential_energy"],
-                                 "scale": abs(row["kinetic_energy"]) + abs(row["elastic_energy"])}
-        e0 = self.energy_start
+        gained = runaway_energy(self, row)
         rows.append(row)
         if writer is not None:
             writer.write(row)
-        scale = (e0["scale"] + abs(row["external_work"]) + abs(row["dissipated_energy"])
-                 + abs(row["potential_energy"] - e0["pe"]) + 1e-300)
-        if total - e0["total"] > 0.5 * scale:
-            return (f"runaway energy at t = {row['t']:.6g} s: the budget gained {total - e0['total']:.3g} J "
-                    f"against {scale:.3g} J of physical energy (dt = {self.dt:.3g} s, one-contact bound "
-                    f"{self.dt_bound:.3g} s)")
-        return None
+        return gained
 
     def run(self, out_dir=None):
         """Run time.duration with a row every output.every; write the result layout into out_dir

@@ -19,6 +19,25 @@ def warn_during_run(sim, text):
     print(f"warning: {sim.scene.source}: {text}", file=sys.stderr, flush=True)
 
 
+def runaway_energy(sim, row):
+    """The energy budget of a row against the run's first (``sim.energy_start``, set at the first
+    row): the message of a run that gained more than half the physical energy in play from nowhere,
+    or None (the 2D and 3D engines' rows alike)."""
+    total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
+             + row["dissipated_energy"] - row["external_work"])
+    if sim.energy_start is None:
+        sim.energy_start = {"total": total, "pe": row["potential_energy"],
+                            "scale": abs(row["kinetic_energy"]) + abs(row["elastic_energy"])}
+    e0 = sim.energy_start
+    scale = (e0["scale"] + abs(row["external_work"]) + abs(row["dissipated_energy"])
+             + abs(row["potential_energy"] - e0["pe"]) + 1e-300)
+    if total - e0["total"] > 0.5 * scale:
+        return (f"runaway energy at t = {row['t']:.6g} s: the budget gained {total - e0['total']:.3g} J "
+                f"against {scale:.3g} J of physical energy (dt = {sim.dt:.3g} s, one-contact bound "
+                f"{sim.dt_bound:.3g} s)")
+    return None
+
+
 class Recorder:
     """What a run records.  ``record(stage, snap, t)`` takes the row the kernel just measured;
     it returns False (and sets ``status`` and ``message``) when the row shows the run has failed:
@@ -64,24 +83,15 @@ class Recorder:
                              f"bound {sim.dt_bound:.3g} s): the integration blew up")
         self._check_overlap(row)
         self.touched.update(contact_types(sim))
-        total = (row["kinetic_energy"] + row["elastic_energy"] + row["potential_energy"]
-                 + row["dissipated_energy"] - row["external_work"])
-        if sim.energy_start is None:
-            sim.energy_start = {"total": total, "pe": row["potential_energy"],
-                                "scale": abs(row["kinetic_energy"]) + abs(row["elastic_energy"])}
+        gained = runaway_energy(sim, row)
         self.rows.append(row)
         if self.writer:
             self.writer.write(row)
         if snap and self.out is not None:
             write_snapshot(sim, self.out / "snapshots", self.snapshots, row)
             self.snapshots += 1
-        e0 = sim.energy_start
-        scale = (e0["scale"] + abs(row["external_work"]) + abs(row["dissipated_energy"])
-                 + abs(row["potential_energy"] - e0["pe"]) + 1e-300)
-        if total - e0["total"] > 0.5 * scale:
-            return self.fail(f"runaway energy at t = {row['t']:.6g} s: the budget gained "
-                             f"{total - e0['total']:.3g} J against {scale:.3g} J of physical energy "
-                             f"(dt = {sim.dt:.3g} s, one-contact bound {sim.dt_bound:.3g} s)")
+        if gained:
+            return self.fail(gained)
         self._progress(stage, row)
         return True
 

@@ -47,6 +47,7 @@ class Scene3:
     initial_overlap_tolerance: float = 1.0e-3
     snapshot_every: Optional[float] = None
     block: Optional[dict] = None        # the generated block's info (fcc: its lattice bound applies)
+    stages: List[dict] = field(default_factory=list)      # none yet: a 3D run is one stage of time.duration
     raw: dict = field(default_factory=dict, repr=False)
     mass_model: str = "sphere"
     dimensions: int = 3

@@ -107,6 +107,22 @@ def parse_materials(v, ctx, out):
     out["material_names"] = list(mats)
 
 
+def particle_common(p, key, ctx, out):
+    """(radius, material index, fixed) of a listed element, 2D or 3D: r > 0, a known material, fixed
+    a bool, and a free element's material has a density."""
+    r = ctx.number(p["r"], f"{key}.r", 0.0, strict=True)
+    mat = material_ref(p["material"], f"{key}.material", ctx, out)
+    fixed = False
+    if "fixed" in p:
+        if not isinstance(p["fixed"], bool):
+            ctx.fail(f"{key}.fixed", f"must be true or false, got {p['fixed']!r}", "write fixed: true")
+        fixed = p["fixed"]
+    if not fixed and "density" not in out["materials"][p["material"]]:
+        ctx.fail(f"materials.{p['material']}.density", "missing: free elements need a density",
+                 "add density (kg/m^3)")
+    return r, mat, fixed
+
+
 def parse_particles(v, ctx, out):
     if not isinstance(v, list):
         ctx.fail("particles", "must be a list", "list elements as {x, y, r, material}")
@@ -122,15 +138,7 @@ def parse_particles(v, ctx, out):
         for c in ("x", "y", "vx", "vy", "omega"):
             if c in p:
                 cols[c][k] = ctx.number(p[c], f"{key}.{c}")
-        cols["r"][k] = ctx.number(p["r"], f"{key}.r", 0.0, strict=True)
-        mat[k] = material_ref(p["material"], f"{key}.material", ctx, out)
-        if "fixed" in p:
-            if not isinstance(p["fixed"], bool):
-                ctx.fail(f"{key}.fixed", f"must be true or false, got {p['fixed']!r}", "write fixed: true")
-            fixed[k] = p["fixed"]
-        if not fixed[k] and "density" not in out["materials"][p["material"]]:
-            ctx.fail(f"materials.{p['material']}.density", "missing: free elements need a density",
-                     "add density (kg/m^3)")
+        cols["r"][k], mat[k], fixed[k] = particle_common(p, key, ctx, out)
     out.update(x=cols["x"], y=cols["y"], r=cols["r"], vx=cols["vx"], vy=cols["vy"],
                omega=cols["omega"], material=mat, fixed=fixed)
 

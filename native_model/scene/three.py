@@ -20,7 +20,7 @@ from ..kernel3d.state import PLANE, TRIANGLE
 from .checks import Checks, MIN_WALL_LENGTH, check_run_time, check_seed, material_ref, parse_sections
 from . import checks as limits
 from .model3d import Scene3
-from .sections import (parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
+from .sections import (particle_common, parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
                        parse_neighbor, parse_output, parse_pairs, parse_tangential, parse_time)
 
 PARTICLE_KEYS_3D = K.names(K.PARTICLE_3D)
@@ -72,15 +72,7 @@ def parse_particles3(v, ctx, out):
                 ctx.fail(f"{key}.omega", f"a 2D spin {p['omega']!r} in a 3D scene",
                          "write omega: [wx, wy, wz] (rad/s; a 2D spin w in the x-z plane is [0, -w, 0])")
             om[k] = vector3(ctx, p["omega"], f"{key}.omega")
-        r[k] = ctx.number(p["r"], f"{key}.r", 0.0, strict=True)
-        mat[k] = material_ref(p["material"], f"{key}.material", ctx, out)
-        if "fixed" in p:
-            if not isinstance(p["fixed"], bool):
-                ctx.fail(f"{key}.fixed", f"must be true or false, got {p['fixed']!r}", "write fixed: true")
-            fixed[k] = p["fixed"]
-        if not fixed[k] and "density" not in out["materials"][p["material"]]:
-            ctx.fail(f"materials.{p['material']}.density", "missing: free elements need a density",
-                     "add density (kg/m^3)")
+        r[k], mat[k], fixed[k] = particle_common(p, key, ctx, out)
     out.update(x=xyz[:, 0].copy(), y=xyz[:, 1].copy(), z=xyz[:, 2].copy(), r=r, vel=vel, omega=om,
                material=mat, fixed=fixed)
 
