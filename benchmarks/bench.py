@@ -157,11 +157,11 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
         cases.append(("paper_fig09_full", ROOT / "scenes" / "paper" / "fig09_root12_v04.yaml", ("native1", "native2"),
                       None))
         # the 3D bench: the paper's block 40 mm across, 63,504 spheres in FCC, dense from the first step
-        # (not YADE yet: its adapter sets the element-wall values by a Python loop over the walls'
-        # contacts every step, some 16,000 of them here: the run is the adapter's loop, not YADE's)
-        cases.append(("settle3d_63504", BENCH / "settle3d_63504.yaml", ("native1", "native2", "liggghts"), steps))
+        # (its walls carry the soil's values, which YADE's own rule gives: no per-step override)
+        cases.append(("settle3d_63504", BENCH / "settle3d_63504.yaml", ("native1", "native2", "yade", "liggghts"),
+                      steps))
         # and the dense 3D cut: a plane-strain blade (an STL box) pushed through the same block
-        cases.append(("cut3d_63504", BENCH / "cut3d_63504.yaml", ("native1", "native2", "liggghts"), steps))
+        cases.append(("cut3d_63504", BENCH / "cut3d_63504.yaml", ("native1", "native2", "yade", "liggghts"), steps))
     for name, path, which, nsteps in cases:
         d = yaml.safe_load(path.read_text())
         for w in d.get("walls", []):        # a mesh's file is relative to its scene: the copy runs elsewhere

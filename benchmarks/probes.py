@@ -98,11 +98,16 @@ def runs_stably(make, dt):
 
 def observed_threshold(make, bound, lo=0.5, hi=2.0, iters=8):
     """Bisect the dt (in units of the bound) at which the run starts to blow up."""
-    if not runs_stably(make, lo * bound) or runs_stably(make, hi * bound):
+    return threshold(lambda dt: runs_stably(make, dt), bound, lo, hi, iters)
+
+
+def threshold(stable, bound, lo=0.5, hi=2.0, iters=8):
+    """Bisect the dt (in units of the bound) at which ``stable(dt)`` turns False."""
+    if not stable(lo * bound) or stable(hi * bound):
         raise AssertionError(f"no blow-up threshold between {lo} and {hi} of the bound")
     for _ in range(iters):
         mid = 0.5 * (lo + hi)
-        if runs_stably(make, mid * bound):
+        if stable(mid * bound):
             lo = mid
         else:
             hi = mid

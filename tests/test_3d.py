@@ -358,45 +358,63 @@ def test_the_example_scene_of_docs_three_d_runs():
     assert sim.vsync[0, 0] > 0.0                      # the mesh moving at +0.1 m/s pulls the sphere along
 
 
+# ---------------------------------------------------------------- the spring turned into the tangent plane
+@pytest.mark.parametrize("turn", [1e-9, 1e-6, 3e-3, 0.01, 0.3, 1.5])
+def test_tangent_history_keeps_the_magnitude_and_drops_the_normal_part(turn):
+    """kernel/contact.tangent_history (the series for small turns, the square root past them)
+    against the rotate-and-rescale written out with numpy: the spring of a contact whose normal
+    turned by ``turn`` rad comes out tangential with its magnitude, to 4 ulp (times the rescale)."""
+    from native_model.kernel.contact import tangent_history
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        n0 = rng.normal(size=3)
+        n0 /= np.linalg.norm(n0)
+        e = np.cross(n0, rng.normal(size=3)) * 0.37            # tangential to the old normal
+        axis = np.cross(n0, rng.normal(size=3))
+        axis /= np.linalg.norm(axis)
+        n = n0 * math.cos(turn) + np.cross(axis, n0) * math.sin(turn)
+        n /= np.linalg.norm(n)
+        t = e - (e @ n) * n
+        want = t * np.linalg.norm(e) / np.linalg.norm(t)
+        got = np.array(tangent_history(*e, *n))
+        tol = 4 * np.finfo(float).eps * np.linalg.norm(e) * np.linalg.norm(e) / np.linalg.norm(t)
+        assert np.allclose(got, want, rtol=0, atol=tol)
+        assert abs(got @ n) <= tol
+
+
+# ---------------------------------------------------------------- the one-contact bounds (3D probes)
+@pytest.mark.parametrize("kind,q", [("wall normal", 0.0), ("wall normal", 1.0), ("wall tangential + rotation", 0.3),
+                                    ("pair, contact + link", 0.0), ("Maxwell link", math.inf),
+                                    ("Maxwell link", 1.0)])
+def test_a_3d_contact_blows_up_at_its_predicted_bound(kind, q):
+    """The one-contact bounds carry over to spheres: each 3D probe (benchmarks/probes3d.py, the 2D
+    probes' contacts for a sphere, the pair along a skew axis) blows up within 10 % of its bound;
+    a damped Maxwell link later (it goes slack as the oscillation grows, which clips the growth:
+    1.14 of the bound at tau = h0 in 2D, tests/test_stability.py), never before."""
+    from benchmarks.probes import threshold
+    from benchmarks.probes3d import PROBES
+    stable, bound = PROBES[kind](q)
+    observed = threshold(stable, bound)
+    if kind == "Maxwell link" and math.isfinite(q):
+        assert 0.9 <= observed <= 1.5
+    else:
+        assert observed == pytest.approx(1.0, abs=0.1)
+
+
 # ---------------------------------------------------------------- the assembly bound (FCC)
-def _packed_fcc(damping, dt, squeeze=0.97, steps=3000):
-    """An FCC block of r = 1 mm spheres (Table-3-like springs, dashpots x ``damping``) squeezed by
-    3 % inside a rim of fixed spheres (every free sphere held by twelve contacts, at rest), no
-    gravity, stirred by 1e-5 m/s of noise."""
-    from native_model.builders import fcc_block
-    x, y, z, _ = fcc_block((0.0, 0.0, 0.0), (0.016, 0.016, 0.016), R)
-    lo, hi = np.array([x.min(), y.min(), z.min()]), np.array([x.max(), y.max(), z.max()])
-    p = np.c_[x, y, z]
-    rim = ((p < lo + 1.5 * R) | (p > hi - 1.5 * R)).any(axis=1)
-    rng = np.random.default_rng(1)
-    parts = [{"x": float(a * squeeze), "y": float(b * squeeze), "z": float(c * squeeze), "r": R, "material": "soil",
-              **({"fixed": True} if e else dict(zip(("vx", "vy", "vz"), map(float, rng.normal(0, 1e-5, 3)))))}
-             for a, b, c, e in zip(x, y, z, rim)]
-    m = mats(kn=1200.0, ks=300.0, eta_n=0.02 * damping, eta_s=0.01 * damping, mu=0.75)
-    d = {"name": "fcc", "dimensions": 3, "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt},
-         "materials": m, "particles": parts, "checks": {"initial_overlap_tolerance": 0.2}}
-    return Simulation3D(scene_from_dict(d, "<packed fcc>"), allow_unstable_dt=True), int((~rim).sum())
-
-
-def _grows3(damping, dt):
-    sim, _ = _packed_fcc(damping, dt)
-    ok = sim.advance(3000)
-    v = float(np.abs(sim.particles.vel).max())
-    return not (ok and math.isfinite(v) and v < 1e-3)       # the noise grew a hundredfold: unstable
-
-
 @pytest.mark.parametrize("damping", [0.0, 1.0])
 def test_a_packed_fcc_block_blows_up_just_above_the_fcc_lattice_bound(damping):
     """stability.fcc_lattice_bound (the FCC lattice's plane waves, six degrees of freedom a sphere)
     against the blow-up of a squeezed FCC block with a fixed rim: stable at 0.98 of the bound,
     unstable at 1.25 of it; the one-contact bound is ~3x too optimistic here."""
     from native_model.stability import fcc_lattice_bound, spring_dashpot_bound
+    from benchmarks.probes3d import fcc_grows, packed_fcc
     b = fcc_lattice_bound(1200.0, 300.0, 0.02 * damping, 0.01 * damping, M, 0.4 * M)
     assert spring_dashpot_bound(1200.0, 0.02 * damping, M) > 2.5 * b
-    _, free = _packed_fcc(damping, b)
+    _, free = packed_fcc(damping, b)
     assert free > 50
-    assert not _grows3(damping, 0.98 * b)
-    assert _grows3(damping, 1.25 * b)
+    assert not fcc_grows(damping, 0.98 * b)
+    assert fcc_grows(damping, 1.25 * b)
 
 
 def test_a_3d_block_scene_is_bounded_by_its_fcc_lattice():

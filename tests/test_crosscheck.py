@@ -266,6 +266,27 @@ def test_3d_native_liggghts_and_yade_agree_on_spheres_planes_and_meshes(tmp_path
         assert R - res["yade"]["z"] == pytest.approx(0.5 * (R - a["z"]), rel=1e-2)
 
 
+@pytest.mark.parametrize("same", [True, False])
+def test_yade_3d_skips_the_wall_override_where_its_own_rule_gives_the_walls_values(tmp_path, same):
+    """A sphere sliding on a plane whose material is the sphere's own (ViscEl's rule then gives the
+    element-wall contact the scene's values): YADE runs without the per-step Python override; with
+    a wall three times stiffer the override runs (meta.json says which); both agree with native
+    to 1 %."""
+    d = _verification3d("oblique_sliding")
+    d["materials"]["wall"] = {k: v for k, v in d["materials"]["soil"].items() if k != "density"}
+    if not same:
+        d["materials"]["wall"]["kn"] *= 3.0
+    rc, final, err = run_engine("yade", d, tmp_path, ROOT / "scenes" / "verification3d" / "oblique_sliding.yaml")
+    assert rc == 0, err
+    meta = json.loads((tmp_path / f"{d['name']}_yade" / "meta.json").read_text())
+    assert meta["wall_override"] is (not same)
+    _, ref, _ = run_engine("native", d, tmp_path)
+    a, b = ref.iloc[0], final.iloc[0]
+    vscale = max(abs(a[k]) for k in ("vx", "vy", "vz"))
+    for k in ("vx", "vy", "vz", "wx", "wy", "wz"):
+        assert abs(a[k] - b[k]) <= 1e-2 * vscale * (1.0 if k[0] == "v" else 1.0 / R), (k, a[k], b[k])
+
+
 def test_the_adapters_refuse_a_3d_scene_with_links_in_one_line(tmp_path):
     d = _verification3d("oblique_sliding")
     d["materials"]["soil"].update(kt=800.0, cd=0.1)

@@ -394,6 +394,23 @@ def main():
         sys.exit(3)
 
 
+def yade_gives(pair, materials, want, used):
+    """True when ViscEl's own rule already gives the element-wall contact ``used`` = (element
+    material, wall material) the scene's values ``want``: each material carries twice its value
+    and a contact gets a1 a2 / (a1 + a2) of them, the friction angle the smaller one.  Then no
+    per-step override is needed (a Python loop over the walls' contacts: on a large 3D scene the
+    run would be that loop's, not YADE's)."""
+    a = pair.get((used[0], used[0])) or materials[used[0]]
+    b = pair.get((used[1], used[1])) or materials[used[1]]
+    for key in ("kn", "ks", "eta_n", "eta_s"):
+        x, y = 2 * num(a[key]), 2 * num(b[key])
+        got = x * y / (x + y) if x + y > 0 else 0.0
+        if not math.isclose(got, num(want[key]), rel_tol=1e-12, abs_tol=0.0):
+            return False
+    return math.isclose(min(math.atan(num(a["mu"])), math.atan(num(b["mu"]))), math.atan(num(want["mu"])),
+                        rel_tol=1e-12)
+
+
 def main3d(scene, scene_path, out):
     """A 3D scene (dimensions: 3): spheres free in every direction, planes as two large facets and
     meshes as their facets, ViscEl contacts (element-wall values by the same override as 2D), one
@@ -441,6 +458,8 @@ def main3d(scene, scene_path, out):
     dt = scene["time"]["dt"]
     O.dt = dt
 
+    used = {(particle_material[i], m) for i in ids for m in set(wall_material.values())}
+
     def wall_override3():
         for bid, m in wall_material.items():
             for i in O.interactions.withBody(bid):
@@ -452,12 +471,13 @@ def main3d(scene, scene_path, out):
                     i.phys.cn, i.phys.cs = num(vals["eta_n"]), num(vals["eta_s"])
                     i.phys.tangensOfFrictionAngle = num(vals["mu"])
     __import__("builtins").wall_override3 = wall_override3
+    override = any(u in wall_params and not yade_gives(pair, scene["materials"], wall_params[u], u) for u in used)
     O.engines = [
         ForceResetter(),
         InsertionSortCollider([Bo1_Sphere_Aabb(), Bo1_Facet_Aabb()], label="collider"),
         InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=False), Ig2_Facet_Sphere_ScGeom()],
                         [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()]),
-        PyRunner(command="wall_override3()", iterPeriod=1),
+    ] + ([PyRunner(command="wall_override3()", iterPeriod=1)] if override else []) + [
         NewtonIntegrator(damping=float(scene.get("integrator", {}).get("local_damping", 0.0)), gravity=tuple(g)),
     ]
     cols = COLUMNS[:-1]
@@ -490,7 +510,7 @@ def main3d(scene, scene_path, out):
     meta = {"engine": "yade", "engine_version": "2023.02a", "dimensions": 3, "scene": scene["name"], "dt": dt,
             "steps": 0, "wall_seconds": 0.0, "n_particles": len(particles), "status": "running",
             "laws": scene["laws"], "mass_model": "sphere", "threads": 1,
-            "units": units_block(cols + FINAL_COLUMNS_3D, None)}
+            "wall_override": override, "units": units_block(cols + FINAL_COLUMNS_3D, None)}
     t0 = time.time()
     step_seconds = 0.0
     n_steps = max(1, int(round(duration / dt)))

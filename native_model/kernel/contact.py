@@ -80,7 +80,10 @@ def tangent_history(ex, ey, ez, nx, ny, nz):
     """A vector spring (or rolling moment) of the last step turned into the tangent plane of this
     step's normal n: its normal part taken out and its magnitude kept (LIGGGHTS' "rotate and
     rescale" of the shear history).  A contact turning within one plane keeps its spring exactly
-    as the 2D scalar does."""
+    as the 2D scalar does.  The rescale 1 / sqrt(1 - x), x = (e.n)^2 / |e|^2, is taken by its
+    series while x < 1e-4 (the normal turns little in a step; the first term left out is below
+    round-off there): a square root fewer on the pair loop's longest chain, 8 % of the 3D step
+    measured on the settling bench block."""
     en = ex * nx + ey * ny + ez * nz
     old2 = ex * ex + ey * ey + ez * ez
     if en == 0.0 or old2 == 0.0:
@@ -88,6 +91,10 @@ def tangent_history(ex, ey, ez, nx, ny, nz):
     tx = ex - en * nx
     ty = ey - en * ny
     tz = ez - en * nz
+    x = en * en / old2           # the share of |e|^2 that now lies along n (tiny: the normal turns little a step)
+    if x < 1e-4:                 # 1 / sqrt(1 - x) by its series, to round-off (the next term 35 x^4 / 128)
+        s = 1.0 + x * (0.5 + x * (0.375 + x * 0.3125))
+        return tx * s, ty * s, tz * s
     new2 = tx * tx + ty * ty + tz * tz
     if new2 == 0.0:              # the spring lay along the new normal: nothing of it is tangential
         return 0.0, 0.0, 0.0

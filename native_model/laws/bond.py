@@ -1,5 +1,5 @@
 """Shear capacity of a bond (YADE CohFrictMat's fragile cohesive contact)."""
-from ..jit import njit
+from ..jit import njit, njit_inline
 from .tangential import capped_spring_3d
 
 
@@ -29,7 +29,7 @@ def bond_shear(e_old, v_s, dt, ks, eta_s, fs_max, mu, f_n):
     return f, e, (f - e) * du_s, True
 
 
-@njit
+@njit_inline
 def bond_shear_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, fs_max, mu, f_n):
     """The same law with the tangential spring a vector in the tangent plane (3D): the bond holds
     while |e| <= max(0, fs_max + mu f_n).  Returns (f_x, f_y, f_z, e_x, e_y, e_z, dissipated,

@@ -4,7 +4,7 @@ Like YADE's ``momentRotationLaw`` and LIGGGHTS' ``rolling_friction epsd``: a
 rolling spring k_r (N m/rad) on the relative rotation of the two elements,
 capped at mu_r r_eff f_n.
 """
-from ..jit import njit
+from ..jit import njit, njit_inline
 from .tangential import capped_spring_3d
 
 
@@ -25,7 +25,7 @@ def rolling_resistance(m_old, dtheta, kr, mu_r, r_eff, f_n):
     return m, 0.0
 
 
-@njit
+@njit_inline
 def rolling_resistance_3d(mx, my, mz, dx, dy, dz, kr, mu_r, r_eff, f_n):
     """The same law on the rolling part of the relative rotation vector (3D).
 

@@ -1,7 +1,12 @@
-"""Tangential spring with history + dashpot, capped by a Coulomb slider (eq. 5)."""
+"""Tangential spring with history + dashpot, capped by a Coulomb slider (eq. 5).
+
+The 3D forms (and bond.bond_shear_3d, rolling.rolling_resistance_3d) are inlined by Numba
+(``njit_inline``): called out of line, their six- and seven-value returns went through memory on
+every contact, 10-15 % of the 3D step on the settling bench block (measured); the scalar 2D forms
+are inlined by LLVM as they are."""
 import math
 
-from ..jit import njit
+from ..jit import njit, njit_inline
 
 
 @njit
@@ -38,7 +43,7 @@ def tangential_history_slider(e_old, v_s, dt, ks, eta_s, mu, f_n, cap_dashpot):
     return f, e, (f - e) * du_s
 
 
-@njit
+@njit_inline
 def capped_spring_3d(ox, oy, oz, dx, dy, dz, k, cap):
     """A vector spring's step (3D): the trial o + k d, and when its magnitude passes ``cap`` the
     spring held at the cap along its own direction.  Returns (s_x, s_y, s_z, lost, capped): the new
@@ -60,7 +65,7 @@ def capped_spring_3d(ox, oy, oz, dx, dy, dz, k, cap):
     return tx, ty, tz, 0.0, False
 
 
-@njit
+@njit_inline
 def tangential_history_slider_3d(ex, ey, ez, vx, vy, vz, dt, ks, eta_s, mu, f_n, cap_dashpot):
     """The same law for a tangential spring that is a vector in the contact's tangent plane (3D).
 

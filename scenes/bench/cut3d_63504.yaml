@@ -6,7 +6,7 @@ time: {dt: 1.0e-06, duration: 0.002}
 output: {every: 0.0005}
 materials:
   soil: {density: 2650, kn: 1200, ks: 300, eta_n: 0.01, eta_s: 0.005, mu: 0.75}
-  wall: {kn: 12000, ks: 3000, eta_n: 0.04, eta_s: 0.02, mu: 0.75}
+  wall: {kn: 1200, ks: 300, eta_n: 0.01, eta_s: 0.005, mu: 0.75}
 tangential: {slider_limits: spring, arm: contact_point}
 block:
   packing: fcc

@@ -13,6 +13,9 @@ import yaml
 HERE = Path(__file__).resolve().parent
 MATS = {"soil": {"density": 2650, "kn": 1200, "ks": 300, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.75},
         "wall": {"kn": 12000, "ks": 3000, "eta_n": 0.04, "eta_s": 0.02, "mu": 0.75}}
+# the 3D bench's walls carry the soil's own values: YADE's ViscEl rule then gives the element-wall
+# contacts their values by itself, and its run is YADE's, not a per-step Python override's
+MATS3 = {"soil": MATS["soil"], "wall": {k: v for k, v in MATS["soil"].items() if k != "density"}}
 
 
 def scene(name, size, rows, steps=2000, dt=1.0e-6):
@@ -28,7 +31,7 @@ def scene(name, size, rows, steps=2000, dt=1.0e-6):
 def scene3d(name, size, steps=2000, dt=1.0e-6):
     return {"name": name, "dimensions": 3, "gravity": [0.0, 0.0, -9.81],
             "time": {"dt": dt, "duration": steps * dt}, "output": {"every": steps * dt / 4},
-            "materials": MATS, "tangential": {"slider_limits": "spring", "arm": "contact_point"},
+            "materials": MATS3, "tangential": {"slider_limits": "spring", "arm": "contact_point"},
             "block": {"packing": "fcc", "size": list(size), "radius": 1.0e-3,
                       "material": "soil", "container": {"material": "wall"}}}
 

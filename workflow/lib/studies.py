@@ -77,6 +77,7 @@ def study_targets(studies):
         t += ["results/studies/work_precision/table.csv", "results/studies/work_precision/cost.md"]
     if studies.get("stability"):
         t.append("results/studies/stability/map.png")
+        t.append("results/studies/stability/map3d.png")
     if studies.get("extreme_cases"):
         t.append("results/studies/extreme_cases.html")
     if studies.get("findings"):

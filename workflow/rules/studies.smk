@@ -177,6 +177,25 @@ rule stability_map:
         table="results/studies/stability/map.csv",
     log:
         "results/logs/stability_map.log",
+    params:
+        dimensions=2,
+    conda:
+        "../envs/python.yaml"
+    script:
+        "../scripts/stability_map.py"
+
+
+rule stability_map_3d:
+    """The same map for the 3D engine: the one-contact probes for spheres, and a packed FCC block
+    against the FCC lattice's bound."""
+    output:
+        plot=report("results/studies/stability/map3d.png", caption="../report/stability3d.rst",
+                    category="Studies", subcategory="stability"),
+        table="results/studies/stability/map3d.csv",
+    log:
+        "results/logs/stability_map_3d.log",
+    params:
+        dimensions=3,
     conda:
         "../envs/python.yaml"
     script:
