@@ -9,7 +9,8 @@ def cmd_bench(args):
     ceiling_out = args.ceiling_out or Path(args.out).with_name("ceiling.csv")
     rows, bounds = run_bench(args.out, ceiling_out, steps=args.steps, full=args.full,
                              engines=tuple(args.engines.split(",")), repeat=args.repeat,
-                             repeat_external=args.repeat_external)
+                             repeat_external=args.repeat_external,
+                             only=tuple(args.only.split(",")) if args.only else None)
     text = report(rows, bounds)
     print(text)
     md = Path(args.out).with_name("bench.md")     # the README copies this (tools/readme_tables.py)
@@ -31,6 +32,8 @@ def main(argv=None):
                    help="runs of each native case, interleaved; the median is reported (default 3)")
     c.add_argument("--repeat-external", type=int, default=1,
                    help="runs of each YADE and LIGGGHTS case; the median is reported (default 1)")
+    c.add_argument("--only", help="comma-separated case names to run (e.g. settle3d_63504,cut3d_63504; "
+                                  "--full for the 3D ones); default: every case")
     c.set_defaults(fn=cmd_bench)
     args = ap.parse_args(argv)
     return args.fn(args)

@@ -136,8 +136,9 @@ def _median_run(runs):
 
 
 def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "yade", "liggghts"), repeat=3,
-              repeat_external=1):
-    """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows."""
+              repeat_external=1, only=None):
+    """Writes out_csv (the engines' runs) and ceiling_csv (the bare-kernel comparison); returns their rows.
+    ``only``: the case names to run (None: all)."""
     from native_model import Simulation, Simulation3D, resolved_scene, scene_from_dict
     import yaml
     rows = []
@@ -162,6 +163,12 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
                       steps))
         # and the dense 3D cut: a plane-strain blade (an STL box) pushed through the same block
         cases.append(("cut3d_63504", BENCH / "cut3d_63504.yaml", ("native1", "native2", "yade", "liggghts"), steps))
+    if only is not None:
+        unknown = sorted(set(only) - {c[0] for c in cases})
+        if unknown:
+            raise SystemExit(f"benchmarks bench: --only {','.join(unknown)}: no such case (the cases: "
+                             f"{', '.join(c[0] for c in cases)}{'' if full else '; the 3D ones need --full'})")
+        cases = [c for c in cases if c[0] in only]
     for name, path, which, nsteps in cases:
         d = yaml.safe_load(path.read_text())
         for w in d.get("walls", []):        # a mesh's file is relative to its scene: the copy runs elsewhere
