@@ -156,6 +156,23 @@ def pair_overlap_problem(sim, dist):
     return None
 
 
+
+def compiled_entry(held, step_loop, args, nbuffers=15):
+    """The compiled step loop's own entry point, past Numba's dispatch, as (step loop, buffers,
+    entry point): the dispatcher types all 18 arguments on every call (some 20 us a call in 2D,
+    45 us in 3D, measured: most of a small scene's step when a row is recorded every step).
+    ``held`` (the last call's triple) is kept while the loop (the settings choose it) and the first
+    ``nbuffers`` arguments are the same objects; a replaced buffer (growth, a saved state) or loop is
+    typed again, so the types the loop was compiled for are always the arguments' own.  Both
+    engines' step calls go through it."""
+    buffers = args[:nbuffers]
+    if held is None or held[0] is not step_loop or any(a is not b for a, b in zip(held[1], buffers)):
+        sig = tuple(numba.typeof(a) for a in args)
+        if sig not in step_loop.overloads:
+            step_loop.compile(sig)
+        held = (step_loop, buffers, step_loop.overloads[sig].entry_point)
+    return held
+
 class Simulation:
     """One scene's state and its run.
 
@@ -260,19 +277,7 @@ class Simulation:
         return self._entry_point(args)(*args)
 
     def _entry_point(self, args):
-        """The compiled step loop's own entry point, past Numba's dispatch: the dispatcher types all
-        18 arguments on every call (some 20 us a call, measured: most of a 16-element scene's step
-        when a row is recorded every step).  Looked up again whenever the loop changes (the
-        settings choose it) or a buffer is replaced (growth, a saved state), so the types it was
-        compiled for are always the arguments' own."""
-        step_loop = kernel.advance_for(self.settings)
-        buffers = args[:15]
-        held = self._entry_for
-        if held is None or held[0] is not step_loop or any(a is not b for a, b in zip(held[1], buffers)):
-            sig = tuple(numba.typeof(a) for a in args)
-            if sig not in step_loop.overloads:
-                step_loop.compile(sig)
-            self._entry_for = (step_loop, buffers, step_loop.overloads[sig].entry_point)
+        self._entry_for = compiled_entry(self._entry_for, kernel.advance_for(self.settings), args)
         return self._entry_for[2]
 
     def _advance(self, nsteps, measure=True, drift_last=True):

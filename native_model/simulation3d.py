@@ -23,7 +23,7 @@ from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesW
 from .result import RunResult
 from .run.limits import check_budget
 from .run.record import runaway_energy
-from .simulation import (advance_growing, checked_masses, link_extension, pair_overlap_problem,
+from .simulation import (advance_growing, checked_masses, compiled_entry, link_extension, pair_overlap_problem,
                          rebuild_growing, time_step)
 from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
@@ -88,6 +88,7 @@ class Simulation3D:
         self.thread_buffers = thread_work(self.threads, n, K.NMEAS, dim=3)
         self.steps_done = 0
         self.compile_seconds = None
+        self._entry_for = None              # (step loop, buffers, entry point): simulation.compiled_entry
         self.step_seconds = 0.0
         self.energy_start = None
         self.snapshots = 0
@@ -117,7 +118,9 @@ class Simulation3D:
 
         def call(left, measure, drift_last):
             t0 = time.perf_counter()
-            out = loop(*self._loop_args(left, measure, drift_last))
+            args = self._loop_args(left, measure, drift_last)
+            self._entry_for = compiled_entry(self._entry_for, loop, args)
+            out = self._entry_for[2](*args)
             self.step_seconds += time.perf_counter() - t0
             return out
         return advance_growing(self, call, nsteps, measure, drift_last)
