@@ -28,11 +28,17 @@ def _scene3(particles, materials, walls, dt, gravity, steps=3000, tolerance=0.1)
 
 
 def _runs(sim):
+    """Ran stably: no UnstableRun, and no element faster than 1 m/s (the probes move at 1e-5 to
+    1e-3 m/s).  The speed check is needed: past its bound a sphere stuck on a plane oscillates from
+    step to step until the slider caps the spring, then stays there, bounded at some 1e5 m/s, with
+    the energy budget level (its kinetic energy, m v_{n-1/2} . v_{n+1/2} / 2, negative): the engine
+    ran it to the end as "ok"."""
     try:
         sim.run()
-        return True
     except UnstableRun:
         return False
+    v = np.abs(sim.particles.vel)
+    return bool(np.isfinite(v).all() and v.max() < 1.0)
 
 
 def _resting(kn, ks, eta_n, eta_s, mu, v0):

@@ -401,6 +401,24 @@ def test_a_3d_contact_blows_up_at_its_predicted_bound(kind, q):
         assert observed == pytest.approx(1.0, abs=0.1)
 
 
+def test_the_tangential_probe_sees_a_bounded_step_to_step_oscillation():
+    """An undamped sphere stuck on a plane at 1.2x its tangential bound oscillates from step to step
+    until the slider caps the spring, then stays bounded at some 1e5 m/s with the energy budget
+    level: the engine runs it to the end (status ok: its budget cannot see this mode), the probe
+    calls it unstable by its speed."""
+    from benchmarks import probes3d as P
+    stable, bound = P.wall_tangential(0.0)
+    assert stable(0.9 * bound)
+    assert not stable(1.2 * bound)
+    mats = {"soil": {"density": P.RHO, "kn": 1200.0, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 1e9},
+            "wall": {"kn": 12000.0, "ks": 12000.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 1e9}}
+    sim = Simulation3D(P._scene3([{"x": 0.0, "y": 0.0, "z": P.R - P.M * P.G / 12000.0, "r": P.R, "material": "soil",
+                                   "vx": 1e-5, "vy": 0.7e-5}], mats, [P.FLOOR], 1.2 * bound, (0, 0, -P.G)),
+                       allow_unstable_dt=True)
+    assert sim.run().status == "ok"
+    assert np.abs(sim.particles.vel).max() > 1e3
+
+
 # ---------------------------------------------------------------- the assembly bound (FCC)
 @pytest.mark.parametrize("damping", [0.0, 1.0])
 def test_a_packed_fcc_block_blows_up_just_above_the_fcc_lattice_bound(damping):
