@@ -65,13 +65,19 @@ def pair_two_sided(zeta, k=1200.0):
     return make, spring_dashpot_bound(k, c, M / 2)
 
 
-def maxwell_hanging(tau_over_h0, kt=12000.0):
-    """An element hanging from a fixed one by a Maxwell link already stretched to m g."""
+def maxwell_parts(tau_over_h0, kt):
+    """The hanging link's (eta_t, materials, separation at m g): tau = eta_t / k_t in units of
+    h0 = 2 sqrt(m / k_t) (benchmarks/probes3d.py hangs a sphere from the same)."""
     h0 = 2 * math.sqrt(M / kt)
     eta = kt * tau_over_h0 * h0
     mats = {"soil": {"density": RHO, "kn": 1200.0, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.5,
                      "kt": kt, "cd": 100.0, "eta_t": eta}}
-    sep = 2 * M * G / kt
+    return eta, mats, 2 * M * G / kt
+
+
+def maxwell_hanging(tau_over_h0, kt=12000.0):
+    """An element hanging from a fixed one by a Maxwell link already stretched to m g."""
+    eta, mats, sep = maxwell_parts(tau_over_h0, kt)
 
     def make(dt):
         sim = Simulation(_scene([{"x": 0.0, "y": 0.0, "r": R, "material": "soil", "fixed": True},

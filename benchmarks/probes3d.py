@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .probes import maxwell_parts
 from native_model import Simulation3D, UnstableRun, scene_from_dict
 from native_model.stability import fcc_lattice_bound, maxwell_bound, spring_dashpot_bound
 from native_model.state import BONDED
@@ -87,11 +88,7 @@ def pair_two_sided(zeta, k=1200.0):
 
 def maxwell_hanging(tau_over_h0, kt=12000.0):
     """A sphere hanging from a fixed one by a Maxwell link already stretched to m g."""
-    h0 = 2 * math.sqrt(M / kt)
-    eta = kt * tau_over_h0 * h0
-    mats = {"soil": {"density": RHO, "kn": 1200.0, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 0.5,
-                     "kt": kt, "cd": 100.0, "eta_t": eta}}
-    sep = 2 * M * G / kt
+    eta, mats, sep = maxwell_parts(tau_over_h0, kt)
 
     def stable(dt):
         sim = Simulation3D(_scene3([{"x": 0.0, "y": 0.0, "z": 0.0, "r": R, "material": "soil", "fixed": True},
