@@ -10,10 +10,11 @@ import math
 
 import numpy as np
 
-from .probes import maxwell_parts
 from native_model import Simulation3D, UnstableRun, scene_from_dict
 from native_model.stability import fcc_lattice_bound, maxwell_bound, spring_dashpot_bound
 from native_model.state import BONDED
+
+from .probes import maxwell_parts
 
 R, RHO, G = 1e-3, 2650.0, 9.81
 M = 4.0 / 3.0 * math.pi * R ** 3 * RHO
