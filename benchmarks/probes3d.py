@@ -43,16 +43,17 @@ def _runs(sim):
     return bool(np.isfinite(v).all() and v.max() < 1.0)
 
 
-def _resting(kn, ks, eta_n, eta_s, mu, v0):
-    """A sphere resting on the floor plane (overlap m g / k_n), nudged by v0."""
+def resting_sphere(kn, ks, eta_n, eta_s, mu, v0, dt):
+    """A sphere resting on the floor plane (overlap m g / k_n), nudged by v0 (a dict of velocity
+    components): the element-wall contact has kn, ks, eta_n, eta_s, mu."""
     mats = {"soil": {"density": RHO, "kn": 1200.0, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": mu},
             "wall": {"kn": kn, "ks": ks, "eta_n": eta_n, "eta_s": eta_s, "mu": mu}}
-    z0 = R - M * G / kn
+    return Simulation3D(_scene3([{"x": 0.0, "y": 0.0, "z": R - M * G / kn, "r": R, "material": "soil", **v0}],
+                                mats, [FLOOR], dt, (0, 0, -G)), allow_unstable_dt=True)
 
-    def stable(dt):
-        return _runs(Simulation3D(_scene3([{"x": 0.0, "y": 0.0, "z": z0, "r": R, "material": "soil", **v0}],
-                                          mats, [FLOOR], dt, (0, 0, -G)), allow_unstable_dt=True))
-    return stable
+
+def _resting(kn, ks, eta_n, eta_s, mu, v0):
+    return lambda dt: _runs(resting_sphere(kn, ks, eta_n, eta_s, mu, v0, dt))
 
 
 def wall_normal(zeta, kn=12000.0):
@@ -61,12 +62,15 @@ def wall_normal(zeta, kn=12000.0):
     return _resting(kn, 0.0, c, 0.0, 0.5, {"vz": -1e-5}), spring_dashpot_bound(kn, c, M)
 
 
+TANGENTIAL_NUDGE = {"vx": 1e-5, "vy": 0.7e-5}
+
+
 def wall_tangential(zeta, kn=12000.0):
     """The same sphere with a stiff tangential spring and no slip, nudged along x and y:
     m_t = m / (1 + m r^2 / I) = m / 3.5."""
     ks, m_t = kn, M / 3.5
     c = 2 * zeta * math.sqrt(ks * m_t)
-    return _resting(kn, ks, 0.0, c, 1e9, {"vx": 1e-5, "vy": 0.7e-5}), spring_dashpot_bound(ks, c, m_t)
+    return _resting(kn, ks, 0.0, c, 1e9, TANGENTIAL_NUDGE), spring_dashpot_bound(ks, c, m_t)
 
 
 def pair_two_sided(zeta, k=1200.0):
@@ -130,18 +134,22 @@ def fcc_grows(damping, dt, steps=3000):
     return not (ok and math.isfinite(v) and v < 1e-3)
 
 
+def _fcc_damping(zeta):
+    """packed_fcc's dashpot factor whose soil contact's normal dashpot has damping ratio zeta."""
+    return zeta * 2 * math.sqrt(1200.0 * M) / 0.02
+
+
 def fcc_block(zeta):
     """The packed FCC block against the FCC lattice's bound (stability.fcc_lattice_bound), its
     dashpots set by the damping ratio zeta of one soil contact's normal dashpot."""
-    damping = zeta * 2 * math.sqrt(1200.0 * M) / 0.02
+    damping = _fcc_damping(zeta)
     return (lambda dt: not fcc_grows(damping, dt),
             fcc_lattice_bound(1200.0, 300.0, 0.02 * damping, 0.01 * damping, M, 0.4 * M))
 
 
 def fcc_one_contact_bound(zeta):
     """The one-contact bound of the block's soil contact (what the block beats)."""
-    damping = zeta * 2 * math.sqrt(1200.0 * M) / 0.02
-    return spring_dashpot_bound(1200.0, 0.02 * damping, M)
+    return spring_dashpot_bound(1200.0, 0.02 * _fcc_damping(zeta), M)
 
 
 PROBES = {"wall normal": wall_normal, "wall tangential + rotation": wall_tangential,

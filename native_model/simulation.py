@@ -156,7 +156,6 @@ def pair_overlap_problem(sim, dist):
     return None
 
 
-
 def compiled_entry(held, step_loop, args, nbuffers=15):
     """The compiled step loop's own entry point, past Numba's dispatch, as (step loop, buffers,
     entry point): the dispatcher types all 18 arguments on every call (some 20 us a call in 2D,
@@ -172,6 +171,7 @@ def compiled_entry(held, step_loop, args, nbuffers=15):
             step_loop.compile(sig)
         held = (step_loop, buffers, step_loop.overloads[sig].entry_point)
     return held
+
 
 class Simulation:
     """One scene's state and its run.

@@ -410,11 +410,7 @@ def test_the_tangential_probe_sees_a_bounded_step_to_step_oscillation():
     stable, bound = P.wall_tangential(0.0)
     assert stable(0.9 * bound)
     assert not stable(1.2 * bound)
-    mats = {"soil": {"density": P.RHO, "kn": 1200.0, "ks": 0.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 1e9},
-            "wall": {"kn": 12000.0, "ks": 12000.0, "eta_n": 0.0, "eta_s": 0.0, "mu": 1e9}}
-    sim = Simulation3D(P._scene3([{"x": 0.0, "y": 0.0, "z": P.R - P.M * P.G / 12000.0, "r": P.R, "material": "soil",
-                                   "vx": 1e-5, "vy": 0.7e-5}], mats, [P.FLOOR], 1.2 * bound, (0, 0, -P.G)),
-                       allow_unstable_dt=True)
+    sim = P.resting_sphere(12000.0, 12000.0, 0.0, 0.0, 1e9, P.TANGENTIAL_NUDGE, 1.2 * bound)
     assert sim.run().status == "ok"
     assert np.abs(sim.particles.vel).max() > 1e3
 

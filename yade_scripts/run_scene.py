@@ -458,7 +458,7 @@ def main3d(scene, scene_path, out):
     dt = scene["time"]["dt"]
     O.dt = dt
 
-    used = {(particle_material[i], m) for i in ids for m in set(wall_material.values())}
+    used = {(pm, wm) for pm in set(particle_material.values()) for wm in set(wall_material.values())}
 
     def wall_override3():
         for bid, m in wall_material.items():
