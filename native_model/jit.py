@@ -211,6 +211,16 @@ def njit_inline(fn):
     return _compile(fn, inline="always")
 
 
+def njit_step(fn):
+    """The same, marked always-inline for LLVM: a stage of the step (forces, kick, drift) that the
+    step loop calls once a step with the state's tuples of arrays (some 50 arrays, each passed as a
+    seven-word struct).  Inlined, a 16-element step without contacts took 1.2-1.5 us against 1.8
+    (measured); the atomic reference counts Numba puts on every array at a call's entry and exit
+    stay even so (a third of that step, perf), and inlining the stages into Numba's own IR instead
+    (``njit_inline``) took them to 0.8-0.9 us but doubled the step loops' compile (docs/speed.md)."""
+    return _compile(fn, forceinline=True)
+
+
 def njit_parallel(fn):
     """The same, with ``prange`` loops run on Numba's threads (``numba.set_num_threads``)."""
     return _compile(fn, parallel=True)

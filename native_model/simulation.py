@@ -9,9 +9,11 @@ Validation, units and allocation live here in plain Python; the kernels in
 ``kernel/`` never see the scene.
 """
 import math
+import operator
 import time
 
 import numba
+from numba._dispatcher import compute_fingerprint
 import numpy as np
 
 from . import __version__, kernel
@@ -156,20 +158,36 @@ def pair_overlap_problem(sim, dist):
     return None
 
 
-def compiled_entry(held, step_loop, args, nbuffers=15):
-    """The compiled step loop's own entry point, past Numba's dispatch, as (step loop, buffers,
-    entry point): the dispatcher types all 18 arguments on every call (some 20 us a call in 2D,
-    45 us in 3D, measured: most of a small scene's step when a row is recorded every step).
-    ``held`` (the last call's triple) is kept while the loop (the settings choose it) and the first
-    ``nbuffers`` arguments are the same objects; a replaced buffer (growth, a saved state) or loop is
-    typed again, so the types the loop was compiled for are always the arguments' own.  Both
-    engines' step calls go through it."""
-    buffers = args[:nbuffers]
-    if held is None or held[0] is not step_loop or any(a is not b for a, b in zip(held[1], buffers)):
+_ENTRIES = {}     # (step loop, the arguments' classes, Numba's fingerprint of their types) -> entry point
+
+
+def entry_point(step_loop, args):
+    """The compiled step loop's own entry point for these arguments' types, past Numba's dispatch
+    (compiled, or loaded from the disk cache, the first time).  Numba's dispatcher and
+    ``numba.typeof`` type the state's tuples of arrays in Python on every call (0.9 ms in 2D, the
+    dispatcher some 20 us a call, 45 us in 3D, measured: most of a verification run's stepping
+    time); Numba's own C fingerprint of the same types (dtype, dimensions, layout, writability of
+    every array, what its dispatcher keys tuples by) takes some 60 us.  The fingerprint does not
+    tell a named tuple from a plain one, so the key holds the arguments' classes too."""
+    key = (step_loop, tuple(map(type, args)), compute_fingerprint(args))
+    ep = _ENTRIES.get(key)
+    if ep is None:
         sig = tuple(numba.typeof(a) for a in args)
         if sig not in step_loop.overloads:
             step_loop.compile(sig)
-        held = (step_loop, buffers, step_loop.overloads[sig].entry_point)
+        ep = _ENTRIES[key] = step_loop.overloads[sig].entry_point
+    return ep
+
+
+def compiled_entry(held, step_loop, args, nbuffers=15):
+    """(step loop, buffers, entry point) for a call with ``args``: ``held`` (the last call's triple)
+    while the loop (the settings choose it) and the first ``nbuffers`` arguments are the same
+    objects, else :func:`entry_point` again (a replaced buffer: growth, a saved state), so the
+    types the loop was compiled for are always the arguments' own.  Both engines' step calls go
+    through it."""
+    buffers = args[:nbuffers]
+    if held is None or held[0] is not step_loop or not all(map(operator.is_, held[1], buffers)):
+        held = (step_loop, buffers, entry_point(step_loop, args))
     return held
 
 
@@ -264,8 +282,7 @@ class Simulation:
         without stepping (a run calls this before its clock starts).  Returns the seconds."""
         if self.compile_seconds is None:
             t0 = time.perf_counter()
-            step_loop = kernel.advance_for(self.settings)
-            step_loop.compile(tuple(numba.typeof(a) for a in self._loop_args(1, True, True)))
+            entry_point(kernel.advance_for(self.settings), self._loop_args(1, True, True))
             self.compile_seconds = time.perf_counter() - t0
         return self.compile_seconds
 

@@ -299,11 +299,10 @@ def test_the_step_loops_entry_point_gives_the_dispatchers_bits(monkeypatch):
     """Simulation calls the compiled step loop's entry point past Numba's dispatch, looked up again
     whenever a buffer is replaced.  A small bonded cut whose broken-link set starts at 4 slots (so it
     grows inside the loop several times) gives the same bits through the entry point as through the
-    dispatcher, and the entry point was looked up again after a growth (the 18 arguments typed at
-    the compile, the first call and again)."""
+    dispatcher, and the entry point was looked up again after a growth (at the compile, the first
+    call and again)."""
     import yaml
     from pathlib import Path
-    import numba
     import native_model.simulation as simulation
     from native_model import kernel
     from native_model.state import empty_broken
@@ -311,25 +310,55 @@ def test_the_step_loops_entry_point_gives_the_dispatchers_bits(monkeypatch):
     d = yaml.safe_load(path.read_text())
     monkeypatch.setattr(simulation, "empty_broken", lambda cap: empty_broken(4))
     lookups = {"n": 0}
-    typeof = numba.typeof
+    entry_point = simulation.entry_point
 
-    def counting(x):
+    def counting(step_loop, args):
         lookups["n"] += 1
-        return typeof(x)
+        return entry_point(step_loop, args)
     runs = []
     for past_dispatch in (True, False):
         sim = Simulation(scene_from_dict(d, str(path)))
         if not past_dispatch:
             monkeypatch.setattr(simulation.Simulation, "_entry_point", lambda self, args: kernel.advance_for(self.settings))
         else:
-            monkeypatch.setattr(simulation.numba, "typeof", counting)
+            monkeypatch.setattr(simulation, "entry_point", counting)
         runs.append((sim, sim.run()))
-        monkeypatch.setattr(simulation.numba, "typeof", typeof)
+        monkeypatch.setattr(simulation, "entry_point", entry_point)
     (a, ra), (b, rb) = runs
     grown = int(math.log2(len(a.broken.keys) / 4))
-    assert grown >= 2 and lookups["n"] >= 18 * 3, (len(a.broken.keys), lookups)     # compile, first call, a growth
+    assert grown >= 2 and lookups["n"] >= 3, (len(a.broken.keys), lookups)     # compile, first call, a growth
     assert np.array_equal(a.particles.pos, b.particles.pos) and np.array_equal(a.particles.vel, b.particles.vel)
     assert np.array_equal(a.broken.keys, b.broken.keys)
     for key in ra.timeseries:
         x, y = np.asarray(ra.timeseries[key]), np.asarray(rb.timeseries[key])
         assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), key
+
+
+def test_the_entry_point_cache_tells_every_argument_type_apart():
+    """The entry points are cached by the arguments' classes and Numba's fingerprint of their types:
+    arrays of another dtype, dimension, layout or writability, and a plain tuple in a named tuple's
+    place, each get their own compiled entry, which gives the dispatcher's answer; the same types
+    again get the same entry."""
+    from collections import namedtuple
+    import numba
+    from native_model.simulation import entry_point
+
+    Box = namedtuple("Box", "a b")
+
+    @numba.njit
+    def total(box, k):
+        return box[0].sum() * k + box[1][0]
+
+    a = np.arange(6.0)
+    ro = a.copy()
+    ro.flags.writeable = False
+    cases = [Box(a, np.ones(2)), Box(a.astype(np.int64), np.ones(2)), Box(a.reshape(2, 3), np.ones(2)),
+             Box(np.arange(12.0)[::2], np.ones(2)), Box(ro, np.ones(2)), (a, np.ones(2))]
+    entries = []
+    for box in cases:
+        args = (box, 3)
+        ep = entry_point(total, args)
+        assert ep(*args) == total.py_func(box, 3), box
+        entries.append(ep)
+    assert len({id(e) for e in entries}) == len(cases)
+    assert entry_point(total, (Box(np.zeros(9), np.zeros(4)), 5)) is entries[0]

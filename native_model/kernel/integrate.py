@@ -18,11 +18,11 @@ import numpy as np
 
 from numba import prange
 
-from ..jit import njit, njit_parallel
+from ..jit import njit, njit_parallel, njit_step
 from .layout import DISS, KE, PE
 
 
-@njit
+@njit_step
 def _damping(f, v_est, lam):
     """Cundall's local damping force on one component: f (1 - lam sign(f v)) - f = -lam |f| sign(v),
     written without branches (sign(0) = 0 as before; the branchy form kept the kick's loop from
@@ -31,7 +31,7 @@ def _damping(f, v_est, lam):
     return -lam * math.copysign(abs(f), v_est) if v_est != 0.0 else 0.0
 
 
-@njit
+@njit_step
 def kick_drift_range(p, dt, gx, gy, measure, vsync, WF, WT, WFC, side, nc, do_drift, lim, lo, hi, lam):
     """For elements lo..hi-1: v_{n+1/2} from F_n (the particle arrays plus the nc blocks'
     buffers, each within its range side[c], summed in block order), then, if do_drift,
@@ -113,7 +113,7 @@ def kick_drift_range(p, dt, gx, gy, measure, vsync, WF, WT, WFC, side, nc, do_dr
     return work, ke, pe, finite, rebuild, lost
 
 
-@njit
+@njit_step
 def kick_drift(p, walls, dt, gx, gy, measure, meas, vsync, tw, do_drift, lim, lam, acc):
     """Kick (and drift, unless do_drift is False) every element, one thread; measures kinetic and
     potential energy at t_n.  ``vsync`` receives the synchronous velocity
@@ -124,7 +124,7 @@ def kick_drift(p, walls, dt, gx, gy, measure, meas, vsync, tw, do_drift, lim, la
     return _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, reb, lost)
 
 
-@njit
+@njit_step
 def _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, reb, lost):
     """After the elements' kick: the damping loss, the walls' work and drift, the energies."""
     acc[DISS] += lost
@@ -139,7 +139,7 @@ def _kick_done(walls, dt, measure, meas, acc, do_drift, lim, work, ke, pe, fin, 
     return work, fin == 1, rebuild
 
 
-@njit
+@njit_step
 def drift_walls(walls, dt, lim):
     rebuild = False
     for w in range(walls.a.shape[0]):

@@ -5,7 +5,7 @@ independent of the dimension: a 3D loop has the same stages over its own rooms.
 """
 import math
 
-from ..jit import njit
+from ..jit import njit, njit_step
 from ..neighbors import (build_pairs, build_wall_pairs, copy_pairs, copy_wall_pairs,
                          transfer_pairs, transfer_wall_pairs)
 from .integrate import drift, kick_drift, _kick_done
@@ -46,7 +46,7 @@ def rebuild_lists(p, walls, pairs, scratch, wp, wscratch, broken, reach, skin, c
     return OK
 
 
-@njit
+@njit_step
 def _forces_and_kick(p, walls, pairs, wp, P, PW, dt, gx, gy, use_tension, relink, use_rolling, form, cap_dashpot,
                      contact_arm, measure, acc, meas, vsync, tw, do_drift, lim, lam):
     """One step's forces and kick.  One thread: the pair pass, the walls, the kick.  Threads: the

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from ..jit import njit, njit_inline
+from ..jit import njit, njit_inline, njit_step
 from ..laws.bond import bond_shear
 from ..laws.rolling import rolling_resistance
 from ..laws.tension import maxwell_link, maxwell_slack_loss
@@ -51,7 +51,7 @@ def _push_fc_j(FC, SFC, j, split, fm):
         SFC[j] += fm
 
 
-@njit
+@njit_step
 def pair_forces(p, pairs, P, dt, use_tension, relink, use_rolling, form, cap_dashpot, contact_arm, measure,
                 acc, meas,
                 F, T, FC, SF, ST, SFC, split, lo, hi):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..jit import njit
+from ..jit import njit_step
 from ..laws.rolling import rolling_resistance
 from ..neighbors import segment_closest
 from ..params import ETA_N, ETA_S, KN, KR, KS, MU, MU_R
@@ -15,7 +15,7 @@ from .contact import compressed_contact, contact_force, open_contact, spring_ene
 from .layout import DISS, EL, MAXOVERLAP, NCONTACT
 
 
-@njit
+@njit_step
 def _wall_d2(pos, i, walls, w):
     """Squared distance from element i's centre to its closest point on segment w."""
     qx, qy = segment_closest(pos[i, 0], pos[i, 1], walls.a[w, 0], walls.a[w, 1], walls.b[w, 0], walls.b[w, 1])
@@ -24,7 +24,7 @@ def _wall_d2(pos, i, walls, w):
     return dx * dx + dy * dy
 
 
-@njit
+@njit_step
 def _inside_body(walls, body, x, y):
     """Is (x, y) inside the closed counter-clockwise polygon of a body's active segments (the blade:
     left of every segment, and at least three of them)?"""
@@ -39,7 +39,7 @@ def _inside_body(walls, body, x, y):
     return n >= 3
 
 
-@njit
+@njit_step
 def _body_contact(wp, walls, pos, k, d2, lo, hi, PW, mat):
     """Is wall pair k its body's contact with the element (the closest of the body's segments in the
     element's run [lo, hi) of pairs; ties: the first)?  If so, it takes over the spring of a sibling
@@ -70,7 +70,7 @@ def _body_contact(wp, walls, pos, k, d2, lo, hi, PW, mat):
     return diss
 
 
-@njit
+@njit_step
 def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas):
     pos = p.pos
     vel = p.vel
@@ -165,7 +165,7 @@ def wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, mea
             meas[MAXOVERLAP] = maxov
 
 
-@njit
+@njit_step
 def wall_step(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas):
     """The elements' wall contacts: forces on both, the walls' impulse (and measured force)."""
     wall_forces(p, walls, wp, PW, dt, use_rolling, cap_dashpot, contact_arm, measure, acc, meas)
