@@ -212,6 +212,28 @@ def test_resume_from_the_consolidated_state_is_bit_identical(tmp_path):
         Simulation(scene_from_dict(d, "<both>")).run(tmp_path / "g", resume=state)
 
 
+def test_c_d_acts_in_the_consolidation_only_through_a_link_it_cuts():
+    """Links form on contact from t = 0 (form_on_contact), so k_t and c_d are in play while the block
+    consolidates; c_d acts there only where a linked pair separates past c_d (r_i + r_j).  Two small
+    scenes that differ only in c_d (0.04 and 0.16) consolidate to the same bits while no link is cut
+    (the paper's lattice: none in 1.0 s at paper size either, measured), so one consolidation could
+    serve both; a jittered packing cuts a link at c_d = 0.04 (measured at paper size: 1 of 1890),
+    and the two differ from there (issue 31 note)."""
+    import yaml
+    runs = []
+    for name in ("fig08_cd04", "fig08_cd16"):
+        d = yaml.safe_load((SMALL / f"{name}.yaml").read_text())
+        d["stages"] = [dict(d["stages"][0], duration=0.1)]
+        del d["blade"]
+        sim = Simulation(scene_from_dict(d, name))
+        res = sim.run()
+        runs.append((sim, res))
+    (a, ra), (b, rb) = runs
+    assert ra.timeseries["n_links"][-1] > 100 and ra.timeseries["n_links_broken"][-1] == 0
+    assert np.array_equal(a.particles.pos, b.particles.pos) and np.array_equal(a.particles.vel, b.particles.vel)
+    assert np.array_equal(ra.timeseries["n_links"], rb.timeseries["n_links"])
+
+
 def test_poured_block_is_reproducible_and_polydisperse():
     from native_model.builders import poured_block
     x1, y1, r1 = poured_block((0, 0), (0.04, 0.03), 1e-3, 0.15, 7)
