@@ -253,17 +253,18 @@ def measure(sim, steps=50, reps=15):
             "bare_element_steps_per_s": n_el / (bare_us * 1e-6)}
 
 
-def end_state_main(prog, doc, measure, default_reps, argv=None):
+def end_state_main(prog, doc, measure, default_reps, argv=None, end_state=scene_end_state, default_steps=50):
     """The command line of a tool that runs a scene to its end and times kernels there (this one,
-    benchmarks/ablation.py): one JSON line out, or one error line naming the file and exit 2."""
+    benchmarks/ablation.py, benchmarks/ceiling3d.py): one JSON line out, or one error line naming the
+    file and exit 2."""
     ap = argparse.ArgumentParser(prog=prog, description=doc.split("\n\n")[0])
     ap.add_argument("scene", help="scene file (YAML); it is run first, then timed at its end state")
-    ap.add_argument("--steps", type=int, default=50, help="steps per timing (default 50)")
+    ap.add_argument("--steps", type=int, default=default_steps, help=f"steps per timing (default {default_steps})")
     ap.add_argument("--reps", type=int, default=default_reps,
                     help=f"timings per kernel (default {default_reps}; the median is kept)")
     a = ap.parse_args(argv)
     try:
-        print(json.dumps(measure(scene_end_state(a.scene), a.steps, a.reps)))
+        print(json.dumps(measure(end_state(a.scene), a.steps, a.reps)))
     except ValueError as exc:          # SceneError included: one line naming the file and the key
         print(f"error: {exc}", file=sys.stderr)
         return 2
