@@ -11,9 +11,9 @@ Public API (``__all__``; the soil lab, the studies, the benchmarks and the pipel
     energy_residual(...)               the energy budget's residual of a run's rows
     packing_state(sim)                 overlaps (over the smaller radius) and coordination of the state now
 and the modules ``builders`` (block, root and blade geometry), ``params`` (the parameter tables'
-columns, ``sim.P[mi, mj, params.KN]``) and ``scene_keys`` (the scene format as a table: keys, units, defaults).  The kernel's rooms (``kernel``, ``jit``, ``state``,
-``stability``) are the engine's own; the benchmarks that time them (benchmarks/ceiling.py,
-ablation.py, machine.py, probes.py) may reach them, listed in ``INTERNAL_FOR_BENCHMARKS``.
+columns, ``sim.P[mi, mj, params.KN]``) and ``scene_keys`` (the scene format as a table: keys, units, defaults).  The kernel's rooms (``kernel``, ``kernel3d``, ``jit``,
+``state``, ``stability``) are the engine's own; the benchmarks that time them (benchmarks/ceiling.py,
+ceiling3d.py, ablation.py, machine.py, probes.py) may reach them, listed in ``INTERNAL_FOR_BENCHMARKS``.
 """
 __version__ = "0.1.0"
 
@@ -32,4 +32,4 @@ __all__ = ["SceneError", "UnstableRun", "Scene", "load_scene", "scene_from_dict"
            "energy_residual", "packing_state", "builders", "params", "scene_keys", "__version__"]
 
 # the engine's own rooms that the benchmarks time directly (nothing else outside the engine uses them)
-INTERNAL_FOR_BENCHMARKS = ("kernel", "jit", "state", "stability", "params")
+INTERNAL_FOR_BENCHMARKS = ("kernel", "kernel3d", "jit", "state", "stability", "params")
