@@ -23,8 +23,8 @@ from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesW
 from .result import RunResult
 from .run.limits import check_budget
 from .run.record import runaway_energy
-from .simulation import (advance_growing, checked_masses, compiled_entry, entry_point, link_extension,
-                         pair_overlap_problem, rebuild_growing, time_step)
+from .simulation import (advance_growing, checked_masses, compiled_entry, link_extension, pair_overlap_problem,
+                         rebuild_growing, time_step)
 from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
 from .snapshots import write_links, write_snapshot3
@@ -105,7 +105,8 @@ class Simulation3D:
     def compile(self):
         if self.compile_seconds is None:
             t0 = time.perf_counter()
-            entry_point(K.advance3_for(self.settings), self._loop_args(1, True, True))
+            self._entry_for = compiled_entry(self._entry_for, K.advance3_for(self.settings),
+                                             self._loop_args(1, True, True))
             self.compile_seconds = time.perf_counter() - t0
         return self.compile_seconds
 
