@@ -236,16 +236,24 @@ def measure(sim, steps=50, reps=15):
     _check(sim)
     p0, pairs0 = sim.particles, sim.pairs
     n = int(pairs0.n[0])
-    run_native, run_bare = native_timer(sim), bare_timer(sim)
-    run_native(1)          # compile (or load the cache) outside the timing
+    d = np.hypot(*(p0.pos[pairs0.j[:n]] - p0.pos[pairs0.i[:n]]).T)
+    return compare(sim, native_timer(sim), bare_timer(sim), d, steps, reps)
+
+
+def compare(sim, run_native, run_bare, dist, steps, reps):
+    """The two timers interleaved, ``reps`` timings of ``steps`` steps each after one untimed step
+    (compile, or load the cache), their medians per step; ``dist``: the centre distances of sim's
+    pairs (for the touching count).  2D and 3D (benchmarks/ceiling3d.py) alike."""
+    p0, pairs0 = sim.particles, sim.pairs
+    n = int(pairs0.n[0])
+    run_native(1)
     run_bare(1)
     tn, tb = [], []
     for _ in range(reps):
         tn.append(run_native(steps))
         tb.append(run_bare(steps))
     n_el = p0.pos.shape[0]
-    d = np.hypot(*(p0.pos[pairs0.j[:n]] - p0.pos[pairs0.i[:n]]).T)
-    touching = int(np.count_nonzero(d < p0.radius[pairs0.i[:n]] + p0.radius[pairs0.j[:n]]))
+    touching = int(np.count_nonzero(dist < p0.radius[pairs0.i[:n]] + p0.radius[pairs0.j[:n]]))
     native_us = float(np.median(tn)) / steps * 1e6
     bare_us = float(np.median(tb)) / steps * 1e6
     return {"n": n_el, "pairs": n, "touching": touching, "native_us_per_step": native_us,

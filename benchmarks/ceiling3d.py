@@ -26,7 +26,7 @@ from native_model.jit import njit, njit_inline
 from native_model.kernel.contact import tangent_history
 from native_model.params import ETA_N, KN, KS, MU
 
-from .ceiling import _copy, end_state_main
+from .ceiling import _copy, compare, end_state_main
 
 
 @njit
@@ -197,21 +197,8 @@ def measure3(sim, steps=20, reps=9):
     """Time the native 3D pair pass + kick and the bare kernel on sim's current state (one thread)."""
     p0, pairs0 = sim.particles, sim.pairs
     n = int(pairs0.n[0])
-    run_native, run_bare = native_timer3(sim), bare_timer3(sim)
-    run_native(1)          # compile (or load the cache) outside the timing
-    run_bare(1)
-    tn, tb = [], []
-    for _ in range(reps):
-        tn.append(run_native(steps))
-        tb.append(run_bare(steps))
     d = np.linalg.norm(p0.pos[pairs0.j[:n]] - p0.pos[pairs0.i[:n]], axis=1)
-    touching = int(np.count_nonzero(d < p0.radius[pairs0.i[:n]] + p0.radius[pairs0.j[:n]]))
-    n_el = p0.pos.shape[0]
-    native_us = float(np.median(tn)) / steps * 1e6
-    bare_us = float(np.median(tb)) / steps * 1e6
-    return {"n": n_el, "pairs": n, "touching": touching, "native_us_per_step": native_us,
-            "bare_us_per_step": bare_us, "native_over_bare": native_us / bare_us,
-            "bare_element_steps_per_s": n_el / (bare_us * 1e-6)}
+    return compare(sim, native_timer3(sim), bare_timer3(sim), d, steps, reps)
 
 
 def main(argv=None):

@@ -282,9 +282,7 @@ class Simulation:
         without stepping (a run calls this before its clock starts).  Returns the seconds."""
         if self.compile_seconds is None:
             t0 = time.perf_counter()
-            # held for the first call (its buffers are these): the fingerprint is not taken twice
-            self._entry_for = compiled_entry(self._entry_for, kernel.advance_for(self.settings),
-                                             self._loop_args(1, True, True))
+            self._entry_point(self._loop_args(1, True, True))     # held for the first call: its buffers are these
             self.compile_seconds = time.perf_counter() - t0
         return self.compile_seconds
 
