@@ -25,7 +25,9 @@ parameter set.  The search runs the lab's tests in a loop on the scene's materia
    when a run within the bound has its phi within 20 x ``tolerance`` deg and its c within
    ``tolerance`` of the target (2 deg and 10 % at the default 0.1), or after ``max_runs``: the result
    is the run within the bound nearest the target, with its status ("reached" or "not reached", and
-   why);
+   why).  With ``step="pooled"`` the steps after the probes go where the pooled fit of every peak so
+   far (soil_lab.pooled) puts the target, and the search stops on a check: the settled fit's knobs
+   read on packings no run has used (``converged``, ``pooled_result``);
 3. **the tool** (``target.delta_band``): the interface test of the soil found on the tool's
    material; the tool's mu is stepped (tan delta taken proportional to mu, then the secant through
    the runs) until delta lies in the band.
@@ -192,6 +194,46 @@ def model_step(history, target, start, fk="mu", s=None, limit=math.log(2.0)):
     return float(math.exp(x[0])), float(math.exp(x[1])), sens
 
 
+def pooled_step(history, target, start, fk, s, limit):
+    """The next (k_t, friction knob) from the pooled fit of every peak of the runs at the springs'
+    scale ``s`` (soil_lab.pooled): the knobs where the fitted Mohr-Coulomb line is the target's, each
+    knob's step from the last run within ``limit`` in log and the knobs within [1/8, 8] of the start.
+    None while the runs there cannot determine it (fewer than three knob pairs, runs without peaks, a
+    knob that never moved): the power-law model steps then.  Returns (kt, knob, sensitivities, fit)."""
+    from .pooled import pooled_fit
+    runs = [h for h in history if h.get("tests") and "sigma1_peak" in h["tests"][0]]
+    try:
+        fit = pooled_fit(runs, fk, target.phi_deg, target.c_pa, stiffness=s)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+    last = history[-1]
+    x0 = np.array([math.log(last["kt"]), math.log(last[fk])])
+    x = x0 + np.clip(np.array([math.log(fit["kt"]), math.log(fit[fk])]) - x0, -limit, limit)
+    x = np.clip(x, [math.log(start[0] / 8), math.log(start[1] / 8)], [math.log(start[0] * 8), math.log(start[1] * 8)])
+    if not np.all(np.isfinite(x)):
+        return None
+    return float(math.exp(x[0])), float(math.exp(x[1])), fit["sensitivities"], fit
+
+
+CONVERGED = math.log(1.05)   # a pooled step this small from the last run: the fit has settled, check it
+
+
+def converged(fit, last, kt, mu, fk, s, bound):
+    """The pooled fit's knobs (kt, mu) are its own (not held by the trust region or the start's
+    bounds), inside the runs' range, within 5 % of the last run's, at its springs, which kept the bound."""
+    return (fit is not None and fit["inside_extent"] and last["stiffness_scale"] == s
+            and abs(math.log(kt / fit["kt"])) < 1e-9 and abs(math.log(mu / fit[fk])) < 1e-9
+            and abs(math.log(kt / last["kt"])) < CONVERGED and abs(math.log(mu / last[fk])) < CONVERGED
+            and over_bound(last, bound) <= 1.0)
+
+
+def next_seed(history, plan):
+    """The first seed no run of the search has used (its checks read packings the fit has not seen)."""
+    used = [t["seed"] for h in history for t in h.get("tests", ()) if "seed" in t]
+    used += [h["seeds"][1] for h in history if h.get("seeds")]
+    return max(used + [plan.first_seed + plan.samples - 1]) + 1
+
+
 def _say(progress, run, k):
     if progress:
         o = run["overlap"]
@@ -210,14 +252,15 @@ def probes(kt, mu):
 
 
 def verification(scene, material, best, target, plan, samples, friction_knob="mu", progress=False,
-                 bound=OverlapBound()):
-    """The soil found, read again on ``samples`` packings a stress the search never saw (the seeds
-    after its own): verified when the target lies within both of this reading's 95 % intervals and
-    its overlaps keep the bound.  A
+                 bound=OverlapBound(), first_seed=None):
+    """The soil found, read again on ``samples`` packings a stress the search never saw (from
+    ``first_seed``, default the seeds after its own): verified when the target lies within both of
+    this reading's 95 % intervals and its overlaps keep the bound.  A
     search's point estimates on 4 packings a stress scatter by more than its tolerance (+-5 to +-12
     deg, measured), so landing inside the tolerance can be luck: the band's dry end read 35.5 deg on
     the search's 4 packings and 29.5 [25.7, 33.3] deg on 8 others."""
-    p = replace(plan, samples=samples, first_seed=plan.first_seed + plan.samples)
+    first = plan.first_seed + plan.samples if first_seed is None else first_seed
+    p = replace(plan, samples=samples, first_seed=first)
     run = evaluate(scene, material, best["kt"], best[friction_knob], p, best["stiffness_scale"], friction_knob)
     run["seeds"], run["samples"] = [p.first_seed, p.first_seed + samples - 1], samples
     run["verified"] = bool(target_inside(run, target) and over_bound(run, bound) <= 1.0)
@@ -228,26 +271,88 @@ def verification(scene, material, best, target, plan, samples, friction_knob="mu
     return run
 
 
+def model_result(history, target, tolerance, bound):
+    """(best, reached, why) of a search on each run's reading: the run within the bound nearest the
+    target, reached when its point estimates are inside the tolerance."""
+    admissible = [h for h in history if over_bound(h, bound) <= 1.0] or history
+    best = min(admissible, key=lambda h: miss(h, target))
+    reached = inside(best, target, tolerance) and over_bound(best, bound) <= 1.0
+    why = None
+    if not reached:
+        why = (f"the nearest run (phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa, overlaps "
+               f"{best['overlap']['mean']:.3f} / {best['overlap']['max']:.3f}) misses the target within "
+               f"{len(history)} lab runs; the sensitivities below say which knob does not move what")
+    return best, reached, why
+
+
+def pooled_result(history, check, target, tolerance, bound):
+    """(best, reached, why) of a search on the pooled fit: reached when its last check (the settled
+    fit's knobs on packings no run had used) has its point estimates inside the tolerance, the target
+    inside its intervals and its overlaps within the bound; the result is that check's reading.
+    Otherwise the nearest run (checks included), and why."""
+    if check is not None and check["verified"] and inside(check, target, tolerance):
+        return check, True, None
+    best, _, _ = model_result(history, target, tolerance, bound)
+    if check is None:
+        why = (f"the pooled fit did not settle within {len(history)} lab runs (no check run); the nearest run "
+               f"read phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa")
+    else:
+        why = (f"the last check (seeds {check['seeds'][0]}-{check['seeds'][1]}, the pooled fit's knobs) read phi "
+               f"{shown(check['phi'], '.1f', 'deg')}, c {shown(check['c'], '.0f', 'Pa')}, overlaps "
+               f"{check['overlap']['mean']:.3f} / {check['overlap']['max']:.3f}: "
+               + ("the target is outside its intervals" if not check["verified"]
+                  else "its point estimates are outside the tolerance") + f", after {len(history)} lab runs")
+    return best, False, why
+
+
 def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progress=False, stiffness=1.0,
-              bound=OverlapBound(), start=None, tool_runs=4, friction_knob="mu", verify=0):
+              bound=OverlapBound(), start=None, tool_runs=4, friction_knob="mu", verify=0, step="model",
+              resumed=()):
     """Search the springs' stiffness (for the overlap bound), k_t and the friction knob (mu, or mu_r:
     for phi and c) and the tool's mu (for delta in its band); with ``verify`` > 0 the soil found is
     read again on that many other packings a stress (``verification``) and counts as reached only
-    if the target is inside that reading's intervals.  Returns the record (history, result, status)."""
+    if the target is inside that reading's intervals.  ``step`` "model" steps on each run's own
+    reading (the power-law model) and stops at a run inside the tolerance; "pooled" steps on the
+    pooled fit of every peak so far (``pooled_step``) and stops when that fit has settled
+    (``converged``): its knobs are then read on ``verify`` packings a stress no run has used, and the
+    soil is reached when that reading's point estimates are inside the tolerance and the target
+    inside its intervals; a check that fails joins the fit and the search goes on.  ``resumed``: the
+    runs of an earlier search with the same plan (its record's history), continued at the last one's
+    springs without probes.  Returns the record (history, result, status)."""
+    if step not in ("model", "pooled"):
+        raise ValueError(f"step {step!r}: give 'model' or 'pooled'")
+    if step == "pooled" and verify <= 0:
+        raise ValueError("the pooled search stops on a check: give verify > 0")
     t0 = time.perf_counter()
     m = scene.materials[material]
+    history = [dict(h) for h in resumed]
     start = start or (float(m["kt"]), float(m[friction_knob]))
-    history, sens, s = [], None, float(stiffness)
-    tries, limit, stepped = probes(*start), TRUST_START, False
+    if history:
+        start = (history[0]["kt"], history[0][friction_knob])
+    sens, s, pool, check = None, float(history[-1]["stiffness_scale"] if history else stiffness), None, None
+    tries, limit, stepped = ([] if history else probes(*start)), TRUST_START, False
     while len(history) < max_runs:
+        fitted = None
         if tries:
             kt, mu, stepped = *tries.pop(0), False
         else:
-            kt, mu, sens = model_step(history, target, start, friction_knob, s, limit)
+            fitted = pooled_step(history, target, start, friction_knob, s, limit) if step == "pooled" else None
+            if fitted:
+                kt, mu, sens, pool = fitted
+            else:
+                kt, mu, sens = model_step(history, target, start, friction_knob, s, limit)
             stepped = True
             last = history[-1]
-            if (abs(math.log(kt / last["kt"])) < 1e-3 and abs(math.log(mu / last[friction_knob])) < 1e-3
-                    and s == last["stiffness_scale"]):
+            if fitted and converged(pool, last, kt, mu, friction_knob, s, bound):
+                check = verification(scene, material, {"kt": kt, friction_knob: mu, "stiffness_scale": s}, target,
+                                     plan, verify, friction_knob, progress, bound, next_seed(history, plan))
+                check["role"], check["pooled_fit"] = "check", pool
+                history.append(check)
+                if check["verified"] and inside(check, target, tolerance):
+                    break
+                continue                       # the check joins the fit: the search goes on
+            if (not fitted and abs(math.log(kt / last["kt"])) < 1e-3
+                    and abs(math.log(mu / last[friction_knob])) < 1e-3 and s == last["stiffness_scale"]):
                 break                          # held at a bound: the model asks for more than the knobs give
         run = evaluate(scene, material, kt, mu, plan, s, friction_knob)
         nearest = miss(run, target) <= min((miss(h, target) for h in history), default=math.inf)
@@ -259,16 +364,12 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
         if over > 1.0 and (nearest or inside(run, target, tolerance)):
             s *= 1.1 * over                    # the candidate's springs too soft: stiffer from here on
             continue
-        if over <= 1.0 and inside(run, target, tolerance):
+        if step != "pooled" and over <= 1.0 and inside(run, target, tolerance):
             break
-    admissible = [h for h in history if over_bound(h, bound) <= 1.0] or history
-    best = min(admissible, key=lambda h: miss(h, target))
-    reached = inside(best, target, tolerance) and over_bound(best, bound) <= 1.0
-    why = None
-    if not reached:
-        why = (f"the nearest run (phi {best['phi']['value']:.1f} deg, c {best['c']['value']:.0f} Pa, overlaps "
-               f"{best['overlap']['mean']:.3f} / {best['overlap']['max']:.3f}) misses the target within "
-               f"{len(history)} lab runs; the sensitivities below say which knob does not move what")
+    if step == "pooled":
+        best, reached, why = pooled_result(history, check, target, tolerance, bound)
+    else:
+        best, reached, why = model_result(history, target, tolerance, bound)
     materials = stiffened_materials(scene.raw["materials"], best["stiffness_scale"])
     materials[material].update({"kt": best["kt"], friction_knob: best[friction_knob]})
     rec = {"target": {"friction_angle_deg": target.phi_deg, "cohesion_pa": target.c_pa,
@@ -283,7 +384,11 @@ def calibrate(scene, material, target, plan, max_runs=10, tolerance=0.1, progres
            "result": {"stiffness_scale": best["stiffness_scale"], "kt": best["kt"], friction_knob: best[friction_knob],
                       "friction_angle_deg": best["phi"], "cohesion_pa": best["c"], "overlap": best["overlap"]},
            "sensitivities": sens, "history": history}
-    if reached and verify > 0:
+    if step == "pooled":
+        rec["step"], rec["pooled"] = "pooled", pool
+        if check is not None:
+            rec["verification"] = check
+    elif reached and verify > 0:
         check = verification(scene, material, best, target, plan, verify, friction_knob, progress, bound)
         rec["verification"] = check
         if not check["verified"]:
@@ -441,10 +546,26 @@ def markdown(rec):
     for k, h in enumerate(rec["history"], 1):
         mark = " **result**" if (h["kt"] == r["kt"] and h[fk] == r[fk]
                                  and h["stiffness_scale"] == r["stiffness_scale"]) else ""
-        lines.append(f"| run {k}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {shown(h['phi'], '.1f')} "
+        name = f"check {k} (seeds {h['seeds'][0]}-{h['seeds'][1]})" if h.get("role") == "check" else f"run {k}"
+        lines.append(f"| {name}{mark} | {h['stiffness_scale']:.3g} | {h['kt']:.4g} | {h[fk]:.3g} | {shown(h['phi'], '.1f')} "
                      f"| {shown(h['c'], '.0f')} | {h['overlap']['mean']:.3f} / {h['overlap']['max']:.3f} "
                      f"| {h['lab_seconds']:.0f} |")
     v = rec.get("verification")
+    if rec.get("step") == "pooled":
+        from .pooled import pooled_line
+        lines += ["", "Stepped on the pooled fit of every peak at the last springs' scale (soil_lab/pooled.py); "
+                  "a check reads the settled fit's knobs on packings no run had used and joins the fit when it fails."
+                  + (f" The last fit: {pooled_line(rec['pooled'])}." if rec.get("pooled") else "")]
+        if v:
+            tol, tg = rec["tolerance"], rec["target"]
+            ok = (v["verified"] and abs(v["phi"]["value"] - tg["friction_angle_deg"]) <= tol["friction_angle_deg"]
+                  and abs(v["c"]["value"] - tg["cohesion_pa"]) <= tol["cohesion_fraction"] * tg["cohesion_pa"])
+            lines += ["", f"The last check, on {v['samples']} packings a stress (seeds {v['seeds'][0]}-{v['seeds'][1]}): "
+                      f"phi {shown(v['phi'], '.1f')} deg, c {shown(v['c'], '.0f')} Pa, overlaps "
+                      f"{v['overlap']['mean']:.3f} / {v['overlap']['max']:.3f}: "
+                      + ("**verified** (its point estimates inside the tolerance, the target inside both intervals)."
+                         if ok else "**not verified**.")]
+        v = None
     if v:
         lines += ["", f"Verification on {v['samples']} other packings a stress (seeds {v['seeds'][0]}-{v['seeds'][1]}), "
                   f"the result's knobs: phi {shown(v['phi'], '.1f')} deg, c {shown(v['c'], '.0f')} Pa, overlaps "

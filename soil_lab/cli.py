@@ -128,6 +128,36 @@ def _run(fn, scene_path):
         return 130
 
 
+def _resumed(args, scene_path, plan, scene):
+    """The runs of the record ``--resume`` names, checked against this command's lab flags (a search
+    pools runs of one protocol only): each mismatch is one line naming the key."""
+    from .lab import resolved
+    from .pooled import runs_of
+    f = args.resume
+    try:
+        rec = json.loads(Path(f).read_text())
+        old, knob, material = rec["plan"], rec["knobs"][-1], rec["material"]
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+        raise SceneError(f, "--resume", f"not a calibration record ({type(exc).__name__}: {exc})",
+                         "give the calibration.json an earlier `soil_lab calibrate` wrote") from None
+    now = {"pressures": list(resolved(scene, plan).pressures), "samples": plan.samples, "size": list(plan.size),
+           "strain_max": plan.strain_max, "rate": plan.rate}
+    for key, flag in (("pressures", "--pressures"), ("samples", "--samples"), ("size", "--size"),
+                      ("strain_max", "--strain-max"), ("rate", "--rate")):
+        if not np.allclose(np.atleast_1d(old[key]), np.atleast_1d(now[key]), rtol=1e-9, atol=0):
+            raise SceneError(f, f"plan.{key}", f"the record's runs used {old[key]}, this command {now[key]}",
+                             f"give {flag} as the record has it (its runs are pooled with the new ones)")
+    if knob != args.friction_knob or material != args.material:
+        raise SceneError(f, "knobs", f"the record searched {material}'s {knob}, this command "
+                         f"{args.material}'s {args.friction_knob}", "give the record's --material and --friction-knob")
+    runs = runs_of(rec)
+    for h in runs[len(rec["history"]):]:
+        h["role"] = "check"                    # an earlier search's verification: its seeds are used
+    if not runs:
+        raise SceneError(f, "history", "the record has no lab runs", "give a record with at least one run")
+    return runs
+
+
 def calibrate_main(argv, prog):
     ap = argparse.ArgumentParser(prog=f"{prog} calibrate", description="the springs' stiffness, k_t and mu of a "
                                  "material and the tool's mu for a target friction angle, cohesion and soil-tool "
@@ -166,6 +196,12 @@ def calibrate_main(argv, prog):
                     "check): reached only if the target is inside that reading's 95 %% intervals")
     ap.add_argument("--tolerance", type=float, default=0.1,
                     help="stop when c is within this fraction and phi within 20 x it in deg (default 0.1: 10 %%, 2 deg)")
+    ap.add_argument("--step", choices=("pooled", "model"), default="pooled",
+                    help="what the search steps on: the pooled fit of every peak so far, stopping at a check of "
+                    "the settled fit's knobs on packings no run used (default), or each run's own reading "
+                    "(model: the power-law model, stopping at a run inside the tolerance)")
+    ap.add_argument("--resume", help="a calibration.json of an earlier search with the same lab flags: its runs "
+                    "are kept and the search goes on from its last springs, without probes")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
 
@@ -213,10 +249,14 @@ def calibrate_main(argv, prog):
                     jitter=args.jitter, strain_max=_positive(args.strain_max, "--strain-max", s, 0.6),
                     rate=_positive(args.rate, "--rate", s, 10.0), rate_check=0.0, tests=("biaxial",),
                     settings=_settings(args))
+        if args.step == "pooled" and linked and args.verify == 0:
+            raise SceneError(s, "--verify", "0: the pooled search stops on a check of the fit's knobs",
+                             "give --verify 8, or --step model for a search without a check")
+        resumed = _resumed(args, s, plan, scene) if args.resume else ()
         if linked:
             rec = calibrate(scene, args.material, Target(args.phi, args.c, band), plan, args.max_runs, args.tolerance,
                             progress=not args.quiet, stiffness=scale, bound=bound, start=start,
-                            friction_knob=args.friction_knob, verify=args.verify)
+                            friction_knob=args.friction_knob, verify=args.verify, step=args.step, resumed=resumed)
         else:
             rec = calibrate_friction(scene, args.material, args.phi, plan, args.max_runs, args.tolerance,
                                      progress=not args.quiet)
@@ -292,6 +332,12 @@ def main(argv=None, prog="soil_lab"):
                                                         "block's mean overburden stress)")
     _seat_window_option(ap)
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--step", choices=("pooled", "model"), default="pooled",
+                    help="what the search steps on: the pooled fit of every peak so far, stopping at a check of "
+                    "the settled fit's knobs on packings no run used (default), or each run's own reading "
+                    "(model: the power-law model, stopping at a run inside the tolerance)")
+    ap.add_argument("--resume", help="a calibration.json of an earlier search with the same lab flags: its runs "
+                    "are kept and the search goes on from its last springs, without probes")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
 

@@ -17,8 +17,17 @@ import math
 import numpy as np
 
 
-def _rows(record, knob):
-    runs = list(record["history"]) + ([record["verification"]] if record.get("verification") else [])
+def runs_of(record):
+    """A record's lab runs with peaks: its history, and a verification that is not in it already (a
+    search that steps on the pooled fit keeps its checks in the history)."""
+    runs = list(record["history"])
+    v = record.get("verification")
+    if v and not any(h.get("role") == "check" for h in runs):
+        runs.append(v)
+    return runs
+
+
+def _rows(runs, knob):
     out = []
     for h in runs:
         for t in h.get("tests", ()):
@@ -60,14 +69,13 @@ def knobs_for(p, centre, phi_deg, c_pa):
     return np.linalg.solve(A, want) + centre
 
 
-def pooled(record, phi_deg=None, c_pa=None, draws=4000, seed=1):
-    """The pooled fit of a calibration record at its last springs' scale: the knobs for the target
-    (the record's unless given) and phi, c there with their 95 % intervals."""
-    knob = record["knobs"][-1]
-    phi_deg = record["target"]["friction_angle_deg"] if phi_deg is None else phi_deg
-    c_pa = record["target"]["cohesion_pa"] if c_pa is None else c_pa
-    R = _rows(record, knob)
-    s = R[-1, 2] if len(R) else math.nan
+def pooled_fit(runs, knob, phi_deg, c_pa, stiffness=None, draws=4000, seed=1):
+    """The pooled fit of lab runs (each with its knobs, springs' scale and tests' peaks) at the
+    springs' scale ``stiffness`` (default the last run's): the knobs for the target (phi_deg, c_pa)
+    and phi, c there with their 95 % intervals.  ValueError when the runs at that scale have fewer
+    than three knob pairs."""
+    R = _rows(runs, knob)
+    s = (R[-1, 2] if len(R) else math.nan) if stiffness is None else float(stiffness)
     R = R[R[:, 2] == s]
     pairs = {(round(a, 9), round(b, 9)) for a, b in R[:, :2]}
     if len(pairs) < 3:
@@ -84,6 +92,14 @@ def pooled(record, phi_deg=None, c_pa=None, draws=4000, seed=1):
             "sensitivities": {"dlogN_dlogkt": float(p[1]), f"dlogN_dlog{knob}": float(p[2]),
                               "dlogK_dlogkt": float(p[4]), f"dlogK_dlog{knob}": float(p[5])},
             "inside_extent": bool(R[:, 0].min() <= x[0] <= R[:, 0].max() and R[:, 1].min() <= x[1] <= R[:, 1].max())}
+
+
+def pooled(record, phi_deg=None, c_pa=None, draws=4000, seed=1):
+    """The pooled fit of a calibration record at its last springs' scale: the knobs for the target
+    (the record's unless given) and phi, c there with their 95 % intervals."""
+    phi_deg = record["target"]["friction_angle_deg"] if phi_deg is None else phi_deg
+    c_pa = record["target"]["cohesion_pa"] if c_pa is None else c_pa
+    return pooled_fit(runs_of(record), record["knobs"][-1], phi_deg, c_pa, draws=draws, seed=seed)
 
 
 def pooled_line(out):

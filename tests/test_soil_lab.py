@@ -440,8 +440,27 @@ def test_friction_calibration_of_a_soil_without_links(monkeypatch):
 @pytest.mark.parametrize("scene_name,args,key", [("fig12_simple_soil", ["--phi", "95", "--c", "1000"], "--phi"),
                                                  ("fig12_simple_soil", ["--phi", "20"], "--c"),
                                                  ("fig12_simple_soil", ["--phi", "20", "--c", "-5"], "--c"),
-                                                 ("cut_no_tension", ["--phi", "20", "--c", "1000"], "materials.soil.kt")])
+                                                 ("cut_no_tension", ["--phi", "20", "--c", "1000"], "materials.soil.kt"),
+                                                 ("fig12_simple_soil", ["--phi", "20", "--c", "1000", "--verify", "0"],
+                                                  "--verify"),
+                                                 ("fig12_simple_soil", ["--phi", "20", "--c", "1000", "--resume",
+                                                                        "nothing.json"], "--resume"),
+                                                 ("fig12_simple_soil", ["--phi", "20", "--c", "1000", "--resume",
+                                                                        "rec.json"], "plan.samples"),
+                                                 ("fig12_simple_soil", ["--phi", "20", "--c", "1000", "--resume",
+                                                                        "rec.json", "--samples", "8", "--friction-knob",
+                                                                        "mu_r", "--mu", "0.1"], "knobs")])
 def test_calibrate_bad_input_is_one_line(tmp_path, scene_name, args, key):
+    """One line, exit 2, no record: a bad target, a material without links, the pooled search without a
+    check, and a record to resume that is missing, ran another protocol or searched another knob."""
+    from soil_lab.lab import Plan, resolved
+    from native_model import load_scene
+    sc = load_scene(ROOT / f"scenes/small/{scene_name}.yaml")
+    plan = Plan(samples=8, size=(0.04, 0.04), strain_max=0.15, rate=0.25)
+    (tmp_path / "rec.json").write_text(json.dumps({
+        "plan": {"pressures": list(resolved(sc, plan).pressures), "samples": 8, "size": [0.04, 0.04],
+                 "strain_max": 0.15, "rate": 0.25}, "knobs": ["stiffness_scale", "kt", "mu"], "material": "soil",
+        "history": [{"kt": 800.0, "mu": 0.75, "stiffness_scale": 1.0, "tests": []}]}))
     cmd = [sys.executable, "-m", "soil_lab", "calibrate", str(ROOT / f"scenes/small/{scene_name}.yaml"),
            "--out", str(tmp_path / "c"), "--quiet"] + args
     p = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path)
@@ -701,3 +720,85 @@ def test_pooled_on_a_record_that_cannot_fit_is_one_line(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 0 and "pooled fit of 120 peaks" in p.stdout
     assert json.loads((tmp_path / "o.json").read_text())["kt"] == pytest.approx(30000.0, rel=1e-6)
+
+
+def _peaks_lab(monkeypatch, noise=0.04, kt_true=30000.0, mu_true=0.12, shift=None):
+    """Replace the lab run by packings whose peaks follow a known Mohr-Coulomb law in (k_t, mu_r)
+    (log N and log K linear in the knobs' logs: the form the pooled fit takes), each peak off the law
+    by a relative scatter ``noise`` drawn from its (seed, stress) alone, so a packing reads alike at
+    any knobs, as a real packing's disorder does; ``shift(seed)``: a further factor on a seed's
+    peaks (packings that read high).  Readings (phi, c) from the line through the run's own peaks.
+    Returns the list of (kt, mu_r, first seed, samples) the search ran."""
+    import soil_lab.calibrate as cal
+    from soil_lab.fit import mohr_coulomb
+    n = lambda kt, mu: math.exp(math.log(2.2) + 0.3 * math.log(kt / kt_true) + 0.25 * math.log(mu / mu_true))
+    k = lambda kt, mu: math.exp(math.log(4.0e4) + 0.9 * math.log(kt / kt_true) - 0.02 * math.log(mu / mu_true))
+    calls = []
+
+    def evaluate(scene, material, kt, mu, plan, stiffness=1.0, friction_knob="mu"):
+        calls.append((kt, mu, plan.first_seed, plan.samples))
+        tests = []
+        for p in (1000.0, 4000.0, 16000.0):
+            for sd in range(plan.first_seed, plan.first_seed + plan.samples):
+                e = np.random.default_rng([sd, int(p)]).normal()
+                f = (1 + noise * e) * (shift(sd) if shift else 1.0)
+                tests.append({"pressure": p, "seed": sd, "sigma3_peak": p, "sigma1_peak": (n(kt, mu) * p + k(kt, mu)) * f})
+        phi, c, _ = mohr_coulomb([t["sigma3_peak"] for t in tests], [t["sigma1_peak"] for t in tests], "fake")
+        return {"kt": kt, friction_knob: mu, "friction_knob": friction_knob, "stiffness_scale": stiffness,
+                "phi": phi, "c": c, "phi_c0": phi, "lab_seconds": 0.0, "tests": tests,
+                "overlap": {"mean": 0.05, "max": 0.1}}
+    monkeypatch.setattr(cal, "evaluate", evaluate)
+    N0, K0 = 2.2, 4.0e4
+    return calls, math.degrees(2 * math.atan(math.sqrt(N0)) - math.pi / 2), K0 / (2 * math.sqrt(N0))
+
+
+def test_the_pooled_search_settles_on_the_law_and_checks_it_on_packings_it_never_used(monkeypatch):
+    """Against packings that scatter their peaks by 4 % (a run's own phi interval some +-3 deg) the
+    pooled search (probes, then steps on the fit of every peak so far) settles near the law's knobs for
+    the target and reads them on seeds 9-16 (the search's own are 1-8): reached, the result that
+    check's reading, the knobs within 5 % (k_t) and 30 % (mu_r: N follows it by its 0.25 power
+    only) of the law's."""
+    from soil_lab.calibrate import Target, calibrate, markdown
+    calls, phi, c = _peaks_lab(monkeypatch)
+    rec = calibrate(scene(), "soil", Target(phi, c), Plan(samples=8), max_runs=12, start=(34500.0, 0.05),
+                    friction_knob="mu_r", verify=8, step="pooled")
+    assert rec["status"] == "reached", rec["why"]
+    assert calls[:3] == [(34500.0, 0.05, 1, 8), (69000.0, 0.05, 1, 8), (34500.0, 0.1, 1, 8)]
+    assert all(cl[2:] == (1, 8) for cl in calls[:-1]) and calls[-1][2:] == (9, 8)
+    v = rec["verification"]
+    assert v["role"] == "check" and v["seeds"] == [9, 16] and rec["history"][-1] is v
+    assert rec["result"]["kt"] == pytest.approx(30000.0, rel=0.05) and rec["result"]["mu_r"] == pytest.approx(0.12, rel=0.3)
+    assert rec["result"]["friction_angle_deg"] == v["phi"]
+    md = markdown({**rec, "command": ""})
+    assert f"| check {len(rec['history'])} (seeds 9-16) **result** |" in md and "**verified**" in md
+
+
+def test_a_failed_check_joins_the_fit_and_the_next_reads_other_packings(monkeypatch):
+    """Seeds 9-16 read 30 % high (a lucky set the other way): the first check fails, its peaks join
+    the fit (which then sits between the two sets), and the next check reads seeds 17-24, which read
+    as the search's own: the search goes on instead of stopping on one reading."""
+    from soil_lab.calibrate import Target, calibrate
+    calls, phi, c = _peaks_lab(monkeypatch, shift=lambda sd: 1.3 if 9 <= sd <= 16 else 1.0)
+    rec = calibrate(scene(), "soil", Target(phi, c), Plan(samples=8), max_runs=14, start=(34500.0, 0.05),
+                    friction_knob="mu_r", verify=8, step="pooled")
+    checks = [h for h in rec["history"] if h.get("role") == "check"]
+    assert checks[0]["seeds"] == [9, 16] and not checks[0]["verified"]
+    assert [cl[2] for cl in calls if cl[3] == 8 and cl[2] > 1][:2] == [9, 17]
+    assert len(checks) >= 2 and checks[1]["seeds"] == [17, 24]
+
+
+def test_a_search_resumed_from_its_record_keeps_its_runs_and_skips_the_probes(monkeypatch, tmp_path):
+    """A search stopped after its probes (max_runs 3) and resumed from its record runs no probe again:
+    the record's three runs come first, the new runs step from them, and it ends as the search run
+    at one go does (the same knobs: the fake lab is deterministic)."""
+    from soil_lab.calibrate import Target, calibrate
+    calls, phi, c = _peaks_lab(monkeypatch)
+    kw = dict(start=(34500.0, 0.05), friction_knob="mu_r", verify=8, step="pooled")
+    whole = calibrate(scene(), "soil", Target(phi, c), Plan(samples=8), max_runs=12, **kw)
+    first = calibrate(scene(), "soil", Target(phi, c), Plan(samples=8), max_runs=3, **kw)
+    assert first["status"] == "not reached" and "did not settle" in first["why"]
+    calls.clear()
+    rec = calibrate(scene(), "soil", Target(phi, c), Plan(samples=8), max_runs=12, resumed=first["history"], **kw)
+    assert len(calls) == len(whole["history"]) - 3 and calls[0][:2] != (34500.0, 0.05)
+    assert rec["history"][:3] == first["history"]
+    assert rec["result"]["kt"] == whole["result"]["kt"] and rec["status"] == whole["status"] == "reached"
