@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from native_model import SceneError, Simulation, load_scene, scene_from_dict
-from native_model.builders import blade_polygon, hex_block, root_elements
+from native_model import SceneError, Simulation, kernel, load_scene, scene_from_dict
+from native_model.builders import blade_polygon, hex_block
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = ROOT / "scenes" / "small"
@@ -159,7 +159,7 @@ def test_every_bevel_side_has_the_tip_angle_at_the_tip(bevel):
 
 def test_cut_records_blade_force_and_passes_through(tmp_path):
     sc = load_scene(SMALL / "fig09_root12_v04.yaml")
-    res = Simulation(sc).run(tmp_path)
+    Simulation(sc).run(tmp_path)
     ts = pd.read_csv(tmp_path / "timeseries.csv")
     cut = ts[ts["stage"] == "cutting"]
     meta = json.loads((tmp_path / "meta.json").read_text())
@@ -232,6 +232,45 @@ def test_c_d_acts_in_the_consolidation_only_through_a_link_it_cuts():
     assert ra.timeseries["n_links"][-1] > 100 and ra.timeseries["n_links_broken"][-1] == 0
     assert np.array_equal(a.particles.pos, b.particles.pos) and np.array_equal(a.particles.vel, b.particles.vel)
     assert np.array_equal(ra.timeseries["n_links"], rb.timeseries["n_links"])
+
+
+def test_a_scene_with_a_larger_c_d_resumes_from_a_consolidation_that_cut_no_link(tmp_path):
+    """The consolidation shared across c_d: fig08_cd16 resumed from fig08_cd04's state (its
+    consolidation cut no link) gives its own run's bits (timeseries, final, links), its pair reach its
+    own (a link may stretch to 1.16 (r_i + r_j) in the cut); the reverse (cd04 from cd16's state) is
+    refused in one line, and so is a state whose consolidation cut a link (here: c_d 0.0005, which
+    the settling block's links outstretch)."""
+    import yaml
+    from native_model.run.saved_state import consolidation_key
+    scenes = {}
+    for name in ("fig08_cd04", "fig08_cd16"):
+        d = yaml.safe_load((SMALL / f"{name}.yaml").read_text())
+        d["stages"][0]["duration"] = 0.05
+        d["blade"]["depth"] = 0.006
+        scenes[name] = d
+    tight = json.loads(json.dumps(scenes["fig08_cd04"]))
+    for m in ("soil", "root"):
+        tight["materials"][m]["cd"] = 0.0005
+    sc = {k: scene_from_dict(v, k) for k, v in {**scenes, "tight": tight}.items()}
+    assert consolidation_key(sc["fig08_cd04"]) == consolidation_key(sc["fig08_cd16"]) == consolidation_key(sc["tight"])
+    state, own, shared = tmp_path / "cd04.npz", tmp_path / "own", tmp_path / "shared"
+    Simulation(sc["fig08_cd04"]).run(None, save_state=state, stop_at_cut=True)
+    assert json.loads(str(np.load(state)["header"]))["breaks"] == 0
+    Simulation(sc["fig08_cd16"]).run(own)
+    sim = Simulation(sc["fig08_cd16"])
+    sim.run(shared, resume=state)
+    assert sim.settings[kernel.S_REACH] == Simulation(sc["fig08_cd16"]).reach > Simulation(sc["fig08_cd04"]).reach
+    for name in ("timeseries.csv", "final.csv", "links.csv"):
+        assert (own / name).read_bytes() == (shared / name).read_bytes(), name
+    wide = tmp_path / "cd16.npz"
+    Simulation(sc["fig08_cd16"]).run(None, save_state=wide, stop_at_cut=True)
+    with pytest.raises(SceneError, match="larger c_d"):
+        Simulation(sc["fig08_cd04"]).run(tmp_path / "x", resume=wide)
+    cut = tmp_path / "tight.npz"
+    Simulation(sc["tight"]).run(None, save_state=cut, stop_at_cut=True)
+    assert json.loads(str(np.load(cut)["header"]))["breaks"] > 0
+    with pytest.raises(SceneError, match="cut .* link"):
+        Simulation(sc["fig08_cd16"]).run(tmp_path / "y", resume=cut)
 
 
 def test_poured_block_is_reproducible_and_polydisperse():

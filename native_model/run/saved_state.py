@@ -8,14 +8,16 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SceneError
+from ..kernel import NBROKEN, S_REACH
+from ..params import CD, KT
 from ..state import grow
 from .limits import stages_of
 
 STATE_FORMAT = "native_model state 1"
 
 
-def signature(scene):
-    """Hash of everything that shapes the state before cutting."""
+def _before_cut(scene):
+    """The scene as far as it shapes the state before cutting (the blade's walls' list, not its place)."""
     raw = json.loads(json.dumps(scene.raw, default=str))
     raw.pop("name", None)
     if "blade" in raw:       # placed when the cut starts: only what shapes its walls' list counts
@@ -23,7 +25,47 @@ def signature(scene):
     stages = raw.get("stages", [])
     cut = next((k for k, st in enumerate(stages) if st.get("kind") == "cutting"), len(stages))
     raw["stages"] = stages[:cut]
+    return raw
+
+
+def _hash(raw):
     return hashlib.sha256(json.dumps(raw, sort_keys=True).encode()).hexdigest()
+
+
+def signature(scene):
+    """Hash of everything that shapes the state before cutting."""
+    return _hash(_before_cut(scene))
+
+
+def consolidation_key(scene):
+    """The hash a consolidation can be shared on: the signature without the materials' c_d.  Before the
+    cut c_d acts only by cutting a link that stretches past c_d (r_i + r_j) (links form on contact,
+    form_links has its own tolerance; tests/test_scenes.py), so a state whose consolidation cut no
+    link holds the consolidation of every scene that differs from it only in a c_d at least as large
+    (``mismatch``).  Grown roots link their elements at t = 0 within (1 + c_d)(r_i + r_j): there c_d
+    shapes the links themselves, and the key is the whole signature."""
+    raw = _before_cut(scene)
+    if not (isinstance(raw.get("roots"), dict) and "architecture" in raw["roots"]):
+        for m in raw.get("materials", {}).values():
+            m.pop("cd", None)
+    return _hash(raw)
+
+
+def mismatch(sim, header):
+    """Why a state's header does not hold this run's consolidation (None: it does): the scene that
+    wrote it is this one before the cut, or differs only in c_d, cut no link (breaks 0) and had no
+    larger c_d for any linked material pair than this scene has."""
+    if header.get("signature") == signature(sim.scene):
+        return None
+    if header.get("key") != consolidation_key(sim.scene):
+        return "was consolidated from a different scene (blocks, materials, dt or earlier stages differ)"
+    if header.get("breaks", 1) > 0:
+        return (f"was consolidated with another c_d and cut {header.get('breaks', 0):.0f} link(s) there: "
+                "this scene's c_d would have cut others")
+    linked = sim.P[:, :, KT] > 0
+    if np.any(sim.P[:, :, CD][linked] < np.asarray(header["cd"], float)[linked]):
+        return "was consolidated with a larger c_d than this scene's: a link it kept could have been cut here"
+    return None
 
 
 def write_state(sim, path, stage_index, rows):
@@ -34,7 +76,8 @@ def write_state(sim, path, stage_index, rows):
     arrays.update({f"wp_{k}": v[:nw] for k, v in sim.wpairs._asdict().items() if k != "n"})
     arrays["broken_keys"] = sim.broken.keys[:nb]
     arrays.update(acc=sim.acc, ctrl=sim.ctrl, settings=sim.settings, meas=sim.meas, vsync=sim.vsync)
-    header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "stage_index": stage_index,
+    header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "key": consolidation_key(sim.scene),
+              "breaks": float(sim.acc[NBROKEN]), "cd": sim.P[:, :, CD].tolist(), "stage_index": stage_index,
               "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
               "rows": rows, "e0": sim.energy_start, "links_at_t0": sim.links_at_t0}
     path = Path(path)
@@ -69,9 +112,11 @@ def load_state(sim, path):
         header = json.loads(str(z["header"]))
         if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
             raise SceneError(path, "(state)", *bad)
-        if header["signature"] != signature(sim.scene) or header["dt"] != sim.dt:
-            raise SceneError(sim.scene.source, "(resume)", f"the state {path} was consolidated from a different "
-                             "scene (blocks, materials, dt or earlier stages differ)",
+        why = mismatch(sim, header) or (None if header["dt"] == sim.dt else
+                                         "was consolidated from a different scene (blocks, materials, dt or "
+                                         "earlier stages differ)")
+        if why:
+            raise SceneError(sim.scene.source, "(resume)", f"the state {path} {why}",
                              "consolidate this scene first, or resume the scene that wrote it")
         if header["n_particles"] != sim.scene.n_particles:
             raise SceneError(path, "(state)", f"holds {header['n_particles']} elements, the scene "
@@ -98,6 +143,7 @@ def load_state(sim, path):
         sim.broken.n[0] = nb
         for k in ("acc", "ctrl", "settings", "meas", "vsync"):
             getattr(sim, k)[...] = arrays[k]
+        sim.settings[S_REACH] = sim.reach      # this scene's pair reach: (1 + its c_d)(r_i + r_j) + skin
     except (KeyError, ValueError, TypeError) as exc:   # the right kind of file, the wrong shape
         raise SceneError(path, "(state)", f"does not fit this scene's arrays ({type(exc).__name__}: {exc})",
                          bad[1]) from None
