@@ -38,6 +38,34 @@ def _check_threads(args):
                          f"Numba has here ({os.cpu_count()} cores)", f"give --threads 1 to {most}")
 
 
+def _shared(sim, args):
+    """The state of --shared-state to resume from (None: this scene consolidates itself); what was
+    chosen and why the others were not goes into meta.json (``consolidation``)."""
+    from .run.saved_state import usable_state
+    if args.resume:
+        raise SceneError(args.scene, "--shared-state", "given with --resume", "give one of the two")
+    chosen, refused = usable_state(sim, args.shared_state)
+    sim.consolidation = {"shared_state": chosen, "refused": refused,
+                         "consolidated": "from the shared state" if chosen else "by this run"}
+    if not args.quiet:
+        for path, why in refused.items():
+            print(f"[native] {sim.scene.name}: the state {path} {why}", file=sys.stderr)
+    return chosen
+
+
+def _copy_state(src, dst):
+    """The chosen state as this scene's (a copy: its header says which scene consolidated it)."""
+    import shutil
+    dst = Path(dst)
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp.npz")
+    try:
+        shutil.copyfile(src, tmp)
+        tmp.replace(dst)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
 def cmd_run(args):
     _check_threads(args)
     if args.out is not None and args.out.strip() in ("", "."):
@@ -50,18 +78,25 @@ def cmd_run(args):
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
     if getattr(sim.scene, "dimensions", 2) == 3:
         for flag, given in (("--consolidate-only", args.consolidate_only), ("--save-state", args.save_state),
-                            ("--resume", args.resume)):
+                            ("--resume", args.resume), ("--shared-state", args.shared_state)):
             if given:
                 raise SceneError(args.scene, flag, "a 3D run has no stages to save or resume yet",
                                  f"leave {flag} out for a 3D scene")
         res = sim.run(args.out)
-    elif args.consolidate_only:
-        sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
-        if not args.quiet:
-            print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
-        return 0
     else:
-        res = sim.run(args.out, save_state=args.save_state, resume=args.resume)
+        resume = _shared(sim, args) if args.shared_state else args.resume
+        if args.consolidate_only and args.shared_state and resume:
+            _copy_state(resume, args.consolidate_only)
+            if not args.quiet:
+                print(f"[native] {sim.scene.name}: the consolidation in {resume} holds this scene's "
+                      f"-> {args.consolidate_only}", file=sys.stderr)
+            return 0
+        if args.consolidate_only:
+            sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
+            if not args.quiet:
+                print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
+            return 0
+        res = sim.run(args.out, save_state=args.save_state, resume=resume)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "
@@ -140,6 +175,11 @@ def main(argv=None):
                    help="start from a state saved by --save-state of a scene that differs at most in "
                         "the blade (speed, tip angle, depth, thickness; not its bevel side or contacts) "
                         "and the cutting stage")
+    r.add_argument("--shared-state", metavar="FILE", nargs="+",
+                   help="states other scenes consolidated: resume from the first that holds this scene's "
+                        "consolidation (a scene that differs at most in the blade and the cut, or also in a "
+                        "smaller c_d and cut no link), else consolidate this scene itself (meta.json: "
+                        "consolidation); with --consolidate-only FILE the state chosen is copied to FILE")
     r.set_defaults(fn=cmd_run)
     s = sub.add_parser("resolve", help="write the scene with every element and parameter as JSON")
     s.add_argument("scene")

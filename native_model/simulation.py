@@ -258,6 +258,7 @@ class Simulation:
         self.settings[kernel.S_CONTACT_ARM] = 1.0 if scene.arm == "contact_point" else 0.0
         self.energy_start = None        # the energy budget's reference at the first row (run/record.py)
         self.links_at_t0 = None         # links made at t = 0 (straight and grown roots), set by the run
+        self.consolidation = None       # where a --shared-state run's consolidation came from (meta.json)
         self.ctrl = np.zeros(4, np.int64)
         self.ctrl[kernel.C_REBUILD] = 1
         self.acc = np.zeros(4)
@@ -370,6 +371,7 @@ class Simulation:
             "threads": self.threads, "numba_version": numba.__version__,
             "threading_layer": _threading_layer() if self.threads > 1 else None,
             "neighbor_rebuilds": int(self.ctrl[kernel.C_NREBUILDS]),
+            **({"consolidation": self.consolidation} if self.consolidation else {}),
         }
 
     # ------------------------------------------------------------ run

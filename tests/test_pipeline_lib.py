@@ -74,9 +74,30 @@ def test_cuts_that_differ_only_in_the_blade_share_one_consolidation():
     d = json.loads(json.dumps(base))
     d["stages"][0]["duration"] *= 2            # another consolidation
     variants["d"] = scene_from_dict(d, "d")
-    state_of, owner = scenes.shared_consolidations(variants, signature)
-    assert set(state_of) == {"a", "b", "c"} and len(set(state_of.values())) == 1
-    assert list(owner.values()) == ["a"]
+    state_of, owner, tries = scenes.shared_consolidations(variants, signature)
+    assert set(state_of) == {"a", "b", "c"} and len({tuple(v) for v in state_of.values()}) == 1
+    assert list(owner.values()) == ["a"] and list(tries.values()) == [[]]
+
+
+def test_a_larger_c_d_tries_the_states_of_the_smaller_ones_first():
+    """The paper's c_d family (fig08 at c_d 0.04 and 0.16, fig09 and fig13 at 0.125, one key without
+    c_d): the smallest (0.04) makes a state; fig09 and fig13 (two scenes, one signature) make one that
+    is first sought in 0.04's; 0.16 alone makes none and tries 0.04's, then 0.125's; a scene of
+    another consolidation shares nothing."""
+    from native_model import consolidation_key
+    sc = {}
+    for name in ("fig08_cd04", "fig08_cd16", "fig09_root12_v04", "fig13_root12_v08", "fig12_simple_soil"):
+        sc[name] = load_scene(SMALL / f"{name}.yaml")
+    state_of, owner, tries = scenes.shared_consolidations(sc, signature, consolidation_key)
+    s04, s125 = state_of["fig08_cd04"], state_of["fig09_root12_v04"]
+    assert len(s04) == len(s125) == 1 and state_of["fig13_root12_v08"] == s125
+    assert owner[s04[0]] == "fig08_cd04" and owner[s125[0]] == "fig09_root12_v04"
+    assert tries[s04[0]] == [] and tries[s125[0]] == s04
+    assert state_of["fig08_cd16"] == s04 + s125
+    assert "fig12_simple_soil" not in state_of and len(owner) == 2
+    # without the key, only the one signature shares
+    state_of, owner, _ = scenes.shared_consolidations(sc, signature)
+    assert set(state_of) == {"fig09_root12_v04", "fig13_root12_v08"} and len(owner) == 1
 
 
 @pytest.mark.parametrize("name,yade,liggghts", [

@@ -273,6 +273,42 @@ def test_a_scene_with_a_larger_c_d_resumes_from_a_consolidation_that_cut_no_link
         Simulation(sc["fig08_cd16"]).run(tmp_path / "y", resume=cut)
 
 
+def test_shared_state_resumes_where_it_holds_the_consolidation_and_consolidates_otherwise(tmp_path):
+    """``run --shared-state``: a state that cut links is passed over (why, in meta.json's
+    consolidation), the next one that holds the scene's consolidation is resumed from, and with none
+    the run consolidates itself; with --consolidate-only the state chosen is copied (nothing stepped).
+    Each result is the scene's own run's bits."""
+    import yaml
+    base = yaml.safe_load((SMALL / "fig08_cd04.yaml").read_text())
+    base["stages"][0]["duration"] = 0.03
+    base["blade"]["depth"] = 0.004
+    files = {}
+    for name, cd in (("tight", 0.0005), ("cd04", 0.04), ("cd16", 0.16)):
+        d = json.loads(json.dumps(base))
+        for m in ("soil", "root"):
+            d["materials"][m]["cd"] = cd
+        files[name] = tmp_path / f"{name}.yaml"
+        files[name].write_text(yaml.safe_dump(d))
+    run = lambda *a: subprocess.run([sys.executable, "-m", "native_model", "run", *map(str, a), "--quiet"],  # noqa: E731
+                                    capture_output=True, text=True, cwd=tmp_path)
+    for name in ("tight", "cd04"):
+        assert run(files[name], "--consolidate-only", tmp_path / f"{name}.npz").returncode == 0
+    p = run(files["cd16"], "--consolidate-only", tmp_path / "copy.npz", "--shared-state", tmp_path / "tight.npz",
+            tmp_path / "cd04.npz")
+    assert p.returncode == 0 and (tmp_path / "copy.npz").read_bytes() == (tmp_path / "cd04.npz").read_bytes()
+    assert run(files["cd16"], "--out", tmp_path / "own").returncode == 0
+    assert run(files["cd16"], "--out", tmp_path / "a", "--shared-state", tmp_path / "tight.npz",
+               tmp_path / "copy.npz").returncode == 0
+    assert run(files["cd16"], "--out", tmp_path / "b", "--shared-state", tmp_path / "tight.npz").returncode == 0
+    for out, chosen in (("a", str(tmp_path / "copy.npz")), ("b", None)):
+        meta = json.loads((tmp_path / out / "meta.json").read_text())["consolidation"]
+        assert meta["shared_state"] == chosen and "cut" in meta["refused"][str(tmp_path / "tight.npz")]
+        for name in ("timeseries.csv", "final.csv"):
+            assert (tmp_path / out / name).read_bytes() == (tmp_path / "own" / name).read_bytes(), (out, name)
+    p = run(files["cd16"], "--out", tmp_path / "c", "--shared-state", tmp_path / "missing.npz")
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "missing.npz" in p.stderr
+
+
 def test_poured_block_is_reproducible_and_polydisperse():
     from native_model.builders import poured_block
     x1, y1, r1 = poured_block((0, 0), (0.04, 0.03), 1e-3, 0.15, 7)

@@ -13,7 +13,8 @@ kernel calls; none of them is jitted.
 """
 from .boundaries import remove_walls
 from .links import form_links, link_element_pairs, link_material_pairs
-from .saved_state import signature
+from .saved_state import consolidation_key, signature
 from .stages import run_stages
 
-__all__ = ["run_stages", "form_links", "link_element_pairs", "link_material_pairs", "remove_walls", "signature"]
+__all__ = ["run_stages", "form_links", "link_element_pairs", "link_material_pairs", "remove_walls", "signature",
+           "consolidation_key"]

@@ -102,6 +102,38 @@ def _load_list(z, prefix, lst, scratch):
     return lst, scratch
 
 
+def read_header(path):
+    """A state file's header (SceneError in one line when it is missing or not a state file)."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, "(state)", "no such state file", "run the consolidation first (--save-state)")
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            header = json.loads(str(z["header"]))
+    except Exception as exc:           # truncated, empty, foreign
+        raise SceneError(path, "(state)", f"not a readable native_model state file ({type(exc).__name__})",
+                         "give a file written by --save-state or --consolidate-only") from None
+    if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
+        raise SceneError(path, "(state)", "not a readable native_model state file",
+                         "give a file written by --save-state or --consolidate-only")
+    return header
+
+
+def usable_state(sim, paths):
+    """The first of ``paths`` that holds this run's consolidation (``mismatch``; the same dt and element
+    count), and why each one before it does not: (path or None, {path: why})."""
+    refused = {}
+    for path in paths:
+        h = read_header(path)
+        why = mismatch(sim, h)
+        if why is None and (h.get("dt") != sim.dt or h.get("n_particles") != sim.scene.n_particles):
+            why = "was consolidated with another dt or element count"
+        if why is None:
+            return str(path), refused
+        refused[str(path)] = why
+    return None, refused
+
+
 def load_state(sim, path):
     path = Path(path)
     if not path.is_file():

@@ -92,14 +92,43 @@ def sweep_variants(name, study, validate):
     return out
 
 
-def shared_consolidations(scenes, signature):
-    """Scenes that share everything before the cut share one consolidation: (sid -> state key, state
-    key -> the scene that makes it), for staged cuts whose signature (native_model.signature) is
-    another's too."""
-    groups = {}
-    for sid, sc in scenes.items():
-        if any(st["kind"] == "cutting" for st in sc.stages) and len(sc.stages) > 1:
-            groups.setdefault(signature(sc)[:16], []).append(sid)
-    shared = {sig: members for sig, members in groups.items() if len(members) > 1}
-    return ({sid: sig for sig, members in shared.items() for sid in members},
-            {sig: members[0] for sig, members in shared.items()})
+def _cds(scene):
+    """Each material's c_d (0 without), in the materials' order."""
+    return tuple(float(scene.materials[m].get("cd", 0.0)) for m in sorted(scene.materials))
+
+
+def shared_consolidations(scenes, signature, key=None):
+    """The consolidations staged cuts share (results/states/).  Scenes with one signature
+    (native_model.signature: everything before the cut) share one state.  With ``key``
+    (native_model.consolidation_key: the signature without c_d) the signature groups of one key are
+    ordered by c_d, and a state of a larger c_d is first sought in the states below it (a
+    consolidation that cut no link holds every larger c_d's: ``--shared-state``): the smallest c_d's
+    group always makes a state, a larger one makes its own only when it has two scenes or more (a
+    copy when a state below holds it, a consolidation of its own otherwise), and a single scene above
+    the smallest makes none: it tries the states below and consolidates itself when none holds it.
+
+    Returns (sid -> [state keys to try, in order], state key -> the scene that makes it,
+    state key -> [state keys its maker tries first])."""
+    cutters = {sid: sc for sid, sc in scenes.items()
+               if any(st["kind"] == "cutting" for st in sc.stages) and len(sc.stages) > 1}
+    by_key = {}
+    for sid, sc in cutters.items():
+        k = (key or signature)(sc)[:16]
+        by_key.setdefault(k, {}).setdefault(signature(sc)[:16], []).append(sid)
+    states_of, owner, tries = {}, {}, {}
+    for groups in by_key.values():
+        if sum(len(m) for m in groups.values()) < 2:
+            continue
+        order = sorted(groups, key=lambda g: (_cds(cutters[groups[g][0]]), g))
+        made = []
+        for n, sig in enumerate(order):
+            members, cd = groups[sig], _cds(cutters[groups[sig][0]])
+            below = [h for h in made if all(a <= b for a, b in zip(_cds(cutters[groups[h][0]]), cd))]
+            if n == 0 or len(members) > 1:
+                owner[sig], tries[sig] = members[0], below
+                made.append(sig)
+                for sid in members:
+                    states_of[sid] = [sig]
+            elif below:
+                states_of[members[0]] = below
+    return states_of, owner, tries

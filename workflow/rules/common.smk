@@ -11,7 +11,7 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from native_model import SceneError, Simulation, load_scene, resolved_scene, scene_from_dict, signature
+from native_model import SceneError, Simulation, consolidation_key, load_scene, resolved_scene, scene_from_dict, signature
 from pipeline import ConfigError
 from pipeline import engines as _engines, scenes as _scenes, studies as _studies
 
@@ -142,9 +142,32 @@ def result(sid, engine, name="meta.json"):
     return f"results/{sid}/{engine}/{name}"
 
 
-# scenes that share everything before cutting share one consolidation (results/states/)
-STATE_OF, STATE_OWNER = _scenes.shared_consolidations({**SCENES, **{sid: _LOADED[sid] for sid in SWEEP_OF}},
-                                                       signature)
+# scenes that share everything before cutting share one consolidation (results/states/), and a larger
+# c_d takes a smaller one's when its consolidation cut no link (workflow/lib/scenes.py); a study's
+# packing {base}__p{k} shares as its base does (every base gets the same seed k), state {state}__p{k}
+_STATE_OF, _STATE_OWNER, _STATE_TRIES = _scenes.shared_consolidations(
+    {**SCENES, **{sid: _LOADED[sid] for sid in SWEEP_OF},
+     **{scene_id(f): base_scene(scene_id(f)) for f in FINDING_FILES + ROOT_FILES}}, signature, consolidation_key)
+
+
+def _packing_of(name):
+    """(base, '__p{k}') of a packing variant's id or state key, else (name, '')."""
+    base, sep, k = name.rpartition("__p")
+    return (base, sep + k) if sep and k.isdigit() else (name, "")
+
+
+def states_of(sid):
+    """The states (keys under results/states/) a run tries, in order: --shared-state."""
+    if sid in _STATE_OF:
+        return _STATE_OF[sid]
+    base, k = _packing_of(sid)
+    return [s + k for s in _STATE_OF.get(base, [])] if k else []
+
+
+def state_owner(key):
+    """The scene that makes the state ``key``, and the states it tries first."""
+    base, k = _packing_of(key)
+    return _STATE_OWNER[base] + k, [s + k for s in _STATE_TRIES[base]]
 
 
 def has_blade(sid):

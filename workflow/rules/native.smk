@@ -2,26 +2,29 @@
 
 
 rule native_consolidate:
-    """One consolidation for scenes that differ only in the cut (e.g. a speed sweep)."""
+    """One consolidation for scenes that differ only in the cut (e.g. a speed sweep), or a copy of a
+    smaller c_d's state when that one cut no link (the states it tries first)."""
     input:
-        lambda wc: scene_yaml(STATE_OWNER[wc.sig]),
+        scene=lambda wc: scene_yaml(state_owner(wc.sig)[0]),
+        below=lambda wc: [f"results/states/{s}.npz" for s in state_owner(wc.sig)[1]],
     output:
         "results/states/{sig}.npz",
     log:
         "results/logs/native_consolidate_{sig}.log",
     params:
         py=PY,
+        shared=lambda wc, input: f"--shared-state {' '.join(input.below)}" if input.below else "",
     conda:
         "../envs/python.yaml"
     shell:
-        "{params.py} -m native_model run {input} --consolidate-only {output} --quiet 2> {log} "
+        "{params.py} -m native_model run {input.scene} --consolidate-only {output} {params.shared} 2> {log} "
         "|| (cat {log} >&2; exit 1)"
 
 
 rule run_native:
     input:
         scene=lambda wc: scene_yaml(wc.scene),
-        state=lambda wc: [f"results/states/{STATE_OF[wc.scene]}.npz"] if wc.scene in STATE_OF else [],
+        state=lambda wc: [f"results/states/{s}.npz" for s in states_of(wc.scene)],
     output:
         timeseries="results/{scene}/native/timeseries.csv",
         final="results/{scene}/native/final.csv",
@@ -32,7 +35,7 @@ rule run_native:
         "results/benchmarks/{scene}/native.tsv"
     params:
         py=PY,
-        resume=lambda wc, input: f"--resume {input.state[0]}" if input.state else "",
+        resume=lambda wc, input: f"--shared-state {' '.join(input.state)}" if input.state else "",
     conda:
         "../envs/python.yaml"
     shell:
