@@ -332,12 +332,6 @@ def main(argv=None, prog="soil_lab"):
                                                         "block's mean overburden stress)")
     _seat_window_option(ap)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--step", choices=("pooled", "model"), default="pooled",
-                    help="what the search steps on: the pooled fit of every peak so far, stopping at a check of "
-                    "the settled fit's knobs on packings no run used (default), or each run's own reading "
-                    "(model: the power-law model, stopping at a run inside the tolerance)")
-    ap.add_argument("--resume", help="a calibration.json of an earlier search with the same lab flags: its runs "
-                    "are kept and the search goes on from its last springs, without probes")
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)
 
