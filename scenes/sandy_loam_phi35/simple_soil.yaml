@@ -1,0 +1,28 @@
+# Written by scenes/make_scenes.py (sandy_loam_phi35); edit that script, not this file.
+# Mass: disk 0.042 m thick (Table 3's element mass, 3.5e-4 kg at r = 1 mm; see make_scenes.py).
+name: sandy_loam_phi35_simple_soil
+mass: {model: disk, thickness: 0.042}
+gravity: [0.0, -9.81]
+time: {dt: auto}
+materials:
+  soil: {density: 2650, kn: 212816.0, ks: 53203.9, eta_n: 17.3123, eta_s: 8.65614,
+    mu: 0.75, kt: 29938.3, cd: 0.11, kr: 0.106408, mu_r: 0.599232}
+  root: {density: 2650, kn: 230551.0, ks: 62071.2, eta_n: 17.9782, eta_s: 9.322, mu: 0.75,
+    kt: 467786.0, cd: 0.11, kr: 0.106408, mu_r: 0.599232}
+  wall: {kn: 2128160.0, ks: 532039.0, eta_n: 54.6003, eta_s: 27.3001, mu: 0.397127}
+block:
+  packing: poured
+  size: [0.12, 0.08]
+  radius: 0.001
+  material: soil
+  container: {material: wall}
+  fixed_base: true
+  seed: 0
+  polydispersity: 0.15
+blade: {material: wall, thickness: 0.005, tip_angle: 11.3, depth: 0.035, speed: 0.4,
+  start_gap: 0.003}
+stages:
+- {kind: consolidation, duration: 0.4, output_every: 0.01}
+- {kind: form_links, tolerance: 0.02}
+- {kind: settle, duration: 0.05, output_every: 0.01, snapshot_every: 0.025}
+- {kind: cutting, output_every: 0.001, snapshot_every: 0.05}
