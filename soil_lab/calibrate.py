@@ -540,7 +540,9 @@ def markdown(rec):
              f"below {rec['overlap_bound']['mean']:g} (mean) and {rec['overlap_bound']['max']:g} (max) of the smaller "
              f"radius. **{rec['status']}** after {rec['lab_runs']} lab runs"
              + (f" and {len(rec['tool']['history'])} interface runs" if rec.get("tool") else "")
-             + f" in {rec['wall_seconds'] / 60:.0f} min.", "",
+             + f" in {rec['wall_seconds'] / 60:.0f} min"
+             + (f" ({(rec['wall_seconds'] + rec['wall_seconds_resumed']) / 60:.0f} min with the searches it resumed)"
+                if rec.get("wall_seconds_resumed") else "") + ".", "",
              "| | springs x | k_t (N/m) | " + fk + " | phi (deg) [95 %] | c (Pa) [95 %] | overlap mean / max | lab s |",
              "|---|---|---|---|---|---|---|---|"]
     for k, h in enumerate(rec["history"], 1):

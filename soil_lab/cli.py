@@ -151,6 +151,7 @@ def _resumed(args, scene_path, plan, scene):
         raise SceneError(f, "knobs", f"the record searched {material}'s {knob}, this command "
                          f"{args.material}'s {args.friction_knob}", "give the record's --material and --friction-knob")
     runs = runs_of(rec)
+    args.resumed_seconds = float(rec.get("wall_seconds", 0.0)) + float(rec.get("wall_seconds_resumed", 0.0))
     for h in runs[len(rec["history"]):]:
         h["role"] = "check"                    # an earlier search's verification: its seeds are used
     if not runs:
@@ -261,6 +262,8 @@ def calibrate_main(argv, prog):
             rec = calibrate_friction(scene, args.material, args.phi, plan, args.max_runs, args.tolerance,
                                      progress=not args.quiet)
         rec["command"] = " ".join([prog, "calibrate"] + list(argv))
+        if args.resume:
+            rec["wall_seconds_resumed"] = args.resumed_seconds   # the searches it went on from
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)
         from .plots import calibration_path

@@ -802,3 +802,6 @@ def test_a_search_resumed_from_its_record_keeps_its_runs_and_skips_the_probes(mo
     assert len(calls) == len(whole["history"]) - 3 and calls[0][:2] != (34500.0, 0.05)
     assert rec["history"][:3] == first["history"]
     assert rec["result"]["kt"] == whole["result"]["kt"] and rec["status"] == whole["status"] == "reached"
+    from soil_lab.calibrate import markdown
+    md = markdown({**rec, "command": "", "wall_seconds": 60.0, "wall_seconds_resumed": 600.0})
+    assert "in 1 min (11 min with the searches it resumed)" in md
