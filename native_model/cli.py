@@ -53,19 +53,6 @@ def _shared(sim, args):
     return chosen
 
 
-def _copy_state(src, dst):
-    """The chosen state as this scene's (a copy: its header says which scene consolidated it)."""
-    import shutil
-    dst = Path(dst)
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp.npz")
-    try:
-        shutil.copyfile(src, tmp)
-        tmp.replace(dst)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
 def cmd_run(args):
     _check_threads(args)
     if args.out is not None and args.out.strip() in ("", "."):
@@ -86,7 +73,8 @@ def cmd_run(args):
     else:
         resume = _shared(sim, args) if args.shared_state else args.resume
         if args.consolidate_only and args.shared_state and resume:
-            _copy_state(resume, args.consolidate_only)
+            from .run.saved_state import copy_state
+            copy_state(resume, args.consolidate_only)
             if not args.quiet:
                 print(f"[native] {sim.scene.name}: the consolidation in {resume} holds this scene's "
                       f"-> {args.consolidate_only}", file=sys.stderr)

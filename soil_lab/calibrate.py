@@ -559,9 +559,9 @@ def markdown(rec):
                   "a check reads the settled fit's knobs on packings no run had used and joins the fit when it fails."
                   + (f" The last fit: {pooled_line(rec['pooled'])}." if rec.get("pooled") else "")]
         if v:
-            tol, tg = rec["tolerance"], rec["target"]
-            ok = (v["verified"] and abs(v["phi"]["value"] - tg["friction_angle_deg"]) <= tol["friction_angle_deg"]
-                  and abs(v["c"]["value"] - tg["cohesion_pa"]) <= tol["cohesion_fraction"] * tg["cohesion_pa"])
+            tg = rec["target"]
+            ok = v["verified"] and inside(v, Target(tg["friction_angle_deg"], tg["cohesion_pa"]),
+                                          rec["tolerance"]["cohesion_fraction"])
             lines += ["", f"The last check, on {v['samples']} packings a stress (seeds {v['seeds'][0]}-{v['seeds'][1]}): "
                       f"phi {shown(v['phi'], '.1f')} deg, c {shown(v['c'], '.0f')} Pa, overlaps "
                       f"{v['overlap']['mean']:.3f} / {v['overlap']['max']:.3f}: "

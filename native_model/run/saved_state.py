@@ -3,6 +3,7 @@ in the blade and the cutting stage (a sweep consolidates once)."""
 import hashlib
 import json
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -54,11 +55,14 @@ def consolidation_key(scene):
 def mismatch(sim, header):
     """Why a state's header does not hold this run's consolidation (None: it does): the scene that
     wrote it is this one before the cut, or differs only in c_d, cut no link (breaks 0) and had no
-    larger c_d for any linked material pair than this scene has."""
+    larger c_d for any linked material pair than this scene has; and the same dt."""
+    different = "was consolidated from a different scene (blocks, materials, dt or earlier stages differ)"
+    if header.get("dt") != sim.dt:
+        return different
     if header.get("signature") == signature(sim.scene):
         return None
     if header.get("key") != consolidation_key(sim.scene):
-        return "was consolidated from a different scene (blocks, materials, dt or earlier stages differ)"
+        return different
     if header.get("breaks", 1) > 0:
         return (f"was consolidated with another c_d and cut {header.get('breaks', 0):.0f} link(s) there: "
                 "this scene's c_d would have cut others")
@@ -80,11 +84,21 @@ def write_state(sim, path, stage_index, rows):
               "breaks": float(sim.acc[NBROKEN]), "cd": sim.P[:, :, CD].tolist(), "stage_index": stage_index,
               "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
               "rows": rows, "e0": sim.energy_start, "links_at_t0": sim.links_at_t0}
+    _written(path, lambda tmp: np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays))
+
+
+def copy_state(src, dst):
+    """A state file as another scene's (a copy: its header says which scene consolidated it)."""
+    _written(dst, lambda tmp: shutil.copyfile(src, tmp))
+
+
+def _written(path, write):
+    """``write(tmp)`` beside ``path``, then switched into place (a reader never sees half a state)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
     try:
-        np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays)
+        write(tmp)
         tmp.replace(path)
     finally:
         tmp.unlink(missing_ok=True)
@@ -102,6 +116,9 @@ def _load_list(z, prefix, lst, scratch):
     return lst, scratch
 
 
+BAD = ("not a readable native_model state file", "give a file written by --save-state or --consolidate-only")
+
+
 def read_header(path):
     """A state file's header (SceneError in one line when it is missing or not a state file)."""
     path = Path(path)
@@ -110,24 +127,26 @@ def read_header(path):
     try:
         with np.load(path, allow_pickle=False) as z:
             header = json.loads(str(z["header"]))
-    except Exception as exc:           # truncated, empty, foreign
-        raise SceneError(path, "(state)", f"not a readable native_model state file ({type(exc).__name__})",
-                         "give a file written by --save-state or --consolidate-only") from None
+    except Exception as exc:           # truncated, empty, foreign: zipfile, pickle, key and JSON errors
+        raise SceneError(path, "(state)", f"{BAD[0]} ({type(exc).__name__})", BAD[1]) from None
     if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
-        raise SceneError(path, "(state)", "not a readable native_model state file",
-                         "give a file written by --save-state or --consolidate-only")
+        raise SceneError(path, "(state)", *BAD)
     return header
 
 
+def _count_mismatch(sim, header):
+    """Why the state's element count is not the scene's (None: it is)."""
+    n = header["n_particles"]
+    return None if n == sim.scene.n_particles else f"holds {n} elements, the scene {sim.scene.n_particles}"
+
+
 def usable_state(sim, paths):
-    """The first of ``paths`` that holds this run's consolidation (``mismatch``; the same dt and element
+    """The first of ``paths`` that holds this run's consolidation (``mismatch``; the same element
     count), and why each one before it does not: (path or None, {path: why})."""
     refused = {}
     for path in paths:
         h = read_header(path)
-        why = mismatch(sim, h)
-        if why is None and (h.get("dt") != sim.dt or h.get("n_particles") != sim.scene.n_particles):
-            why = "was consolidated with another dt or element count"
+        why = mismatch(sim, h) or _count_mismatch(sim, h)
         if why is None:
             return str(path), refused
         refused[str(path)] = why
@@ -136,31 +155,24 @@ def usable_state(sim, paths):
 
 def load_state(sim, path):
     path = Path(path)
-    if not path.is_file():
-        raise SceneError(path, "(state)", "no such state file", "run the consolidation first (--save-state)")
-    bad = ("not a readable native_model state file", "give a file written by --save-state or --consolidate-only")
+    header = read_header(path)
+    why = mismatch(sim, header)
+    if why:
+        raise SceneError(sim.scene.source, "(resume)", f"the state {path} {why}",
+                         "consolidate this scene first, or resume the scene that wrote it")
     try:
-        z = np.load(path, allow_pickle=False)
-        header = json.loads(str(z["header"]))
-        if not isinstance(header, dict) or header.get("format") != STATE_FORMAT:
-            raise SceneError(path, "(state)", *bad)
-        why = mismatch(sim, header) or (None if header["dt"] == sim.dt else
-                                         "was consolidated from a different scene (blocks, materials, dt or "
-                                         "earlier stages differ)")
+        why = _count_mismatch(sim, header)
         if why:
-            raise SceneError(sim.scene.source, "(resume)", f"the state {path} {why}",
-                             "consolidate this scene first, or resume the scene that wrote it")
-        if header["n_particles"] != sim.scene.n_particles:
-            raise SceneError(path, "(state)", f"holds {header['n_particles']} elements, the scene "
-                             f"{sim.scene.n_particles}", bad[1])
-        arrays = {name: z[name] for name in z.files}
+            raise SceneError(path, "(state)", why, BAD[1])
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {name: z[name] for name in z.files}
         steps_done, e0, stage_index = int(header["steps_done"]), header["e0"], int(header["stage_index"])
         if not 0 <= stage_index < len(stages_of(sim.scene)):
-            raise SceneError(path, "(state)", f"stage {stage_index} is not a stage of the scene", bad[1])
+            raise SceneError(path, "(state)", f"stage {stage_index} is not a stage of the scene", BAD[1])
     except SceneError:
         raise
-    except Exception as exc:           # truncated, empty, foreign: zipfile, pickle, key and JSON errors
-        raise SceneError(path, "(state)", f"{bad[0]} ({type(exc).__name__})", bad[1]) from None
+    except Exception as exc:           # truncated past the header, a header without its keys
+        raise SceneError(path, "(state)", f"{BAD[0]} ({type(exc).__name__})", BAD[1]) from None
     try:
         for k, arr in sim.particles._asdict().items():
             arr[...] = arrays[f"p_{k}"]
@@ -178,7 +190,7 @@ def load_state(sim, path):
         sim.settings[S_REACH] = sim.reach      # this scene's pair reach: (1 + its c_d)(r_i + r_j) + skin
     except (KeyError, ValueError, TypeError) as exc:   # the right kind of file, the wrong shape
         raise SceneError(path, "(state)", f"does not fit this scene's arrays ({type(exc).__name__}: {exc})",
-                         bad[1]) from None
+                         BAD[1]) from None
     sim.steps_done = steps_done
     sim.energy_start = e0
     return header
