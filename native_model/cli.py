@@ -161,7 +161,7 @@ def main(argv=None):
                    help="run the stages before cutting, save the state in FILE and stop (no --out needed)")
     r.add_argument("--resume", metavar="FILE",
                    help="start from a state saved by --save-state of a scene that differs at most in "
-                        "the blade (speed, tip angle, depth, thickness; not its bevel side or contacts) "
+                        "the blade (speed, tip angle, depth, thickness, bevel side; not its contacts) "
                         "and the cutting stage")
     r.add_argument("--shared-state", metavar="FILE", nargs="+",
                    help="states other scenes consolidated: resume from the first that holds this scene's "

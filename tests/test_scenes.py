@@ -273,6 +273,35 @@ def test_a_scene_with_a_larger_c_d_resumes_from_a_consolidation_that_cut_no_link
         Simulation(sc["fig08_cd16"]).run(tmp_path / "y", resume=cut)
 
 
+def test_a_state_of_one_bevel_serves_the_others_and_the_materials_order_is_kept(tmp_path):
+    """The blade is off until the cut places it, so a state keeps the scene's own blade rows: the
+    small fig12 with its bevel at the front and on both sides (one wall more), resumed from the
+    back bevel's state, gives its own run's bits.  The same scene with its materials listed in
+    another order numbers them otherwise: its signature differs and the state is refused."""
+    import yaml
+    from native_model.run.saved_state import signature
+    base = yaml.safe_load((SMALL / "fig12_simple_soil.yaml").read_text())
+    base["stages"][0]["duration"] = 0.05
+    base["blade"]["depth"] = 0.006
+    docs = {bevel: dict(base, blade=dict(base["blade"], bevel=bevel)) for bevel in ("back", "front", "both")}
+    sc = {k: scene_from_dict(v, k) for k, v in docs.items()}
+    assert signature(sc["back"]) == signature(sc["front"]) == signature(sc["both"])
+    assert len(sc["both"].wall_tag) == len(sc["back"].wall_tag) + 1
+    state = tmp_path / "back.npz"
+    Simulation(sc["back"]).run(None, save_state=state, stop_at_cut=True)
+    for bevel in ("front", "both"):
+        own, shared = tmp_path / f"own_{bevel}", tmp_path / f"shared_{bevel}"
+        Simulation(sc[bevel]).run(own)
+        Simulation(sc[bevel]).run(shared, resume=state)
+        for name in ("timeseries.csv", "final.csv"):
+            assert (own / name).read_bytes() == (shared / name).read_bytes(), (bevel, name)
+    turned = dict(base, materials=dict(reversed(list(base["materials"].items()))))
+    other = scene_from_dict(turned, "turned")
+    assert signature(other) != signature(sc["back"])
+    with pytest.raises(SceneError, match="different scene"):
+        Simulation(other).run(tmp_path / "x", resume=state)
+
+
 def test_shared_state_resumes_where_it_holds_the_consolidation_and_consolidates_otherwise(tmp_path):
     """``run --shared-state``: a state that cut links is passed over (why, in meta.json's
     consolidation), the next one that holds the scene's consolidation is resumed from, and with none

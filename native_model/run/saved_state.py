@@ -12,6 +12,7 @@ from ..errors import SceneError
 from ..kernel import NBROKEN, S_REACH
 from ..params import CD, KT
 from ..state import grow
+from .blade import blade_walls
 from .limits import stages_of
 
 STATE_FORMAT = "native_model state 1"
@@ -21,8 +22,11 @@ def _before_cut(scene):
     """The scene as far as it shapes the state before cutting (the blade's walls' list, not its place)."""
     raw = json.loads(json.dumps(scene.raw, default=str))
     raw.pop("name", None)
-    if "blade" in raw:       # placed when the cut starts: only what shapes its walls' list counts
-        raw["blade"] = {k: raw["blade"][k] for k in ("bevel", "contacts", "material") if k in raw["blade"]}
+    # the hash sorts keys: the materials' order, which numbers them in the state, is kept beside them
+    raw["material_order"] = list(raw.get("materials", {}))
+    if "blade" in raw:       # placed when the cut starts, off until then: its walls' rows are the
+        # scene's own when a state is loaded (load_state), so its shape (bevel) does not count
+        raw["blade"] = {k: raw["blade"][k] for k in ("contacts", "material") if k in raw["blade"]}
     stages = raw.get("stages", [])
     cut = next((k for k, st in enumerate(stages) if st.get("kind") == "cutting"), len(stages))
     raw["stages"] = stages[:cut]
@@ -83,8 +87,24 @@ def write_state(sim, path, stage_index, rows):
     header = {"format": STATE_FORMAT, "signature": signature(sim.scene), "key": consolidation_key(sim.scene),
               "breaks": float(sim.acc[NBROKEN]), "cd": sim.P[:, :, CD].tolist(), "stage_index": stage_index,
               "steps_done": sim.steps_done, "dt": sim.dt, "n_particles": sim.scene.n_particles,
-              "rows": rows, "e0": sim.energy_start, "links_at_t0": sim.links_at_t0}
+              "rows": rows, "e0": sim.energy_start, "links_at_t0": sim.links_at_t0,
+              "blade_walls": blade_walls(sim).tolist()}
     _written(path, lambda tmp: np.savez(tmp, header=np.array(json.dumps(header, default=float)), **arrays))
+
+
+def _load_walls(sim, arrays, header):
+    """The state's walls into the run's, but for the blade's: the blade is off until the cut places
+    it, so its rows stay the scene's own (a state of one bevel serves another).  Other walls than the
+    scene's (their rows index the wall contacts), or a blade the state has on, do not fit."""
+    theirs = np.asarray(header.get("blade_walls", []), int)
+    kept_state = np.setdiff1d(np.arange(len(arrays["w_active"])), theirs)
+    kept = np.setdiff1d(np.arange(len(sim.walls.active)), blade_walls(sim))
+    if not np.array_equal(kept_state, kept):
+        raise ValueError(f"walls {kept_state.tolist()} besides the blade's, the scene {kept.tolist()}")
+    if np.any(arrays["w_active"][theirs] != 0):
+        raise ValueError("the state's blade is on (a state is saved before the cut)")
+    for k, arr in sim.walls._asdict().items():
+        arr[kept] = arrays[f"w_{k}"][kept_state]
 
 
 def copy_state(src, dst):
@@ -176,8 +196,7 @@ def load_state(sim, path):
     try:
         for k, arr in sim.particles._asdict().items():
             arr[...] = arrays[f"p_{k}"]
-        for k, arr in sim.walls._asdict().items():
-            arr[...] = arrays[f"w_{k}"]
+        _load_walls(sim, arrays, header)
         sim.pairs, sim.scratch = _load_list(arrays, "pr", sim.pairs, sim.scratch)
         sim.wpairs, sim.wscratch = _load_list(arrays, "wp", sim.wpairs, sim.wscratch)
         nb = len(arrays["broken_keys"])
