@@ -124,13 +124,18 @@ SEEDS = [1, 2, 3, 4, 5, 6]
 def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
     """The small cohesionless cut (poured, sphere mass as heavy as the 1 m disks, the conventions all
     three engines share: slider on the spring, tangential force at the contact point) on native,
-    YADE and LIGGGHTS: the mean draft over six packings agrees within 10 % between every two
-    engines.  One packing alone is chaotic: changing native's dt by 0.1 % moves its draft by up to
-    16 % (README), so the test compares the means, and prints every packing."""
+    YADE and LIGGGHTS over six packings: for every two engines the 95 % interval of the mean paired
+    difference of the mean draft reaches within 10 % of zero (the data do not show them to differ by
+    more than 10 %).  That is what six packings can say: the cut is chaotic (changing native's dt by
+    0.1 % moves one packing's draft by up to 16 %, README), each engine's run of a packing is close to an
+    independent draw (measured on seeds 1-6: native 0.063-0.170 N, YADE 0.087-0.144, LIGGGHTS
+    0.093-0.144, correlations -0.40 to 0.27 packing by packing), and the interval's half-width is 21 % of
+    the mean between YADE and LIGGGHTS, 50-52 % between native and either (docs/crosscheck.md).  It fails when two engines' means lie further apart than that."""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
     from postprocess.io import load_run
+    from postprocess.stats import mean_ci
     drafts = {eng: [] for eng in ENGINES}
     for seed in SEEDS:
         d = make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed,
@@ -139,13 +144,15 @@ def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
             rc, _, err = run_engine(eng, d, tmp_path)
             assert rc == 0, err
             drafts[eng].append(summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"])
-    means = {eng: float(np.mean(v)) for eng, v in drafts.items()}
     for eng, v in drafts.items():
-        print(f"{eng}: mean draft per packing {np.round(v, 3).tolist()} N, mean {means[eng]:.4g} N")
+        print(f"{eng}: mean draft per packing {np.round(v, 4).tolist()} N, mean {np.mean(v):.4g} N")
     for a in ENGINES:
         for b in ENGINES:
             if a < b:
-                assert means[a] == pytest.approx(means[b], rel=0.10), (a, b, means)
+                diff, half, _ = mean_ci(np.subtract(drafts[a], drafts[b]))
+                scale = 0.5 * (np.mean(drafts[a]) + np.mean(drafts[b]))
+                print(f"{a} - {b}: {diff:.4g} +- {half:.3g} N ({diff / scale:+.1%} +- {half / scale:.1%})")
+                assert abs(diff) - half <= 0.10 * scale, (a, b, diff, half, scale)
 
 
 def test_bonded_cut_native_vs_yade_cohfrict(tmp_path):
