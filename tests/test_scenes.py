@@ -207,9 +207,11 @@ def test_resume_from_the_consolidated_state_is_bit_identical(tmp_path):
     Simulation(scene_from_dict(d, "<tip 30>")).run(f)
     for name in ("timeseries.csv", "final.csv", "links.csv"):
         assert (e / name).read_bytes() == (f / name).read_bytes()
-    d["blade"]["bevel"] = "both"                     # five walls instead of four: another scene
+    # (a bevel on both sides, five walls instead of four, resumes too: the blade's rows stay the
+    # scene's own, test_a_state_of_one_bevel_serves_the_others...); contacts per segment are another scene
+    d["blade"]["contacts"] = "segments"
     with pytest.raises(SceneError, match="consolidated from a different scene"):
-        Simulation(scene_from_dict(d, "<both>")).run(tmp_path / "g", resume=state)
+        Simulation(scene_from_dict(d, "<segments>")).run(tmp_path / "g", resume=state)
 
 
 def test_c_d_acts_in_the_consolidation_only_through_a_link_it_cuts():
