@@ -130,7 +130,8 @@ def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
     0.1 % moves one packing's draft by up to 16 %, README), each engine's run of a packing is close to an
     independent draw (measured on seeds 1-6: native 0.063-0.170 N, YADE 0.087-0.144, LIGGGHTS
     0.093-0.144, correlations -0.40 to 0.27 packing by packing), and the interval's half-width is 21 % of
-    the mean between YADE and LIGGGHTS, 50-52 % between native and either (docs/crosscheck.md).  It fails when two engines' means lie further apart than that."""
+    the mean between YADE and LIGGGHTS, 50-52 % between native and either (docs/crosscheck.md).  It
+    fails when two engines' means lie further apart than that."""
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
