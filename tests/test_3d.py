@@ -5,10 +5,13 @@ its spin omega is -omega_y).  Tolerances are stated at each assertion; the answe
 rigid bodies with the linear laws (as tests/test_impacts.py for 2D).
 """
 import math
+import struct
 
 import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from pathlib import Path
 
@@ -356,6 +359,22 @@ def test_the_example_scene_of_docs_three_d_runs():
     res = sim.run()
     assert res.status == "ok" and res.timeseries["n_contacts"][-1] == 2
     assert sim.vsync[0, 0] > 0.0                      # the mesh moving at +0.1 m/s pulls the sphere along
+
+
+# ---------------------------------------------------------------- step 1: a new contact's share, branch-free
+@settings(max_examples=2000, deadline=None)
+@given(first_touch=st.booleans(), overlap=st.one_of(st.just(0.0), st.floats(0.0, 1e-3)),
+       v_n=st.one_of(st.just(0.0), st.floats(-10.0, 10.0)), dt=st.floats(1e-9, 1e-4),
+       v=st.floats(-10.0, 10.0))
+def test_first_touch_share_gives_the_branch_s_bits(first_touch, overlap, v_n, dt, v):
+    """kernel/contact.first_touch_share (a division for every contact, the share chosen by a
+    select) against the branch it replaced, written out here: the tangential rate a new contact
+    loads its spring with is the same float, bit for bit, on both sides of v_n dt = overlap, at a
+    zero overlap (no division by zero) and a receding or resting contact."""
+    from native_model.kernel.contact import first_touch_share
+    want = v * (overlap / (v_n * dt)) if first_touch and v_n * dt > overlap else v
+    got = v * first_touch_share(first_touch, overlap, v_n, dt)
+    assert struct.pack("<d", got) == struct.pack("<d", want)
 
 
 # ---------------------------------------------------------------- the spring turned into the tangent plane

@@ -23,6 +23,19 @@ from ..state import TOUCHING
 
 
 @njit_inline
+def first_touch_share(first_touch, overlap, v_n, dt):
+    """Step 1: the share of the step a new contact spent in contact, overlap / (v_n dt) when it
+    closed within the step (v_n dt > overlap), else 1.  The division is taken for every contact
+    and the share chosen by a select, not a branch: on a packing whose contacts open and close at
+    random (the 3D bench's FCC block, 43 % of its pairs within 1e-4 of touching) the branch went
+    either way at random; the select takes 5-6 % off the 3D bench cut's pair pass (docs/three_d.md).
+    The same bits as the branch: overlap / overlap is exactly 1, and a rate times 1.0 is the rate."""
+    den = max(v_n * dt, overlap)
+    q = overlap / den if den > 0.0 else 1.0
+    return q if first_touch else 1.0
+
+
+@njit_inline
 def compressed_contact(es_old, overlap, v_n, v_s, first_touch, dt, kn, eta_n, ks, eta_s, mu,
                        cap_dashpot, bond, fs_max):
     """Steps 1-3 for a contact of ``overlap`` > 0 (m), approach rate v_n and tangential rate v_s
@@ -30,9 +43,7 @@ def compressed_contact(es_old, overlap, v_n, v_s, first_touch, dt, kn, eta_n, ks
     bond of strength fs_max (N).  Returns (f_n, f_s, e_s, dissipated, sheared_off): the normal and
     tangential forces (N), the new spring force, the energy the dashpots and slider took (J), and
     whether the bond sheared off in this step."""
-    if first_touch:
-        if v_n * dt > overlap:
-            v_s *= overlap / (v_n * dt)
+    v_s *= first_touch_share(first_touch, overlap, v_n, dt)
     fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, eta_n)
     intact = False
     fs = 0.0
@@ -108,12 +119,10 @@ def compressed_contact_3d(ex, ey, ez, overlap, v_n, vtx, vty, vtz, first_touch, 
     """Steps 1-3 for a 3D contact: as ``compressed_contact`` with the tangential rate
     (vtx, vty, vtz) and spring (ex, ey, ez) vectors in the tangent plane.  Returns (f_n, f_t (3),
     e (3), dissipated, sheared_off)."""
-    if first_touch:
-        if v_n * dt > overlap:
-            share = overlap / (v_n * dt)
-            vtx *= share
-            vty *= share
-            vtz *= share
+    share = first_touch_share(first_touch, overlap, v_n, dt)
+    vtx *= share
+    vty *= share
+    vtz *= share
     fn, dn = normal_spring_dashpot(overlap, v_n, dt, kn, eta_n)
     intact = False
     fx = 0.0
