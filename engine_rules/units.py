@@ -2,9 +2,10 @@
 reader of timeseries.csv and final.csv (pandas, ParaView) need not guess.  The CSV headers stay as
 they are (the layout is a contract).
 
-The model is 2D: a force, an energy or a mass is that of the slab of soil the mass model stands
-for, ``out_of_plane_depth`` m deep (meta.json; the disk thickness, 42 mm for Table 3's element, or
-the element diameter for sphere mass).  Divide by it for a value per metre of blade width.
+In 2D a force, an energy or a mass is that of the slab of soil the mass model stands for,
+``out_of_plane_depth`` m deep (meta.json; the disk thickness, 42 mm for Table 3's element, or the
+element diameter for sphere mass).  Divide by it for a value per metre of blade width.  A 3D run's
+are whole (out_of_plane_depth null).
 """
 
 COLUMN_UNITS = {
@@ -17,7 +18,7 @@ COLUMN_UNITS = {
     "id": "", "material": "", "x": "m", "y": "m", "r": "m", "vx": "m/s", "vy": "m/s",
     "omega": "rad/s", "theta": "rad", "fixed": "1",
     # a 3D run's final.csv and wall forces
-    "z": "m", "vz": "m/s", "wx": "rad/s", "wy": "rad/s", "wz": "rad/s",
+    "z": "m", "vz": "m/s", "wx": "rad/s", "wy": "rad/s", "wz": "rad/s", "blade_z": "m", "blade_fz": "N",
 }
 PER_DEPTH = ("kinetic_energy", "elastic_energy", "potential_energy", "dissipated_energy", "external_work",
              "blade_fx", "blade_fy")
@@ -27,7 +28,7 @@ def units_block(columns, depth):
     """meta.json's "units": each column's unit, and the out-of-plane depth (m) that the 2D forces
     and energies are per (None: a 3D run, or a scene without a mass thickness)."""
     return {"columns": {c: COLUMN_UNITS.get(c, "") for c in columns}, "out_of_plane_depth": depth,
-            "per_depth": [c for c in columns if c in PER_DEPTH]}
+            "per_depth": [c for c in columns if c in PER_DEPTH] if depth else []}
 
 FINAL_COLUMNS = ("id", "material", "x", "y", "r", "vx", "vy", "omega", "theta", "fixed")
 # a 3D run's final.csv (x along the cut, y across, z up; the spin vector, no orientation)

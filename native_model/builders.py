@@ -279,11 +279,31 @@ def jitter_block3(x, y, z, r, jitter, seed):
     return x + reach * d[:, 0], y + reach * d[:, 1], z + reach * d[:, 2], r_new
 
 
+def blade_prism(front_x, tip_z, thickness, tip_angle_deg, height, bevel, y0, y1, ends=True):
+    """The 3D blade: the 2D tine's side view (``blade_points``, in the x-z plane) extruded from
+    y0 to y1, as triangles (T, 3, 3): two for each face along the outline, and with ``ends`` the
+    two end faces (the outline is convex: a fan from its first corner).  Without ends (a blade
+    across the whole width of a walled slab) the prism is open at y0 and y1."""
+    pts = blade_points(front_x, tip_z, thickness, tip_angle_deg, height, bevel)
+    at = lambda k, y: (pts[k % len(pts)][0], y, pts[k % len(pts)][1])
+    tris = []
+    for k in range(len(pts)):
+        tris.append((at(k, y0), at(k + 1, y0), at(k + 1, y1)))
+        tris.append((at(k, y0), at(k + 1, y1), at(k, y1)))
+    if ends:
+        for k in range(1, len(pts) - 1):
+            tris.append((at(0, y0), at(k + 1, y0), at(k, y0)))
+            tris.append((at(0, y1), at(k, y1), at(k + 1, y1)))
+    return np.array(tris, float)
+
+
 def container_planes(origin, size):
     """The 3D container: the floor and four sides as one-sided planes [(point, normal, tag)], the
-    normals into the block."""
+    normals into the block: the two ends (x) are container_side (form_links takes them away, as
+    2D's sides), the two walls across the cut (y) container_across (kept: the slab's glass walls)."""
     x0, y0, z0 = origin
     L, W, _ = size
     return [((x0, y0, z0), (0.0, 0.0, 1.0), "container_bottom"),
             ((x0, y0, z0), (1.0, 0.0, 0.0), "container_side"), ((x0 + L, y0, z0), (-1.0, 0.0, 0.0), "container_side"),
-            ((x0, y0, z0), (0.0, 1.0, 0.0), "container_side"), ((x0, y0 + W, z0), (0.0, -1.0, 0.0), "container_side")]
+            ((x0, y0, z0), (0.0, 1.0, 0.0), "container_across"),
+            ((x0, y0 + W, z0), (0.0, -1.0, 0.0), "container_across")]

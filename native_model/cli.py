@@ -67,7 +67,7 @@ def cmd_run(args):
         for flag, given in (("--consolidate-only", args.consolidate_only), ("--save-state", args.save_state),
                             ("--resume", args.resume), ("--shared-state", args.shared_state)):
             if given:
-                raise SceneError(args.scene, flag, "a 3D run has no stages to save or resume yet",
+                raise SceneError(args.scene, flag, "a 3D run cannot save or resume its state yet",
                                  f"leave {flag} out for a 3D scene")
         res = sim.run(args.out)
     else:

@@ -64,12 +64,13 @@ class TimeseriesWriter:
         self.fh.close()
 
 
-def write_final(path, rows):
+def write_final(path, rows, columns=FINAL_COLUMNS):
+    """final.csv: one row per element (2D's columns, or FINAL_COLUMNS_3D)."""
     with open(path, "w", newline="") as fh:
-        fh.write(",".join(FINAL_COLUMNS) + "\n")
+        fh.write(",".join(columns) + "\n")
         for row in rows:
             fh.write(",".join(row[c] if isinstance(row[c], str) else fmt(row[c])
-                              for c in FINAL_COLUMNS) + "\n")
+                              for c in columns) + "\n")
 
 
 def write_meta(path, meta):

@@ -18,9 +18,15 @@ CLOSE_FRACTION = 0.008       # dt = this x the shortest dashpot time scale keeps
 DRIFT_MARGIN = 0.4           # the suggested dt: the first-order estimate, less the rows' phase (2x) and 25 %
 
 
+def centre_distances(pos, i, j):
+    """|x_j - x_i| of the pairs (i, j), in 2D (hypot) or 3D."""
+    d = pos[j] - pos[i]
+    return np.hypot(*d.T) if d.shape[1] == 2 else np.sqrt(np.einsum("ij,ij->i", d, d))
+
+
 def pair_overlap_ratios(pos, radius, i, j):
     """overlap / min(r_i, r_j) of the touching pairs among (i, j)."""
-    d = np.hypot(*(pos[j] - pos[i]).T)
+    d = centre_distances(pos, i, j)
     ov = radius[i] + radius[j] - d
     touch = ov > 0.0
     return ov[touch] / np.minimum(radius[i], radius[j])[touch]
@@ -35,11 +41,15 @@ def wall_touching(pos, radius, elements, a, b):
     return np.hypot(*(a + s[:, None] * ab - e).T) < radius[elements]
 
 
-def wall_contacts(pos, radius, elements, a, b):
-    """How many of the element-wall candidate pairs touch (segments a-b)."""
-    if len(elements) == 0:
-        return 0
-    return int(np.count_nonzero(wall_touching(pos, radius, elements, a, b)))
+def walls_touching(sim, elements, walls):
+    """Which element-wall pairs touch: 2D segments (``wall_touching``) or 3D faces (planes and
+    triangles; an element on a mesh's joint touches two of its triangles here, one in the step
+    loop)."""
+    p, W = sim.particles, sim.walls
+    if p.pos.shape[1] == 2:
+        return wall_touching(p.pos, p.radius, elements, W.a[walls], W.b[walls])
+    from .kernel3d.geometry import face_gaps
+    return face_gaps(W, p.pos, np.asarray(elements, np.int64), np.asarray(walls, np.int64)) < p.radius[elements]
 
 
 def packing_state(sim, surface=None):
@@ -48,8 +58,8 @@ def packing_state(sim, surface=None):
     n, nw = int(pr.n[0]), int(wp.n[0])
     ratio = pair_overlap_ratios(p.pos, p.radius, pr.i[:n], pr.j[:n])
     active = w.active[wp.w[:nw]] != 0 if nw else np.zeros(0, bool)
-    walls = wp.w[:nw][active]
-    n_wall = wall_contacts(p.pos, p.radius, wp.i[:nw][active], w.a[walls], w.b[walls]) if nw else 0
+    walls, elements = wp.w[:nw][active], wp.i[:nw][active]
+    n_wall = int(np.count_nonzero(walls_touching(sim, elements, walls))) if len(elements) else 0
     free = int(np.count_nonzero(p.fixed == 0))
     out = {"mean_overlap_ratio": float(ratio.mean()) if len(ratio) else 0.0,
            "max_overlap_ratio": float(ratio.max()) if len(ratio) else 0.0,
@@ -79,7 +89,7 @@ def contact_types(sim):
     n = int(pr.n[0])
     if n:
         i, j = pr.i[:n], pr.j[:n]
-        touch = np.hypot(*(p.pos[j] - p.pos[i]).T) < p.radius[i] + p.radius[j]
+        touch = centre_distances(p.pos, i, j) < p.radius[i] + p.radius[j]
         fi, fj = p.fixed[i][touch].astype(np.int64), p.fixed[j][touch].astype(np.int64)
         mi, mj = p.material[i][touch].astype(np.int64), p.material[j][touch].astype(np.int64)
         free, one = (fi == 0) | (fj == 0), fi != fj                      # one fixed: the free one first
@@ -95,7 +105,7 @@ def contact_types(sim):
         keep = (W.active[w] != 0) & (p.fixed[e] == 0)
         e, w = e[keep], w[keep]
         if len(e):
-            touch = wall_touching(p.pos, p.radius, e, W.a[w], W.b[w])
+            touch = walls_touching(sim, e, w)
             for code in np.unique(p.material[e][touch].astype(np.int64) * m
                                   + W.material[w][touch].astype(np.int64)).tolist():
                 out.add(f"{names[code // m]}-{names[code % m]}")

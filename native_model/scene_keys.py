@@ -96,12 +96,19 @@ BLOCK_3D = (
     Key("seed", "integer", "", "none", ">= 0", "the jitter's random seed"),
     _num("jitter", "-", "none", "0 to < 0.5 (with seed)", "each sphere shrunk by up to jitter x r and moved within its site"),
     Key("material", "string", "", REQUIRED, "an element material"),
-    Key("container", "mapping", "", "none", "{material}", "the floor and four sides, one-sided planes"),
+    Key("container", "mapping", "", "none", "{material, across}", "the floor and four sides, one-sided planes"),
+    Key("fixed_base", "bool", "", False, "true | false", "fix the bottom layer at form_links (the soil bin's floor)"),
+)
+
+CONTAINER_3D = (
+    Key("material", "string", "", REQUIRED, "a wall material", "the floor and the two ends (x = const)"),
+    Key("across", "string", "", "container.material", "a wall material",
+        "the two walls across the cut (y = const), kept through form_links: a glass-sided bin (mu: 0)"),
 )
 
 # the sections a 3D scene may hold (the others are 2D generators: refused by name)
 SECTIONS_3D = ("name", "dimensions", "mass", "gravity", "time", "output", "materials", "particles", "walls",
-               "block", "pairs", "links", "integrator", "tangential", "neighbor", "checks")
+               "block", "blade", "pairs", "links", "integrator", "tangential", "neighbor", "checks", "stages")
 
 CONTAINER = (
     Key("material", "string", "", REQUIRED, "a wall material"),
@@ -165,6 +172,12 @@ BLADE = (
     _num("height", "m", 0.06, "> depth", "the blade's height above its tip"),
     Key("contacts", "enum", "", "body", "body | segments", "one contact per element (body) or per segment (YADE facets)"),
     Key("bevel", "enum", "", "back", "back | front | both", "which side carries the bevel"),
+)
+
+# the 3D blade: the 2D tine's side view extruded across y (a closed prism of triangles, one body)
+BLADE_3D = tuple(k for k in BLADE if k.name != "contacts") + (
+    _num("width", "m", "the block's width", "> 0, <= the block's width",
+         "across the cut, centred on the block; the block's width: a plane-strain blade (no end faces)"),
 )
 
 _STAGE_OUT = (_num("output_every", "s", "output.every", "> 0", "rows of timeseries.csv"),
@@ -311,8 +324,11 @@ def reference_markdown():
             "### `walls` (3D): a plane", "", _table(PLANE, "walls[k]."), "",
             "### `walls` (3D): a triangle mesh", "", _table(MESH, "walls[k]."), "",
             "### `block` (3D)", "", _table(BLOCK_3D, "block."), "",
-            "`block.container` (3D): `material` (**required**, a wall material): the floor z = origin and the "
-            "four sides x = origin, origin + length and y = origin, origin + width, one-sided planes.", ""]
+            "`block.container` (3D): the floor z = origin and the four sides x = origin, origin + length and "
+            "y = origin, origin + width, one-sided planes; `form_links` takes the two ends (x) away and keeps the "
+            "two walls across the cut (y):", "", _table(CONTAINER_3D, "block.container."), "",
+            "### `blade` (3D)", "", "The 2D tine's side view (x-z) extruded across y, one body of triangles "
+            "(an element touches it once); `stages` read as in 2D.", "", _table(BLADE_3D, "blade."), ""]
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -393,7 +409,10 @@ def json_schema():
         elif s.name == "block":
             props[s.name] = {"description": s.doc, "anyOf": [
                 _object(BLOCK, {"container": dict(_object(CONTAINER), description="floor and sides")}),
-                _object(BLOCK_3D, {"container": dict(_object(CONTAINER[:1]), description="floor and four sides")})]}
+                _object(BLOCK_3D, {"container": dict(_object(CONTAINER_3D), description="floor and four sides")})]}
+        elif s.name == "blade":
+            props[s.name] = {"description": s.doc + " (3D: extruded across y)",
+                             "anyOf": [_object(s.keys), _object(BLADE_3D)]}
         else:
             props[s.name] = dict(_object(s.keys), description=s.doc)
     return {"$schema": "https://json-schema.org/draft/2020-12/schema",

@@ -20,7 +20,9 @@ from . import __version__, kernel
 from .errors import SceneError
 from .materials import pair_tables
 from .params import CD, ETA_T, FT_MAX, KT
+from .output import FINAL_COLUMNS
 from .run.limits import check_budget
+from .snapshots import write_snapshot
 from .run.stages import run_stages
 from .stability import WARN_FRACTION, auto_dt, contact_bounds, lattice_bounds, limiting
 from .state import (BONDED, Particles, Walls, empty_broken, empty_pairs, empty_wall_pairs,
@@ -48,6 +50,13 @@ def link_extension(P, r_min, formed_at=0.0):
     spring = linked & np.isinf(eta) & np.isfinite(fmax)
     ext[spring] = np.minimum(cd[spring], formed_at + fmax[spring] / (kt[spring] * 2.0 * r_min))
     return float(ext[linked].max())
+
+
+def link_reach(scene, P, use_tension):
+    """How far the pair list reaches, as a fraction of r_i + r_j: 1, or 1 + link_extension with the
+    scene's form_links tolerance (2D and 3D)."""
+    tol = max([st["tolerance"] for st in scene.stages if st["kind"] == "form_links"], default=0.0)
+    return 1.0 + (link_extension(P, float(scene.r.min()), tol) if use_tension else 0.0)
 
 
 def checked_masses(scene):
@@ -198,6 +207,8 @@ class Simulation:
     stability studies; the run-time guard still stops a blow-up).
     """
 
+    final_columns = FINAL_COLUMNS
+
     def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
         self.scene = scene
         self.progress = progress
@@ -236,8 +247,7 @@ class Simulation:
                 self.walls.group[w] = 1
         self.use_tension = "maxwell_tension" in scene.laws
         self.use_rolling = "rolling_resistance" in scene.laws
-        tol = max([st["tolerance"] for st in scene.stages if st["kind"] == "form_links"], default=0.0)
-        self.reach = 1.0 + (link_extension(self.P, float(scene.r.min()), tol) if self.use_tension else 0.0)
+        self.reach = link_reach(scene, self.P, self.use_tension)
         # r_min / 2: on the cuts half the rebuilds of r_min / 4 for 4 % more pairs (a dense packing has no
         # neighbours between the first shell and the skin), measured faster on 1 and 2 threads (docs/speed.md)
         self.skin = scene.skin if scene.skin is not None else 0.5 * float(scene.r.min())
@@ -422,3 +432,6 @@ class Simulation:
     def finish_row(self):
         """The closing row of a run: force pass and measurement, no drift."""
         return self._advance(1, measure=True, drift_last=False)
+
+    def write_snapshot(self, folder, index, row):
+        write_snapshot(self, folder, index, row)

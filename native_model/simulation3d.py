@@ -23,8 +23,8 @@ from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesW
 from .result import RunResult
 from .run.limits import check_budget
 from .run.record import runaway_energy
-from .simulation import (advance_growing, checked_masses, compiled_entry, link_extension, pair_overlap_problem,
-                         rebuild_growing, time_step)
+from .simulation import (Simulation, advance_growing, checked_masses, compiled_entry, link_reach,
+                         pair_overlap_problem, rebuild_growing, time_step)
 from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
 from .snapshots import write_links, write_snapshot3
@@ -35,7 +35,12 @@ PROGRESS_EVERY = 5.0
 
 
 class Simulation3D:
-    """One 3D scene's state and its run (the same options as :class:`Simulation`)."""
+    """One 3D scene's state and its run (the same options as :class:`Simulation`).  A scene with
+    stages runs through 2D's stage runner (``run/stages.py``: consolidation, form_links, settle,
+    cutting), which reads the state through the names both engines share (particles, pairs,
+    wpairs, walls: the faces, settings, ctrl, acc, step_rows, finish_row, flush_drift)."""
+
+    final_columns = FINAL_COLUMNS_3D
 
     def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
         self.scene = scene
@@ -62,7 +67,10 @@ class Simulation3D:
                                 scene.face_vel, scene.wall_material, scene.face_body)
         self.use_tension = "maxwell_tension" in scene.laws
         self.use_rolling = "rolling_resistance" in scene.laws
-        self.reach = 1.0 + (link_extension(self.P, float(scene.r.min())) if self.use_tension else 0.0)
+        for w, tag in enumerate(scene.wall_tag):
+            if tag == "blade":                 # placed and switched on by the cutting stage
+                self.faces.active[w] = 0
+        self.reach = link_reach(scene, self.P, self.use_tension)
         self.skin = scene.skin if scene.skin is not None else 0.5 * float(scene.r.min())
         cap = 16 * n + 16
         self.pairs, self.scratch = empty_pairs3(cap), empty_pairs3(cap)
@@ -91,6 +99,8 @@ class Simulation3D:
         self._entry_for = None              # (step loop, buffers, entry point): simulation.compiled_entry
         self.step_seconds = 0.0
         self.energy_start = None
+        self.links_at_t0 = None             # links made at t = 0 (none in 3D yet), set by a staged run
+        self.consolidation = None
         self.snapshots = 0
         check_budget(self)
         self._rebuild_now()
@@ -150,6 +160,26 @@ class Simulation3D:
                                  "move the element off the wall, or raise checks.initial_overlap_tolerance")
 
     # ------------------------------------------------------------ queries
+    @property
+    def walls(self):
+        """The wall faces (the stage runner's name for 2D's segments)."""
+        return self.faces
+
+    @property
+    def external_work(self):
+        return float(self.acc[K.WORK])
+
+    step_rows = Simulation.step_rows          # one output interval (measure at its start), as 2D
+    finish_row = Simulation.finish_row
+
+    def flush_drift(self):
+        """Apply a pending drift now (before the stage runner changes a face's velocity)."""
+        if self.ctrl[K.C_PENDING_DRIFT]:
+            self._advance_pending()
+
+    def write_snapshot(self, folder, index, row):
+        write_snapshot3(self, folder, index, row["t"])
+
     def advance(self, nsteps):
         """Advance nsteps without a measured row; False on a non-finite state."""
         if self.ctrl[K.C_PENDING_DRIFT]:
@@ -233,10 +263,17 @@ class Simulation3D:
             writer.write(row)
         return gained
 
-    def run(self, out_dir=None):
-        """Run time.duration with a row every output.every; write the result layout into out_dir
-        if given.  Returns a RunResult; raises UnstableRun (after writing what there is, with
-        status "unstable") when the integration blows up."""
+    def run(self, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
+        """Run time.duration with a row every output.every, or the scene's stages; write the result
+        layout into out_dir if given.  Returns a RunResult; raises UnstableRun (after writing what
+        there is, with status "unstable") when the integration blows up.  A 3D state cannot be
+        saved or resumed yet."""
+        if save_state is not None or resume is not None or stop_at_cut:
+            raise SceneError(self.scene.source, "--save-state/--resume", "a 3D run cannot save or resume its "
+                             "state yet", "run the 3D scene whole")
+        if self.scene.stages:
+            from .run.stages import run_stages
+            return run_stages(self, out_dir)
         if out_dir is None:
             return self._run(None)
         with ResultDir(out_dir, self.scene.source) as rd:

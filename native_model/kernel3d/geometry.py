@@ -3,6 +3,8 @@ normal, for planes (one-sided) and mesh triangles (the closest point, C. Ericson
 Collision Detection, 2005, sec. 5.1.5: the Voronoi regions of the vertices, edges and face)."""
 import math
 
+import numpy as np
+
 from ..jit import njit
 from .state import PLANE
 
@@ -67,3 +69,14 @@ def face_gap(faces, w, px, py, pz):
     if d == 0.0:
         return 0.0, -faces.normal[w, 0], -faces.normal[w, 1], -faces.normal[w, 2]
     return d, dx / d, dy / d, dz / d
+
+
+@njit
+def face_gaps(faces, pos, elements, walls):
+    """The centre-face distances of element-face pairs (elements[k], walls[k]), as face_gap (for
+    the checks and the stages outside the step loop)."""
+    out = np.empty(elements.shape[0])
+    for k in range(elements.shape[0]):
+        e = elements[k]
+        out[k] = face_gap(faces, walls[k], pos[e, 0], pos[e, 1], pos[e, 2])[0]
+    return out

@@ -6,25 +6,36 @@ from .. import kernel
 from ..params import KN, KR, KS
 
 
+def _segment_gap(W, w, c):
+    a, b = W.a[w], W.b[w]
+    ab = b - a
+    t = min(max(float((c - a) @ ab / (ab @ ab)), 0.0), 1.0) if ab @ ab > 0 else 0.0
+    return float(np.hypot(*(c - a - t * ab)))
+
+
 def wall_contact_energy(sim, walls):
-    """Spring energy (J) of the element contacts with the given walls: normal, tangential, rolling."""
+    """Spring energy (J) of the element contacts with the given walls: normal, tangential, rolling
+    (2D segments or 3D faces; the 3D springs are vectors)."""
     p, wp, W = sim.particles, sim.wpairs, sim.walls
     n = wp.n[0]
     sel = np.isin(wp.w[:n], np.asarray(walls, np.int64))
+    three = p.pos.shape[1] == 3
+    if three:
+        from ..kernel3d.geometry import face_gap
     e = 0.0
     for k in np.flatnonzero(sel):
         i, w = int(wp.i[k]), int(wp.w[k])
-        a, b, c = W.a[w], W.b[w], p.pos[i]
-        ab = b - a
-        t = min(max(float((c - a) @ ab / (ab @ ab)), 0.0), 1.0) if ab @ ab > 0 else 0.0
-        overlap = p.radius[i] - float(np.hypot(*(c - a - t * ab)))
+        gap = face_gap(W, w, *p.pos[i])[0] if three else _segment_gap(W, w, p.pos[i])
+        overlap = p.radius[i] - gap
         vals = sim.PW[p.material[i], W.material[w]]
+        es2, mr2 = (float(wp.es[k] @ wp.es[k]), float(wp.mr[k] @ wp.mr[k])) if three else (wp.es[k] ** 2,
+                                                                                          wp.mr[k] ** 2)
         if overlap > 0:
             e += 0.5 * vals[KN] * overlap * overlap
-        if wp.es[k] != 0.0 and vals[KS] > 0:
-            e += 0.5 * wp.es[k] ** 2 / vals[KS]
-        if wp.mr[k] != 0.0 and vals[KR] > 0:
-            e += 0.5 * wp.mr[k] ** 2 / vals[KR]
+        if es2 != 0.0 and vals[KS] > 0:
+            e += 0.5 * es2 / vals[KS]
+        if mr2 != 0.0 and vals[KR] > 0:
+            e += 0.5 * mr2 / vals[KR]
     return float(e)
 
 
@@ -44,11 +55,13 @@ def fix_base(sim):
     a radius of the floor) become fixed, at rest.  Their energy leaves the budget."""
     blk = sim.scene.block
     p = sim.particles
-    y0, r = blk["origin"][1], blk["radius"]
-    sel = (p.fixed == 0) & (p.pos[:, 1] - p.radius < y0 + 0.5 * r)
+    up = p.pos.shape[1] - 1                   # y in 2D, z in 3D
+    y0, r = blk["origin"][up], blk["radius"]
+    sel = (p.fixed == 0) & (p.pos[:, up] - p.radius < y0 + 0.5 * r)
     g = sim.scene.gravity
+    spin2 = p.omega[sel] ** 2 if p.omega.ndim == 1 else np.sum(p.omega[sel] ** 2, axis=1)
     removed = float(np.sum(0.5 * p.mass[sel] * np.sum(p.vel[sel] ** 2, axis=1)
-                           + 0.5 * p.inertia[sel] * p.omega[sel] ** 2
+                           + 0.5 * p.inertia[sel] * spin2
                            - p.mass[sel] * (p.pos[sel] @ g)))
     p.fixed[sel] = 1
     p.inv_mass[sel] = 0.0

@@ -3,6 +3,7 @@ touching pair of tension-capable elements, and what the cut did to them."""
 import numpy as np
 
 from ..params import CD, KT
+from ..sanity import centre_distances
 from ..state import BONDED, BROKEN
 
 
@@ -12,7 +13,7 @@ def form_links(sim, tolerance):
     p, pr = sim.particles, sim.pairs
     n = pr.n[0]
     i, j = pr.i[:n], pr.j[:n]
-    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+    d = centre_distances(p.pos, i, j)
     sr = p.radius[i] + p.radius[j]
     kt = sim.P[p.material[i], p.material[j], 5]
     sel = (d <= (1.0 + tolerance) * sr) & (kt > 0) & ((pr.flags[:n] & BROKEN) == 0)
@@ -46,7 +47,7 @@ def link_at_start(sim, chosen, reach):
     n = pr.n[0]
     i, j = pr.i[:n].astype(np.int64), pr.j[:n].astype(np.int64)
     mi, mj = p.material[i], p.material[j]
-    d = np.hypot(*(p.pos[j] - p.pos[i]).T)
+    d = centre_distances(p.pos, i, j)
     sr = p.radius[i] + p.radius[j]
     sel = chosen(i, j, mi, mj) & (d <= reach(mi, mj, sr)) & (sim.P[mi, mj, KT] > 0)
     pr.flags[:n][sel] |= BONDED

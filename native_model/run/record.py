@@ -7,7 +7,6 @@ import numpy as np
 
 from ..output import TIMESERIES_COLUMNS, TimeseriesWriter
 from ..sanity import OVERLAP_LIMIT, contact_types, max_pair_overlap
-from ..snapshots import write_snapshot
 from .blade import BladeTrack
 
 PROGRESS_EVERY = 5.0       # s between progress lines
@@ -88,7 +87,7 @@ class Recorder:
         if self.writer:
             self.writer.write(row)
         if snap and self.out is not None:
-            write_snapshot(sim, self.out / "snapshots", self.snapshots, row)
+            sim.write_snapshot(self.out / "snapshots", self.snapshots, row)
             self.snapshots += 1
         if gained:
             return self.fail(gained)

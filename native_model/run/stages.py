@@ -16,8 +16,8 @@ from ..output import TIMESERIES_COLUMNS, ResultDir, write_final, write_meta
 from ..result import RunResult
 from ..sanity import energy_residual, energy_warning, packing_state
 from ..snapshots import write_links
-from engine_rules.units import FINAL_COLUMNS, out_of_plane_depth, units_block
-from .blade import BLADE_COLUMNS, BlockGone, block_surface, cutting_duration, place_blade, set_blade_speed
+from engine_rules.units import out_of_plane_depth, units_block
+from .blade import BlockGone, blade_columns, block_surface, cutting_duration, place_blade, set_blade_speed, up_axis
 from .boundaries import fix_base, remove_walls
 from .limits import stages_of
 from .links import crack_count, form_links, link_element_pairs, link_keys, link_material_pairs
@@ -45,7 +45,7 @@ def run_stages(sim, out_dir=None, save_state=None, resume=None, stop_at_cut=Fals
 
 def block_height(sim):
     scene = sim.scene
-    return block_surface(sim) - scene.block["origin"][1] if scene.block else None
+    return block_surface(sim) - scene.block["origin"][up_axis(sim)] if scene.block else None
 
 
 def links_at_t0(sim):
@@ -88,7 +88,7 @@ def start_cut(sim, rec, info):
         rec.fail(str(exc))
         return None
     info.update(blade_x0=x0, tip_y=y, surface=y + scene.blade["depth"])
-    floor = scene.block["origin"][1] + scene.block["radius"]
+    floor = scene.block["origin"][up_axis(sim)] + scene.block["radius"]
     if y < floor:      # the block settled lower than the depth asks for
         warn_during_run(sim, f"the blade's tip starts {1e3 * (floor - y):.3g} mm below the block's bottom "
                         f"layer (surface {1e3 * info['surface']:.4g} mm, depth {1e3 * scene.blade['depth']:.4g} "
@@ -149,7 +149,7 @@ def last_row(sim, rec, st, snap):
 
 def _run(sim, out, save_state, resume, stop_at_cut):
     scene = sim.scene
-    columns = TIMESERIES_COLUMNS + ("stage",) + (BLADE_COLUMNS if scene.blade is not None else ())
+    columns = TIMESERIES_COLUMNS + ("stage",) + (blade_columns(sim) if scene.blade is not None else ())
     stages = stages_of(scene)
     if stop_at_cut and not any(st["kind"] == "cutting" for st in stages):
         raise SceneError(scene.source, "stages", "no cutting stage to stop before", "drop --consolidate-only")
@@ -228,8 +228,8 @@ def _finish(sim, out, rec, stage_info, columns, wall, step_seconds):
     meta["step_seconds"] = step_seconds
     meta["stages"] = stage_info
     meta["columns"] = list(columns)
-    meta["units"] = units_block(columns + FINAL_COLUMNS, out_of_plane_depth(scene.mass_model, scene.thickness,
-                                                                            scene.r[~scene.fixed]))
+    depth = out_of_plane_depth(scene.mass_model, scene.thickness, scene.r[~scene.fixed]) if up_axis(sim) == 1 else None
+    meta["units"] = units_block(columns + sim.final_columns, depth)
     cut = [st for st in stage_info if st["kind"] == "cutting" and "packing_before" in st]
     meta["packing"] = dict(cut[0].pop("packing_before") if cut else packing_state(sim, block_height(sim)),
                            at="before the cut" if cut else "end")
@@ -239,7 +239,7 @@ def _finish(sim, out, rec, stage_info, columns, wall, step_seconds):
                 soil_density=float(scene.materials[scene.block["material"]].get("density", 0.0))
                 if scene.block else None)
     if out is not None:
-        write_final(out / "final.csv", sim.final_rows())
+        write_final(out / "final.csv", sim.final_rows(), sim.final_columns)
         write_links(sim, out / "links.csv")
         write_meta(out / "meta.json", meta)
     ts = {c: np.array(rec.column(c)) for c in columns}

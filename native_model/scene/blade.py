@@ -20,7 +20,7 @@ def parse_blade(v, ctx, out):
     mat = material_ref(v["material"], "blade.material", ctx, out)
     if out["materials"][v["material"]].get("kt", 0.0) > 0:
         ctx.fail(f"materials.{v['material']}.kt", "a wall material carries no tension", "remove kt")
-    info = {"material": v["material"],
+    info = {"material": v["material"], "bevel": v.get("bevel", "back"),
             "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
             "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
             "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
@@ -28,25 +28,8 @@ def parse_blade(v, ctx, out):
             "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
             "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
             "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
-    if info["tip_angle"] >= 90:
-        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg is not a tip angle", "give degrees below 90")
-    info["bevel"] = v.get("bevel", "back")
-    if info["bevel"] not in builders.BEVELS:
-        ctx.fail("blade.bevel", f"{info['bevel']!r} is not a side of the blade",
-                 "use back (vertical front face, default), front (the bevel faces the soil) or both")
-    bevel = builders.bevel_length(info["thickness"], info["tip_angle"], info["bevel"])
-    if bevel >= info["height"]:
-        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg makes a bevel {bevel:.3g} m long, longer than the "
-                 f"blade ({info['height']:g} m)",
-                 f"give tip_angle > {math.degrees(math.atan(info['thickness'] / info['height'])):.3g} deg "
-                 "or a taller blade (blade.height)")
     blk = out["block"]
-    if info["depth"] >= blk["size"][1]:
-        ctx.fail("blade.depth", f"{info['depth']:g} m is not less than the block's height {blk['size'][1]:g} m: "
-                 "the tip would run below the floor", f"give a depth below {blk['size'][1]:g} m")
-    if info["height"] <= info["depth"]:
-        ctx.fail("blade.height", f"{info['height']:g} m does not reach above the soil (depth {info['depth']:g} m)",
-                 "give a blade taller than the cutting depth")
+    check_blade_shape(info, ctx, blk["size"][1])
     top = blk["origin"][1] + blk["size"][1]
     front = blk["origin"][0] - info["start_gap"]
     segs = builders.blade_polygon(front, top - info["depth"], info["thickness"], info["tip_angle"],
@@ -58,3 +41,25 @@ def parse_blade(v, ctx, out):
     info["contacts"] = contacts
     add_walls(out, [(a, b, "blade") for a, b in segs], mat, body="blade" if contacts == "body" else None)
     out["blade"] = info
+
+
+def check_blade_shape(info, ctx, block_height):
+    """The tine's outline makes sense: a tip angle below 90 deg, a known bevel shorter than the
+    blade, a depth within the block and a blade that reaches above the soil (2D and 3D)."""
+    if info["tip_angle"] >= 90:
+        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg is not a tip angle", "give degrees below 90")
+    if info["bevel"] not in builders.BEVELS:
+        ctx.fail("blade.bevel", f"{info['bevel']!r} is not a side of the blade",
+                 "use back (vertical front face, default), front (the bevel faces the soil) or both")
+    bevel = builders.bevel_length(info["thickness"], info["tip_angle"], info["bevel"])
+    if bevel >= info["height"]:
+        ctx.fail("blade.tip_angle", f"{info['tip_angle']:g} deg makes a bevel {bevel:.3g} m long, longer than the "
+                 f"blade ({info['height']:g} m)",
+                 f"give tip_angle > {math.degrees(math.atan(info['thickness'] / info['height'])):.3g} deg "
+                 "or a taller blade (blade.height)")
+    if info["depth"] >= block_height:
+        ctx.fail("blade.depth", f"{info['depth']:g} m is not less than the block's height {block_height:g} m: "
+                 "the tip would run below the floor", f"give a depth below {block_height:g} m")
+    if info["height"] <= info["depth"]:
+        ctx.fail("blade.height", f"{info['height']:g} m does not reach above the soil (depth {info['depth']:g} m)",
+                 "give a blade taller than the cutting depth")

@@ -46,8 +46,15 @@ class Scene3:
     skin: Optional[float] = None
     initial_overlap_tolerance: float = 1.0e-3
     snapshot_every: Optional[float] = None
+    wall_tag: List[str] = field(default_factory=list)    # one per face: "", container_bottom, container_side,
+    #                                                        container_across, blade
     block: Optional[dict] = None        # the generated block's info (fcc: its lattice bound applies)
-    stages: List[dict] = field(default_factory=list)      # none yet: a 3D run is one stage of time.duration
+    blade: Optional[dict] = None        # the blade's info (its faces are the "blade" tagged ones)
+    stages: List[dict] = field(default_factory=list)      # none: one stage of time.duration (run/stages.py)
+    roots: Optional[dict] = None        # none yet in 3D
+    initial_links: List[Tuple[str, str]] = field(default_factory=list)
+    initial_link_pairs: List[Tuple[int, int]] = field(default_factory=list)
+    thickness: Optional[float] = None   # a sphere has its own mass: no out-of-plane depth
     raw: dict = field(default_factory=dict, repr=False)
     mass_model: str = "sphere"
     dimensions: int = 3

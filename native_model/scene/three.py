@@ -6,8 +6,9 @@ soil) and ``{kind: mesh, file: PATH.stl, material, velocity}`` (a triangle mesh 
 its path relative to the scene file; one contact per element per mesh).  Axes: x along the cut, y
 across, z up.  The mass model is the solid sphere.  The 2D sections that carry over (time, output,
 materials, pairs, links, integrator, tangential, neighbor, checks) are parsed by 2D's own parsers;
-a ``block`` is an FCC lattice (jittered or not) in a container of planes; the other generators
-(roots, blade, stages) are 2D's only so far and refused by name.
+a ``block`` is an FCC lattice (jittered or not) in a container of planes; a ``blade`` is the 2D
+tine's side view extruded across y (``builders.blade_prism``); ``stages`` are 2D's.  Roots are 2D's
+only so far and refused by name.
 """
 import math
 import warnings
@@ -20,8 +21,9 @@ from ..kernel3d.state import PLANE, TRIANGLE
 from .checks import Checks, MIN_WALL_LENGTH, check_run_time, check_seed, material_ref, parse_sections
 from . import checks as limits
 from .model3d import Scene3
+from .blade import check_blade_shape
 from .sections import (particle_common, parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
-                       parse_neighbor, parse_output, parse_pairs, parse_tangential, parse_time)
+                       parse_neighbor, parse_output, parse_pairs, parse_stages, parse_tangential, parse_time)
 
 PARTICLE_KEYS_3D = K.names(K.PARTICLE_3D)
 NOT_YET_3D = tuple(s.name for s in K.SECTIONS if s.name not in K.SECTIONS_3D)
@@ -106,7 +108,7 @@ def parse_walls3(v, ctx, out):
     if not isinstance(v, list):
         ctx.fail("walls", "must be a list", "list walls as {kind: plane, point, normal, material} or "
                  "{kind: mesh, file, material}")
-    kind, a, b, c, nrm, vel, mat, body, names = [], [], [], [], [], [], [], [], []
+    kind, a, b, c, nrm, vel, mat, body, names, tags = [], [], [], [], [], [], [], [], [], []
     base = Path(out.get("_source_dir", "."))
     for k, w in enumerate(v):
         key = f"walls[{k}]"
@@ -137,6 +139,7 @@ def parse_walls3(v, ctx, out):
             vel.append(v3)
             mat.append(m)
             body.append(k)
+            tags.append("")
             names.append(f"{key} (plane)")
             continue
         if not isinstance(w["file"], str) or not w["file"].strip():
@@ -159,12 +162,13 @@ def parse_walls3(v, ctx, out):
             vel.append(v3)
             mat.append(m)
             body.append(k)
+            tags.append("")
         names.append(f"{key} (mesh {w['file']}, {len(tri)} triangles)")
     W = len(kind)
     arr = lambda x: np.array(x, float).reshape(W, 3)
     out.update(face_kind=np.array(kind, np.uint8), face_a=arr(a), face_b=arr(b), face_c=arr(c),
                face_normal=arr(nrm), face_vel=arr(vel), wall_material=np.array(mat, np.int32),
-               face_body=np.array(body, np.int64), wall_names=names)
+               face_body=np.array(body, np.int64), wall_names=names, wall_tag=tags)
 
 
 def parse_block3(v, ctx, out):
@@ -209,22 +213,84 @@ def parse_block3(v, ctx, out):
     out["material"] = np.concatenate([out["material"], np.full(len(x), mat, np.int32)])
     out["fixed"] = np.concatenate([out["fixed"], np.zeros(len(x), bool)])
     info["elements"] = [n0, len(out["r"])]
+    fb = v.get("fixed_base", False)
+    if not isinstance(fb, bool):
+        ctx.fail("block.fixed_base", f"must be true or false, got {fb!r}", "write fixed_base: true")
+    info["fixed_base"] = fb
     if "container" in v:
-        c = ctx.mapping(v["container"], "block.container", ("material",), ("material",))
-        cmat = material_ref(c["material"], "block.container.material", ctx, out)
-        if out["materials"][c["material"]].get("kt", 0.0) > 0.0:
-            ctx.fail(f"materials.{c['material']}.kt", "a wall material carries no tension", "remove kt")
+        c = ctx.mapping(v["container"], "block.container", K.names(K.CONTAINER_3D), K.required(K.CONTAINER_3D))
+        mats = {}
+        for role in ("material", "across"):
+            name = c.get(role, c["material"])
+            mats[role] = material_ref(name, f"block.container.{role}", ctx, out)
+            if out["materials"][name].get("kt", 0.0) > 0.0:
+                ctx.fail(f"materials.{name}.kt", "a wall material carries no tension", "remove kt")
         for point, normal, tag in builders.container_planes(origin, size):
-            body = len(out["wall_names"])
-            out["face_kind"] = np.append(out["face_kind"], np.uint8(PLANE))
-            for key, val in (("face_a", point), ("face_b", point), ("face_c", point), ("face_normal", normal),
-                             ("face_vel", (0.0, 0.0, 0.0))):
-                out[key] = np.vstack([out[key], np.array(val, float)[None]])
-            out["wall_material"] = np.append(out["wall_material"], np.int32(cmat))
-            out["face_body"] = np.append(out["face_body"], body)
-            out["wall_names"].append(f"block.container ({tag} plane {body})")
-        info["container"] = {"material": c["material"]}
+            add_face3(out, PLANE, (point, point, point), normal, mats["across" if tag == "container_across" else
+                                                                      "material"], tag,
+                      f"block.container ({tag} plane {len(out['wall_names'])})")
+        info["container"] = {"material": c["material"], "across": c.get("across", c["material"])}
     out["block"] = info
+
+
+def add_face3(out, kind, corners, normal, material, tag, name=None, body=None):
+    """Append one face (a plane: its point three times) to the scene's face arrays; a new wall
+    entry named ``name``, or a face of the entry ``body``."""
+    if body is None:
+        body = len(out["wall_names"])
+        out["wall_names"].append(name)
+    out["face_kind"] = np.append(out["face_kind"], np.uint8(kind))
+    for key, val in zip(("face_a", "face_b", "face_c"), corners):
+        out[key] = np.vstack([out[key], np.array(val, float)[None]])
+    out["face_normal"] = np.vstack([out["face_normal"], np.array(normal, float)[None]])
+    out["face_vel"] = np.vstack([out["face_vel"], np.zeros((1, 3))])
+    out["wall_material"] = np.append(out["wall_material"], np.int32(material))
+    out["face_body"] = np.append(out["face_body"], body)
+    out["wall_tag"].append(tag)
+    return body
+
+
+def parse_blade3(v, ctx, out):
+    """The 3D blade: the 2D tine's outline extruded across the block (one body of triangles),
+    laid at the block's top for now (the cutting stage places it on the consolidated surface)."""
+    if "block" not in out:
+        ctx.fail("blade", "needs a block to cut", "add a block section")
+    ctx.mapping(v, "blade", K.names(K.BLADE_3D), K.required(K.BLADE_3D))
+    mat = material_ref(v["material"], "blade.material", ctx, out)
+    if out["materials"][v["material"]].get("kt", 0.0) > 0:
+        ctx.fail(f"materials.{v['material']}.kt", "a wall material carries no tension", "remove kt")
+    blk = out["block"]
+    across = blk["size"][1]
+    info = {"material": v["material"],
+            "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
+            "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
+            "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
+            "speed": ctx.number(v["speed"], "blade.speed", 0.0, strict=True),
+            "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
+            "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
+            "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True),
+            "width": ctx.number(v.get("width", across), "blade.width", 0.0, strict=True),
+            "bevel": v.get("bevel", "back"), "contacts": "body"}
+    if info["width"] > across * (1.0 + 1e-9):
+        ctx.fail("blade.width", f"{info['width']:g} m is wider than the block ({across:g} m)",
+                 f"give a width up to {across:g} m (the block's width: a plane-strain blade)")
+    check_blade_shape(info, ctx, blk["size"][2])
+    mid = blk["origin"][1] + 0.5 * across
+    info["y"] = [mid - 0.5 * info["width"], mid + 0.5 * info["width"]]
+    info["ends"] = info["width"] < across * (1.0 - 1e-9)
+    tris = blade_triangles(info, blk["origin"][0] - info["start_gap"], blk["origin"][2] + blk["size"][2] - info["depth"])
+    body = None
+    for t in tris:
+        nrm = np.cross(t[1] - t[0], t[2] - t[0])
+        body = add_face3(out, TRIANGLE, t, nrm / np.linalg.norm(nrm), mat, "blade",
+                         f"blade ({len(tris)} triangles)" if body is None else None, body)
+    out["blade"] = info
+
+
+def blade_triangles(info, front_x, tip_z):
+    """The blade's triangles with its front face at front_x and its tip at tip_z."""
+    return builders.blade_prism(front_x, tip_z, info["thickness"], info["tip_angle"], info["height"], info["bevel"],
+                                info["y"][0], info["y"][1], info["ends"])
 
 
 SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them equal)
@@ -238,12 +304,14 @@ SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them
     "particles": (parse_particles3, False),
     "walls": (parse_walls3, False),
     "block": (parse_block3, False),
+    "blade": (parse_blade3, False),
     "pairs": (parse_pairs, False),
     "links": (parse_links, False),
     "integrator": (parse_integrator, False),
     "tangential": (parse_tangential, False),
     "neighbor": (parse_neighbor, False),
     "checks": (parse_checks, False),
+    "stages": (parse_stages, False),
 }
 
 
@@ -256,9 +324,14 @@ def scene3_from_dict(data, source="<dict>"):
                      "list the particles and walls of a 3D scene (generators come with the 3D scenes)")
         if key not in SECTIONS_3D:
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS_3D)}")
-    out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent)}
+    out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent), "wall_tag": []}
     parse_sections(SECTIONS_3D, data, ctx, out, "docs/scene_reference.md")
-    check_run_time(out, ctx, or_stages=False)
+    if not out.get("stages"):
+        check_run_time(out, ctx, or_stages=True)
+    elif "duration" in out:
+        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
+    out.setdefault("duration", None)
+    out.setdefault("output_every", None)
     out.pop("_source_dir")
     for k in ("thickness", "mass_model", "initial_links"):
         out.pop(k, None)

@@ -1,0 +1,198 @@
+"""The 3D engine's stages (consolidation, form_links, settle, cutting) and its blade, checked against
+what each stage must do, computed independently of the engine: the links form_links makes against
+a brute-force search over every pair, the fixed base against the geometry, the blade's prism against
+its outline (a closed surface enclosing outline area x width), the blade force column against the
+work the energy budget books, and the energy budget itself across the stages.
+
+Axes: x along the cut, y across, z up.
+"""
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from native_model import SceneError, Simulation3D, scene_from_dict
+from native_model import builders, kernel
+from native_model.run.boundaries import fix_base
+from native_model.run.links import form_links
+from native_model.state import BONDED
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SOIL = {"density": 2650.0, "kn": 1200.0, "ks": 300.0, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.5,
+        "kt": 600.0, "eta_t": 1.0, "cd": 0.04}
+WALL = {"kn": 1200.0, "ks": 300.0, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.3}
+SCENE = {
+    "name": "cut3d_test", "dimensions": 3, "gravity": [0.0, 0.0, -9.81], "time": {"dt": "auto"},
+    "output": {"every": 0.005},
+    "materials": {"soil": SOIL, "wall": WALL, "glass": dict(WALL, mu=0.0)},
+    "block": {"packing": "fcc", "size": [0.03, 0.008, 0.016], "radius": 0.001, "material": "soil",
+              "jitter": 0.05, "seed": 1, "fixed_base": True, "container": {"material": "wall", "across": "glass"}},
+    "blade": {"material": "wall", "depth": 0.008, "speed": 0.8, "thickness": 0.005, "height": 0.03},
+    "stages": [{"kind": "consolidation", "duration": 0.03}, {"kind": "form_links"},
+               {"kind": "settle", "duration": 0.005}, {"kind": "cutting", "output_every": 0.002}],
+}
+
+
+def scene(**change):
+    d = copy.deepcopy(SCENE)
+    for key, val in change.items():
+        if isinstance(val, dict) and isinstance(d.get(key), dict):
+            d[key].update(val)
+        else:
+            d[key] = val
+    return scene_from_dict(d, source="<test3d-stages>")
+
+
+# ---------------------------------------------------------------- the blade's prism
+@pytest.mark.parametrize("bevel", ["back", "front", "both"])
+def test_the_blade_prism_is_a_closed_surface_enclosing_outline_area_times_width(bevel):
+    y0, y1 = 0.002, 0.027
+    tri = builders.blade_prism(0.01, 0.005, 0.005, 11.3, 0.06, bevel, y0, y1, ends=True)
+    edges = {}
+    for t in tri:
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            key = tuple(sorted((tuple(np.round(t[a], 12)), tuple(np.round(t[b], 12)))))
+            edges[key] = edges.get(key, 0) + 1
+    assert set(edges.values()) == {2}, "every edge of a closed surface is shared by two triangles"
+    # divergence theorem: |sum over triangles of a . (b x c)| / 6 is the enclosed volume (to round-off)
+    vol = abs(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
+    pts = np.array(builders.blade_points(0.01, 0.005, 0.005, 11.3, 0.06, bevel))
+    area = 0.5 * abs(np.dot(pts[:, 0], np.roll(pts[:, 1], -1)) - np.dot(pts[:, 1], np.roll(pts[:, 0], -1)))
+    assert vol == pytest.approx(area * (y1 - y0), rel=1e-9)
+    open_tri = builders.blade_prism(0.01, 0.005, 0.005, 11.3, 0.06, bevel, y0, y1, ends=False)
+    assert len(open_tri) == 2 * len(pts), "without ends: two triangles a face along the outline"
+
+
+def test_a_plane_strain_blade_spans_the_block_and_a_narrow_one_is_centred_with_ends():
+    s = scene()
+    faces = [k for k, t in enumerate(s.wall_tag) if t == "blade"]
+    ys = np.concatenate([s.face_a[faces, 1], s.face_b[faces, 1], s.face_c[faces, 1]])
+    assert (ys.min(), ys.max()) == pytest.approx((0.0, 0.008), abs=1e-15)
+    assert len(faces) == 8 and not s.blade["ends"]          # four faces along the outline, open ends
+    n = scene(blade={"width": 0.004})
+    faces = [k for k, t in enumerate(n.wall_tag) if t == "blade"]
+    ys = np.concatenate([n.face_a[faces, 1], n.face_b[faces, 1], n.face_c[faces, 1]])
+    assert (ys.min(), ys.max()) == pytest.approx((0.002, 0.006), abs=1e-15)
+    assert len(faces) == 12 and n.blade["ends"]
+    assert len(set(n.face_body[faces].tolist())) == 1, "the blade is one body: an element touches it once"
+
+
+# ---------------------------------------------------------------- form_links and the fixed base
+def test_form_links_in_3d_links_exactly_the_pairs_a_brute_force_search_finds():
+    sim = Simulation3D(scene())
+    sim.settings[kernel.S_FORM] = 0.0           # as the consolidation stage: no link forms on contact
+    sim.advance(300)                            # let the jittered lattice move a little
+    sim.flush_drift()
+    sim._rebuild_now()
+    tol = 0.02
+    made = form_links(sim, tol)
+    p = sim.particles
+    n = len(p.radius)
+    i, j = np.triu_indices(n, 1)
+    d = np.linalg.norm(p.pos[j] - p.pos[i], axis=1)
+    want = {(a, b) for a, b in zip(i[d <= (1 + tol) * (p.radius[i] + p.radius[j])].tolist(),
+                                   j[d <= (1 + tol) * (p.radius[i] + p.radius[j])].tolist())}
+    pr = sim.pairs
+    m = int(pr.n[0])
+    sel = (pr.flags[:m] & BONDED) != 0
+    got = set(zip(pr.i[:m][sel].tolist(), pr.j[:m][sel].tolist()))
+    assert got == want and made == len(want) > 0
+    # each link is stress-free: its rest gap is the gap now (never negative)
+    gap = np.linalg.norm(p.pos[pr.j[:m][sel]] - p.pos[pr.i[:m][sel]], axis=1) - p.radius[pr.i[:m][sel]] \
+        - p.radius[pr.j[:m][sel]]
+    assert np.allclose(pr.sep[:m][sel], np.maximum(gap, 0.0), rtol=0, atol=1e-18)
+
+
+def test_the_fixed_base_in_3d_is_the_bottom_layer_and_leaves_the_budget():
+    sim = Simulation3D(scene())
+    p = sim.particles
+    z = p.pos[:, 2].copy()
+    low = (z - p.radius) < 0.5e-3
+    assert fix_base(sim) == int(low.sum()) > 0
+    assert np.array_equal(p.fixed.astype(bool), low) and np.all(p.inv_mass[low] == 0)
+    # FCC of r = 1 mm in a box 30 x 8 mm: the bottom layer of the cubic cell holds two sites a cell
+    a = 2.0 * np.sqrt(2.0) * 1e-3
+    nx, ny = int(np.floor((0.03 - 2e-3) / a)) + 2, int(np.floor((0.008 - 2e-3) / a)) + 2
+    xs = np.concatenate([np.arange(nx) * a, np.arange(nx) * a + a / 2]) + 1e-3
+    ys = np.concatenate([np.arange(ny) * a, np.arange(ny) * a + a / 2]) + 1e-3
+    count = sum(int((xs[k * nx:(k + 1) * nx] <= 0.03 - 1e-3 + 1e-15).sum()) *
+                int((ys[k * ny:(k + 1) * ny] <= 0.008 - 1e-3 + 1e-15).sum()) for k in (0, 1))
+    assert int(low.sum()) == count
+
+
+# ---------------------------------------------------------------- a staged 3D cut
+@pytest.fixture(scope="module")
+def staged_cut(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cut3d") / "run"
+    path = out.parent / "cut3d.yaml"
+    import yaml
+    path.write_text(yaml.safe_dump(SCENE, sort_keys=False))
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(path), "--out", str(out), "--quiet"],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return out
+
+
+def test_a_staged_3d_cut_writes_the_layout_and_closes_its_energy_budget(staged_cut):
+    meta = json.loads((staged_cut / "meta.json").read_text())
+    ts = pd.read_csv(staged_cut / "timeseries.csv")
+    final = pd.read_csv(staged_cut / "final.csv")
+    assert meta["status"] == "ok" and meta["dimensions"] == 3
+    assert [st["kind"] for st in meta["stages"]] == ["consolidation", "form_links", "settle", "cutting"]
+    assert list(ts["stage"].unique()) == ["consolidation", "settle", "cutting"]
+    assert {"blade_x", "blade_z", "blade_fx", "blade_fy", "blade_fz"} <= set(ts.columns)
+    assert list(final.columns)[:5] == ["id", "material", "x", "y", "z"]
+    assert meta["units"]["out_of_plane_depth"] is None and meta["units"]["per_depth"] == []
+    st = {s["kind"]: s for s in meta["stages"]}
+    assert st["form_links"]["links_formed"] > 0 and st["form_links"]["fixed_base_elements"] > 0
+    # the blade's tip is placed at the depth below the consolidated surface
+    cut = st["cutting"]
+    assert cut["surface"] - cut["tip_y"] == pytest.approx(0.008, rel=1e-12)
+    assert ts.loc[ts["stage"] == "cutting", "blade_z"].iloc[1] == pytest.approx(cut["tip_y"], abs=1e-12)
+    # the budget: what the walls did on the elements is what they hold and lost, to 2 %
+    assert abs(meta["energy_residual"]) < 0.02
+    # the soil resists the blade: a mean draft (minus the force on it along x) above zero
+    assert -ts.loc[ts["stage"] == "cutting", "blade_fx"].mean() > 0
+
+
+def test_the_blade_force_column_is_the_work_the_budget_books(staged_cut):
+    """At constant speed the work the blade does over the cut is -v times the sum of blade_fx dt
+    (a row's force is the impulse over its interval); the budget's external work is the kernel's
+    own sum of F.v dt (the container is still, the glass walls do no work).  The two sums differ
+    by half a step's work at each end (the kernel books a measured step's work half before and
+    half after its row): 1e-3 of the cut's work."""
+    ts = pd.read_csv(staged_cut / "timeseries.csv")
+    c = ts[ts["stage"] == "cutting"].reset_index(drop=True)
+    work = c["external_work"].iloc[-1] - c["external_work"].iloc[0]
+    pred = -0.8 * np.sum(c["blade_fx"].to_numpy()[1:] * np.diff(c["t"].to_numpy()))
+    assert work > 0 and work == pytest.approx(pred, rel=1e-3)
+
+
+# ---------------------------------------------------------------- bad input: one line, exit 2
+@pytest.mark.parametrize("change,key,words", [
+    ({"blade": {"width": 0.02}}, "blade.width", "wider than the block"),
+    ({"blade": {"depth": 0.02}}, "blade.depth", "not less than the block's height"),
+    ({"blade": {"contacts": "segments"}}, "blade", "unknown key"),
+    ({"block": {"container": {"material": "wall", "across": "nope"}}}, "block.container.across", "nope"),
+    ({"block": {"fixed_base": "yes"}}, "block.fixed_base", "true or false"),
+    ({"time": {"dt": "auto", "duration": 0.1}}, "time.duration", "beside stages"),
+])
+def test_bad_3d_stage_input_names_the_key(change, key, words):
+    with pytest.raises(SceneError) as e:
+        scene(**change)
+    assert key in str(e.value) and words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_3d_run_refuses_to_save_or_resume_its_state(tmp_path):
+    import yaml
+    path = tmp_path / "cut3d.yaml"
+    path.write_text(yaml.safe_dump(SCENE, sort_keys=False))
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(path), "--out", str(tmp_path / "o"),
+                        "--save-state", str(tmp_path / "s.npz")], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 2 and "--save-state" in p.stderr and len(p.stderr.strip().splitlines()) == 1
