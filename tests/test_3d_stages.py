@@ -19,24 +19,14 @@ import pytest
 from native_model import SceneError, Simulation3D, scene_from_dict
 from native_model import builders, kernel
 from native_model.run.boundaries import fix_base
+from native_model.scene import read_yaml
 from native_model.run.links import form_links
 from native_model.state import BONDED
 
 ROOT = Path(__file__).resolve().parents[1]
 
-SOIL = {"density": 2650.0, "kn": 1200.0, "ks": 300.0, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.5,
-        "kt": 600.0, "eta_t": 1.0, "cd": 0.04}
-WALL = {"kn": 1200.0, "ks": 300.0, "eta_n": 0.01, "eta_s": 0.005, "mu": 0.3}
-SCENE = {
-    "name": "cut3d_test", "dimensions": 3, "gravity": [0.0, 0.0, -9.81], "time": {"dt": "auto"},
-    "output": {"every": 0.005},
-    "materials": {"soil": SOIL, "wall": WALL, "glass": dict(WALL, mu=0.0)},
-    "block": {"packing": "fcc", "size": [0.03, 0.008, 0.016], "radius": 0.001, "material": "soil",
-              "jitter": 0.05, "seed": 1, "fixed_base": True, "container": {"material": "wall", "across": "glass"}},
-    "blade": {"material": "wall", "depth": 0.008, "speed": 0.8, "thickness": 0.005, "height": 0.03},
-    "stages": [{"kind": "consolidation", "duration": 0.03}, {"kind": "form_links"},
-               {"kind": "settle", "duration": 0.005}, {"kind": "cutting", "output_every": 0.002}],
-}
+SCENE_FILE = ROOT / "scenes" / "small3d" / "slab_cut.yaml"
+SCENE = read_yaml(SCENE_FILE)
 
 
 def scene(**change):
@@ -129,11 +119,9 @@ def test_the_fixed_base_in_3d_is_the_bottom_layer_and_leaves_the_budget():
 # ---------------------------------------------------------------- a staged 3D cut
 @pytest.fixture(scope="module")
 def staged_cut(tmp_path_factory):
+    """The documented example: python -m native_model run scenes/small3d/slab_cut.yaml --out DIR."""
     out = tmp_path_factory.mktemp("cut3d") / "run"
-    path = out.parent / "cut3d.yaml"
-    import yaml
-    path.write_text(yaml.safe_dump(SCENE, sort_keys=False))
-    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(path), "--out", str(out), "--quiet"],
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(SCENE_FILE), "--out", str(out), "--quiet"],
                        cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return out
@@ -190,9 +178,6 @@ def test_bad_3d_stage_input_names_the_key(change, key, words):
 
 
 def test_a_3d_run_refuses_to_save_or_resume_its_state(tmp_path):
-    import yaml
-    path = tmp_path / "cut3d.yaml"
-    path.write_text(yaml.safe_dump(SCENE, sort_keys=False))
-    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(path), "--out", str(tmp_path / "o"),
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(SCENE_FILE), "--out", str(tmp_path / "o"),
                         "--save-state", str(tmp_path / "s.npz")], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 2 and "--save-state" in p.stderr and len(p.stderr.strip().splitlines()) == 1
