@@ -5,6 +5,7 @@ Readable with the standard library alone (YADE runs on the system Python).  A 3D
 """
 import math
 
+from .errors import SceneError
 from .kernel3d.state import PLANE
 from .params import NAMES
 
@@ -35,6 +36,9 @@ def resolved_scene3(sim):
     """A 3D scene (``dimensions: 3``) resolved: particles with x, y, z, the spin vector, mass and
     inertia; walls as planes (point, normal) and meshes (their triangles written out)."""
     s, p = sim.scene, sim.particles
+    if s.stages:                      # the adapters run one stage of a 3D scene: a staged one would lose its stages
+        raise SceneError(s.source, "stages", "a staged 3D scene cannot be resolved for YADE or LIGGGHTS yet",
+                         "run it on native, or resolve a 3D scene without stages")
     names = s.material_names
     pairs, wall_pairs = _tables(sim)
     walls = []

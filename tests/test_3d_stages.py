@@ -181,3 +181,11 @@ def test_a_3d_run_refuses_to_save_or_resume_its_state(tmp_path):
     p = subprocess.run([sys.executable, "-m", "native_model", "run", str(SCENE_FILE), "--out", str(tmp_path / "o"),
                         "--save-state", str(tmp_path / "s.npz")], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 2 and "--save-state" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_a_staged_3d_scene_is_not_resolved_for_the_adapters(tmp_path):
+    """YADE and LIGGGHTS run a 3D scene as one stage: a staged one is refused in one line."""
+    p = subprocess.run([sys.executable, "-m", "native_model", "resolve", str(SCENE_FILE), "--out",
+                        str(tmp_path / "r.json")], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 2 and "stages" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "r.json").exists()
