@@ -19,7 +19,7 @@ from ..errors import SceneError
 from . import checks
 from .blade import BLADE_CONTACTS, parse_blade
 from .block import parse_block
-from .checks import Checks, check_run_time, parse_sections
+from .checks import Checks, check_stages_or_time, parse_sections
 from .model import MASS_MODELS, Scene
 from .reader import parse_yaml, read_yaml
 from .roots import ROOT_FORMS, parse_roots
@@ -71,12 +71,7 @@ def scene_from_dict(data, source="<dict>"):
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS)}")
     out = {"thickness": None, "gravity": np.zeros(2)}
     parse_sections(SECTIONS, data, ctx, out, "README: Scene format")
-    if not out.get("stages"):
-        check_run_time(out, ctx, or_stages=True)
-    elif "duration" in out:
-        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
-    out.setdefault("duration", None)
-    out.setdefault("output_every", None)
+    check_stages_or_time(out, ctx)
     out.pop("block_first", None)
     out.pop("lattice", None)
     return Scene(source=str(source), raw=data, **out)

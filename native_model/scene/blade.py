@@ -20,14 +20,7 @@ def parse_blade(v, ctx, out):
     mat = material_ref(v["material"], "blade.material", ctx, out)
     if out["materials"][v["material"]].get("kt", 0.0) > 0:
         ctx.fail(f"materials.{v['material']}.kt", "a wall material carries no tension", "remove kt")
-    info = {"material": v["material"], "bevel": v.get("bevel", "back"),
-            "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
-            "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
-            "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
-            "speed": ctx.number(v["speed"], "blade.speed", 0.0, strict=True),
-            "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
-            "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
-            "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
+    info = blade_info(v, ctx)
     blk = out["block"]
     check_blade_shape(info, ctx, blk["size"][1])
     top = blk["origin"][1] + blk["size"][1]
@@ -41,6 +34,18 @@ def parse_blade(v, ctx, out):
     info["contacts"] = contacts
     add_walls(out, [(a, b, "blade") for a, b in segs], mat, body="blade" if contacts == "body" else None)
     out["blade"] = info
+
+
+def blade_info(v, ctx):
+    """The tine's keys of a blade section with their defaults (2D and 3D)."""
+    return {"material": v["material"], "bevel": v.get("bevel", "back"),
+            "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
+            "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
+            "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
+            "speed": ctx.number(v["speed"], "blade.speed", 0.0, strict=True),
+            "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
+            "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
+            "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True)}
 
 
 def check_blade_shape(info, ctx, block_height):

@@ -95,6 +95,16 @@ def parse_sections(sections, data, ctx, out, see, empty=("particles", "walls")):
         ctx.fail("particles", "the scene has no elements", "list particles or add a block")
 
 
+def check_stages_or_time(out, ctx):
+    """A scene runs its stages (no time.duration beside them) or one stage of time.duration."""
+    if not out.get("stages"):
+        check_run_time(out, ctx, or_stages=True)
+    elif "duration" in out:
+        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
+    out.setdefault("duration", None)
+    out.setdefault("output_every", None)
+
+
 def check_run_time(out, ctx, or_stages):
     """A run without stages needs its duration and output interval, the interval within the run."""
     tail = ", or stages" if or_stages else ""

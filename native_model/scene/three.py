@@ -18,10 +18,10 @@ import numpy as np
 
 from .. import builders, scene_keys as K
 from ..kernel3d.state import PLANE, TRIANGLE
-from .checks import Checks, MIN_WALL_LENGTH, check_run_time, check_seed, material_ref, parse_sections
+from .checks import Checks, MIN_WALL_LENGTH, check_seed, check_stages_or_time, material_ref, parse_sections
 from . import checks as limits
 from .model3d import Scene3
-from .blade import check_blade_shape
+from .blade import blade_info, check_blade_shape
 from .sections import (particle_common, parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
                        parse_neighbor, parse_output, parse_pairs, parse_stages, parse_tangential, parse_time)
 
@@ -261,16 +261,8 @@ def parse_blade3(v, ctx, out):
         ctx.fail(f"materials.{v['material']}.kt", "a wall material carries no tension", "remove kt")
     blk = out["block"]
     across = blk["size"][1]
-    info = {"material": v["material"],
-            "thickness": ctx.number(v.get("thickness", 5.0e-3), "blade.thickness", 0.0, strict=True),
-            "tip_angle": ctx.number(v.get("tip_angle", 11.3), "blade.tip_angle", 0.0, strict=True),
-            "depth": ctx.number(v["depth"], "blade.depth", 0.0, strict=True),
-            "speed": ctx.number(v["speed"], "blade.speed", 0.0, strict=True),
-            "start_gap": ctx.number(v.get("start_gap", 5.0e-3), "blade.start_gap", 0.0),
-            "ramp": ctx.number(v.get("ramp", 0.0), "blade.ramp", 0.0),
-            "height": ctx.number(v.get("height", 0.06), "blade.height", 0.0, strict=True),
-            "width": ctx.number(v.get("width", across), "blade.width", 0.0, strict=True),
-            "bevel": v.get("bevel", "back"), "contacts": "body"}
+    info = blade_info(v, ctx)
+    info.update(width=ctx.number(v.get("width", across), "blade.width", 0.0, strict=True), contacts="body")
     if info["width"] > across * (1.0 + 1e-9):
         ctx.fail("blade.width", f"{info['width']:g} m is wider than the block ({across:g} m)",
                  f"give a width up to {across:g} m (the block's width: a plane-strain blade)")
@@ -326,12 +318,7 @@ def scene3_from_dict(data, source="<dict>"):
             ctx.fail(str(key), "unknown key", f"use one of: {', '.join(SECTIONS_3D)}")
     out = {"gravity": np.zeros(3), "_source_dir": str(Path(source).parent), "wall_tag": []}
     parse_sections(SECTIONS_3D, data, ctx, out, "docs/scene_reference.md")
-    if not out.get("stages"):
-        check_run_time(out, ctx, or_stages=True)
-    elif "duration" in out:
-        ctx.fail("time.duration", "given beside stages (each stage has its duration)", "remove time.duration")
-    out.setdefault("duration", None)
-    out.setdefault("output_every", None)
+    check_stages_or_time(out, ctx)
     out.pop("_source_dir")
     for k in ("thickness", "mass_model", "initial_links"):
         out.pop(k, None)
