@@ -19,7 +19,9 @@ those ratios stands beside the engine's (columns machine_*_2_over_1 of its 2-thr
 How close the native step is to this machine's limit on each 2856-element scene: a bare linear
 kernel on the contacts of the scene's end state (benchmarks/ceiling.py, its own process), written
 to its own CSV (by default ceiling.csv beside the main one), with what each piece of the native
-contact law costs added to the bare kernel alone (benchmarks/ablation.py: columns over_bare_<piece>)."""
+contact law costs added to the bare kernel alone (benchmarks/ablation.py: columns over_bare_<piece>);
+on the two 3D scenes of the full bench, the bare sphere kernel (benchmarks/ceiling3d.py; no
+ablation columns)."""
 import csv
 import json
 import os
@@ -94,8 +96,10 @@ def machine():
     return _json_tool("benchmarks.machine", "--reps", "3")
 
 
-def ceiling(scene_file):
-    return _json_tool("benchmarks.ceiling", str(scene_file))
+def ceiling(scene_file, three=False):
+    """The native pair pass + kick against a bare kernel at the scene's end state (2D:
+    benchmarks/ceiling.py; 3D: the bare sphere kernel, benchmarks/ceiling3d.py)."""
+    return _json_tool("benchmarks.ceiling3d" if three else "benchmarks.ceiling", str(scene_file))
 
 
 def ablation(scene_file):
@@ -105,8 +109,10 @@ def ablation(scene_file):
     return {f"over_bare_{k}": v for k, v in r["over_bare"].items() if k not in ("bare", "native")}
 
 
-# the scenes timed against the bare kernel (no rolling resistance: the bare kernel has none)
+# the scenes timed against the bare kernel (no rolling resistance: the bare kernel has none); the 3D
+# ones against the bare sphere kernel, without the piece-by-piece ablation (a 2D tool)
 CEILING_CASES = ("settle_2856", "cut_bonded_2856", "cut_cohesionless_2856")
+CEILING_CASES_3D = ("settle3d_63504", "cut3d_63504")
 ABLATION_PIECES = ("arm", "materials", "new_contact", "dashpot", "energy", "dashpot+energy", "all")
 CEILING_COLUMNS = ["scene", "n", "pairs", "touching", "native_us_per_step", "bare_us_per_step", "native_over_bare",
                    "bare_element_steps_per_s"] + [f"over_bare_{k}" for k in ABLATION_PIECES]
@@ -205,11 +211,12 @@ def run_bench(out_csv, ceiling_csv, steps=2000, full=False, engines=("native", "
             else:
                 r = liggghts(scene_json, work / f"{name}_{eng}")
             runs.setdefault(eng, []).append(r)
-        if name in CEILING_CASES and "native" in engines:
+        if name in CEILING_CASES + CEILING_CASES_3D and "native" in engines:
             print(f"[bench] {name}: native step against a bare kernel ...", file=sys.stderr, flush=True)
-            bounds.append(dict(ceiling(scene_file), scene=name))
-            print(f"[bench] {name}: the bare kernel plus one piece at a time ...", file=sys.stderr, flush=True)
-            bounds[-1].update(ablation(scene_file))
+            bounds.append(dict(ceiling(scene_file, three=name in CEILING_CASES_3D), scene=name))
+            if name in CEILING_CASES:
+                print(f"[bench] {name}: the bare kernel plus one piece at a time ...", file=sys.stderr, flush=True)
+                bounds[-1].update(ablation(scene_file))
         for eng in which:
             if eng not in runs:
                 continue
