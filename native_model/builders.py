@@ -3,6 +3,8 @@
 Pure functions of explicit parameters returning arrays (SI units); the scene
 loader (scene.py) validates the YAML and calls them.
 """
+import functools
+import itertools
 import math
 
 import numpy as np
@@ -175,8 +177,8 @@ def band_roots(x, y, origin, size, diameter, spacing, orientation, first=None):
     return root
 
 
-def root_neighbour_pairs(root, x, y, reach):
-    """The element pairs (i, j), i < j, of one root each whose centres (x, y) are within
+def root_neighbour_pairs(root, x, y, reach, z=None):
+    """The element pairs (i, j), i < j, of one root each whose centres (x, y[, z]) are within
     ``reach(i, j)`` of each other: with the lattice's sites and reach 2r, the lattice
     neighbours along a root and across it (the links a root of a perfect lattice starts with)."""
     out = []
@@ -184,6 +186,8 @@ def root_neighbour_pairs(root, x, y, reach):
     for k in np.unique(root[root >= 0]):
         m = np.flatnonzero(root == k)
         d = np.hypot(x[m, None] - x[None, m], y[m, None] - y[None, m])
+        if z is not None:
+            d = np.hypot(d, np.asarray(z, float)[m, None] - np.asarray(z, float)[None, m])
         a, b = np.nonzero(np.triu(d <= reach(m[:, None], m[None, :]), 1))
         out += list(zip(m[a].tolist(), m[b].tolist()))
     return out
@@ -307,3 +311,83 @@ def container_planes(origin, size):
             ((x0, y0, z0), (1.0, 0.0, 0.0), "container_side"), ((x0 + L, y0, z0), (-1.0, 0.0, 0.0), "container_side"),
             ((x0, y0, z0), (0.0, 1.0, 0.0), "container_across"),
             ((x0, y0 + W, z0), (0.0, -1.0, 0.0), "container_across")]
+
+
+@functools.lru_cache(maxsize=None)
+def _combinations(k, m):
+    return np.array(list(itertools.combinations(range(k), m)), int).reshape(-1, m)
+
+
+def _nearest_balanced(off, n, carry, choice=4, pool=8):
+    """n of the sites at offsets ``off`` (k, dim) from a root's axis: the nearest n - choice for
+    sure, and of the next ``pool`` the subset that makes the smallest sum of squared offsets plus
+    the squared drift of the root's centre line, |carry + the chosen offsets|^2 (carry: the sum of
+    the offsets taken in the root's earlier rows), so that the root stays compact and its centre
+    line on its axis.  Returns the chosen indices; adds their offsets to carry."""
+    if n <= 0:
+        return np.zeros(0, int)
+    d2 = np.sum(off * off, axis=1)
+    order = np.argsort(d2, kind="stable")
+    sure = order[:max(0, n - choice)]
+    rest = order[len(sure):len(sure) + pool]
+    need = min(n - len(sure), len(rest))
+    base = carry + off[sure].sum(axis=0)
+    combos = _combinations(len(rest), need)                      # (C, need), in lexicographic order
+    cost = d2[rest][combos].sum(axis=1) + np.sum((base + off[rest][combos].sum(axis=1)) ** 2, axis=1)
+    chosen = np.concatenate([sure, rest[combos[int(np.argmin(cost))]]]).astype(int)   # ties: the first
+    carry += off[chosen].sum(axis=0)
+    return chosen
+
+
+def fcc_roots(x, y, z, origin, size, diameter, spacing, layout, first=None):
+    """Vertical straight roots of an FCC block's own sites (x, y, z: the sites before any jitter).
+
+    sheet: the 3D counterpart of a 2D root band, a sheet across the block's whole width at x =
+    first + k spacing: in each row of sites along x (one y, z) the sites nearest the axis plane.
+    grid: cylinders on a square grid of that spacing along and across the cut (axes at first + k
+    spacing in x, spacing / 2 + l spacing in y): in each layer of sites (one z) the sites nearest
+    the axis.  The number a row or layer takes follows the root's cross-section (the row's pitch
+    times d for a sheet, pi d^2 / 4 over the area a site holds in a layer for a cylinder), carried
+    from row to row so the root's volume is the root's own (an FCC row along x has a pitch of
+    2 sqrt(2) r: a 4 mm sheet of r = 1 mm sites takes 1 or 2 sites a row, 1.41 on average); which
+    of the nearest sites keeps the root compact and its centre line on the axis
+    (``_nearest_balanced``).  Returns the root index of every
+    site, -1 for soil."""
+    x0, y0, _ = origin
+    L, W, _ = size
+    pts = np.column_stack([np.asarray(x, float) - x0, np.asarray(y, float) - y0, np.asarray(z, float)])
+    root = np.full(len(pts), -1, int)
+    if layout == "sheet":
+        axes = [(a, None) for a in _root_axes(L, diameter, spacing, first)]
+        keys = np.round(pts[:, 1:] / (1e-6 * diameter)).astype(np.int64)
+        _, row = np.unique(keys[:, 1] * (1 << 31) + keys[:, 0], return_inverse=True)
+    else:
+        axes = [(a, b) for a in _root_axes(L, diameter, spacing, first) for b in _root_axes(W, diameter, spacing, None)]
+        _, row = np.unique(np.round(pts[:, 2] / (1e-6 * diameter)).astype(np.int64), return_inverse=True)
+    rows = []                     # each row's sites in x order, their x, and the share a root takes of it
+    for m in range(row.max() + 1):
+        idx = np.flatnonzero(row == m)
+        idx = idx[np.argsort(pts[idx, 0], kind="stable")]
+        if ay_none := (layout == "sheet"):
+            pitch = float(np.median(np.diff(pts[idx, 0]))) if len(idx) > 1 else diameter
+            share, reach = diameter / pitch, diameter + 2.0 * pitch
+        else:
+            xy = pts[idx, :2]
+            nn = float(np.sqrt(np.min(np.sum((xy[1:] - xy[0]) ** 2, axis=1)))) if len(idx) > 1 else diameter
+            share, reach = 0.25 * np.pi * diameter ** 2 / (nn * nn), diameter + 2.0 * nn   # a square layer
+        rows.append((idx, pts[idx, 0], share, reach, ay_none))
+    for k, (ax, ay) in enumerate(axes):
+        carry = np.zeros(1 if ay is None else 2)
+        owed = 0.0
+        for idx, xs, share, reach, _ in rows:
+            near = idx[np.searchsorted(xs, ax - reach):np.searchsorted(xs, ax + reach, side="right")]
+            if ay is None:
+                off = pts[near, :1] - ax
+            else:
+                near = near[np.abs(pts[near, 1] - ay) <= reach]
+                off = pts[near, :2] - np.array([ax, ay])
+            owed += share
+            n = int(math.floor(owed + 1e-9))
+            owed -= n
+            root[near[_nearest_balanced(off, n, carry)]] = k
+    return root

@@ -106,9 +106,21 @@ CONTAINER_3D = (
         "the two walls across the cut (y = const), kept through form_links: a glass-sided bin (mu: 0)"),
 )
 
+# 3D straight roots: vertical, of an FCC block's own sites (builders.fcc_roots)
+ROOTS_3D = (
+    Key("material", "string", "", REQUIRED, "an element material"),
+    _num("diameter", "m", REQUIRED, "> 0", "root diameter (a sheet's thickness)"),
+    _num("spacing", "m", REQUIRED, ">= diameter", "distance between root axes, along the cut and (grid) across it"),
+    Key("layout", "enum", "", "grid", "grid | sheet",
+        "grid: cylinders on a square grid (a root mat); sheet: sheets across the whole width (a 2D root band's 3D "
+        "counterpart)"),
+    _num("first", "m", "spacing / 2", "d/2 to the block's length - d/2", "x of the first axis from the block's origin"),
+)
+
 # the sections a 3D scene may hold (the others are 2D generators: refused by name)
 SECTIONS_3D = ("name", "dimensions", "mass", "gravity", "time", "output", "materials", "particles", "walls",
-               "block", "blade", "pairs", "links", "integrator", "tangential", "neighbor", "checks", "stages")
+               "block", "roots", "blade", "pairs", "links", "integrator", "tangential", "neighbor", "checks",
+               "stages")
 
 CONTAINER = (
     Key("material", "string", "", REQUIRED, "a wall material"),
@@ -327,6 +339,8 @@ def reference_markdown():
             "`block.container` (3D): the floor z = origin and the four sides x = origin, origin + length and "
             "y = origin, origin + width, one-sided planes; `form_links` takes the two ends (x) away and keeps the "
             "two walls across the cut (y):", "", _table(CONTAINER_3D, "block.container."), "",
+            "### `roots` (3D)", "", "Vertical straight roots of the block's own FCC sites, linked along the root "
+            "from t = 0 (the sites a root takes: docs/three_d.md).", "", _table(ROOTS_3D, "roots."), "",
             "### `blade` (3D)", "", "The 2D tine's side view (x-z) extruded across y, one body of triangles "
             "(an element touches it once); `stages` read as in 2D.", "", _table(BLADE_3D, "blade."), ""]
     return "\n".join(out).rstrip("\n") + "\n"
@@ -405,7 +419,8 @@ def json_schema():
         elif s.name == "roots":
             arch = _object(ARCHITECTURE, {"plants": dict(_object(PLANTS), description="where the plants stand")})
             straight = _object(ROOTS, {"architecture": {"const": "straight"}})
-            props[s.name] = {"description": s.doc, "anyOf": [straight, arch]}
+            props[s.name] = {"description": s.doc + " (3D: vertical roots of the FCC block's sites)",
+                             "anyOf": [straight, arch, _object(ROOTS_3D)]}
         elif s.name == "block":
             props[s.name] = {"description": s.doc, "anyOf": [
                 _object(BLOCK, {"container": dict(_object(CONTAINER), description="floor and sides")}),

@@ -189,3 +189,66 @@ def test_a_staged_3d_scene_is_not_resolved_for_the_adapters(tmp_path):
                         str(tmp_path / "r.json")], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 2 and "stages" in p.stderr and len(p.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "r.json").exists()
+
+
+# ---------------------------------------------------------------- straight roots of the FCC sites
+def _components(n, pairs):
+    parent = list(range(n))
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+    for a, b in pairs:
+        parent[find(a)] = find(b)
+    return len({find(a) for a in range(n)})
+
+
+@pytest.mark.parametrize("layout", ["grid", "sheet"])
+def test_3d_roots_have_the_root_s_volume_their_centre_line_on_the_axis_and_hang_together(layout):
+    """On a 60 x 42 x 20 mm FCC block of r = 1 mm sites, 4 mm roots 12 mm apart: each root's sites
+    hold the root's volume (pi d^2/4 or d x the width, times the height the sites span: within 3 %),
+    their mean lies on the axis (within 0.05 mm), and its links at t = 0 (lattice neighbours, 2r
+    apart) join all of its sites into one piece."""
+    size, r, d, sp = (0.06, 0.042, 0.02), 1e-3, 0.004, 0.012
+    x, y, z, _ = builders.fcc_block((0.0, 0.0, 0.0), size, r)
+    root = builders.fcc_roots(x, y, z, (0.0, 0.0, 0.0), size, d, sp, layout)
+    site = (2.0 * np.sqrt(2.0) * r) ** 3 / 4.0                       # the volume an FCC site holds
+    span = np.ptp(z) + 2.0 * np.sqrt(2.0) * r / 2.0                  # the layers' extent, a layer's pitch each
+    axes_x = 0.5 * sp + sp * np.arange(5)
+    count = int(root.max()) + 1
+    assert count == (5 * 3 if layout == "grid" else 5)
+    pairs = builders.root_neighbour_pairs(root, x, y, lambda i, j: 2.0 * r * (1.0 + 1e-6), z=z)
+    for k in range(count):
+        m = np.flatnonzero(root == k)
+        if layout == "grid":
+            ax, ay = axes_x[k // 3], 0.5 * sp + sp * (k % 3)
+            want = 0.25 * np.pi * d * d * span
+            assert abs(x[m].mean() - ax) < 5e-5 and abs(y[m].mean() - ay) < 5e-5
+        else:
+            ax = axes_x[k]
+            want = d * (np.ptp(y) + 2.0 * r) * span
+            assert abs(x[m].mean() - ax) < 5e-5
+        assert len(m) * site == pytest.approx(want, rel=0.03)
+        own = [(a, b) for a, b in pairs if root[a] == k]
+        index = {e: q for q, e in enumerate(m.tolist())}
+        assert _components(len(m), [(index[a], index[b]) for a, b in own]) == 1
+        assert np.allclose(np.sqrt((x[[a for a, _ in own]] - x[[b for _, b in own]]) ** 2
+                                   + (y[[a for a, _ in own]] - y[[b for _, b in own]]) ** 2
+                                   + (z[[a for a, _ in own]] - z[[b for _, b in own]]) ** 2), 2.0 * r)
+
+
+def test_a_3d_root_scene_links_its_roots_at_t0(tmp_path):
+    d = copy.deepcopy(SCENE)
+    d.pop("blade")
+    d["materials"]["root"] = dict(SCENE["materials"]["soil"], kt=6000.0, cd=0.125)   # the paper's c_d
+    d["roots"] = {"material": "root", "diameter": 0.004, "spacing": 0.012, "layout": "grid"}
+    d["stages"] = [{"kind": "consolidation", "duration": 0.005}]
+    s = scene_from_dict(d, source="<roots3d>")
+    assert s.roots["count"] == 2 * 1 and s.roots["elements"] > 0      # 30 x 8 mm: axes at x 6, 18 and y 6
+    names = np.array(s.material_names)[s.material]
+    assert (names == "root").sum() == s.roots["elements"]
+    res = Simulation3D(s).run(tmp_path / "o")
+    assert res.meta["links_at_t0"] == len(s.initial_link_pairs) > 0
+    assert res.status == "ok" and res.timeseries["n_links"][0] == res.meta["links_at_t0"]

@@ -102,3 +102,46 @@ def lattice_roots(v, ctx, out, mat, d, sp, orient, first):
                     "sites": "lattice" if lattice is not None else "band",
                     **straight_density(count, orient, blk, out)}
     out["initial_link_pairs"] = [(k0 + i, k0 + j) for i, j in pairs]
+
+
+def parse_roots3(v, ctx, out):
+    """3D straight roots: vertical cylinders on a square grid, or sheets across the whole width, of
+    the FCC block's own sites (``builders.fcc_roots``), every pair of one root's sites that are
+    lattice neighbours (2r apart) linked at t = 0 at its present gap."""
+    if out.get("lattice3") is None:
+        ctx.fail("roots", "needs an FCC block to grow in", "add a block section with packing: fcc")
+    if isinstance(v, dict) and v.get("architecture", "straight") != "straight":
+        ctx.fail("roots.architecture", f"{v['architecture']!r}: grown and RSML roots are 2D's only so far",
+                 "use straight roots (layout: grid or sheet) in a 3D scene")
+    ctx.mapping(v, "roots", K.names(K.ROOTS_3D), K.required(K.ROOTS_3D))
+    mat = material_ref(v["material"], "roots.material", ctx, out)
+    if "density" not in out["materials"][v["material"]]:
+        ctx.fail(f"materials.{v['material']}.density", "missing: root elements need a density",
+                 "add density (kg/m^3)")
+    d = ctx.number(v["diameter"], "roots.diameter", 0.0, strict=True)
+    sp = ctx.number(v["spacing"], "roots.spacing", 0.0, strict=True)
+    if sp < d:
+        ctx.fail("roots.spacing", f"{sp:g} m is less than the diameter {d:g} m", "space roots at least a diameter apart")
+    layout = v.get("layout", "grid")
+    if layout not in ("grid", "sheet"):
+        ctx.fail("roots.layout", f"unknown layout {layout!r}", "use grid (cylinders) or sheet (across the width)")
+    blk = out["block"]
+    L, W, H = blk["size"]
+    first = ctx.number(v["first"], "roots.first", 0.0) if "first" in v else None
+    if first is not None and not (0.5 * d <= first <= L - 0.5 * d):
+        ctx.fail("roots.first", f"a root at {first:g} m sticks out of the block (0 to {L:g} m along the cut)",
+                 f"give first between {0.5 * d:g} and {L - 0.5 * d:g} m")
+    x, y, z, r = out["lattice3"]
+    k0, k1 = blk["elements"]
+    root = builders.fcc_roots(x, y, z, blk["origin"], blk["size"], d, sp, layout, first)
+    if not (root >= 0).any():
+        ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
+    out["material"][k0:k1][root >= 0] = mat
+    pairs = builders.root_neighbour_pairs(root, x, y, lambda i, j: 2.0 * r * (1.0 + 1e-6), z=z)
+    count = int(root.max()) + 1
+    length = count * H if layout == "grid" else 0.0
+    out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "layout": layout, "form": "lattice",
+                    "count": count, "elements": int((root >= 0).sum()), "sites": "lattice",
+                    **({"root_length_density_cm_per_cm3": root_length_density(length, L, H, W)}
+                       if layout == "grid" else {"sheet_volume_fraction": count * d / L})}
+    out["initial_link_pairs"] = [(k0 + i, k0 + j) for i, j in pairs]

@@ -7,8 +7,8 @@ its path relative to the scene file; one contact per element per mesh).  Axes: x
 across, z up.  The mass model is the solid sphere.  The 2D sections that carry over (time, output,
 materials, pairs, links, integrator, tangential, neighbor, checks) are parsed by 2D's own parsers;
 a ``block`` is an FCC lattice (jittered or not) in a container of planes; a ``blade`` is the 2D
-tine's side view extruded across y (``builders.blade_prism``); ``stages`` are 2D's.  Roots are 2D's
-only so far and refused by name.
+tine's side view extruded across y (``builders.blade_prism``); ``roots`` are vertical straight roots
+of the block's own sites (``builders.fcc_roots``); ``stages`` are 2D's.
 """
 import math
 import warnings
@@ -22,6 +22,7 @@ from .checks import Checks, MIN_WALL_LENGTH, check_seed, check_stages_or_time, m
 from . import checks as limits
 from .model3d import Scene3
 from .blade import blade_info, check_blade_shape
+from .roots import parse_roots3
 from .sections import (particle_common, parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
                        parse_neighbor, parse_output, parse_pairs, parse_stages, parse_tangential, parse_time)
 
@@ -192,6 +193,7 @@ def parse_block3(v, ctx, out):
                  "give a smaller block or a larger radius")
     info = {"packing": "fcc", "origin": origin, "size": size, "radius": radius, "material": v["material"]}
     x, y, z, r = builders.fcc_block(origin, size, radius)
+    out["lattice3"] = (x, y, z, radius)        # the sites before any jitter: roots are chosen on them
     if ("seed" in v) != ("jitter" in v):
         have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
         ctx.fail(f"block.{have}", f"a block with {have} needs {lack} too (a jittered lattice)",
@@ -296,6 +298,7 @@ SECTIONS_3D = {         # the order of scene_keys.SECTIONS_3D (a test holds them
     "particles": (parse_particles3, False),
     "walls": (parse_walls3, False),
     "block": (parse_block3, False),
+    "roots": (parse_roots3, False),
     "blade": (parse_blade3, False),
     "pairs": (parse_pairs, False),
     "links": (parse_links, False),
@@ -320,6 +323,7 @@ def scene3_from_dict(data, source="<dict>"):
     parse_sections(SECTIONS_3D, data, ctx, out, "docs/scene_reference.md")
     check_stages_or_time(out, ctx)
     out.pop("_source_dir")
+    out.pop("lattice3", None)
     for k in ("thickness", "mass_model", "initial_links"):
         out.pop(k, None)
     return Scene3(source=str(source), raw=data, **out)

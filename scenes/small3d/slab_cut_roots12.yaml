@@ -1,0 +1,28 @@
+# scenes/small3d/slab_cut.yaml with a mat of 4 mm roots 12 mm apart on a square grid: vertical
+# cylinders of the block's own sites, linked along each root from t = 0 (docs/three_d.md).
+name: slab_cut_roots12
+dimensions: 3
+gravity: [0.0, 0.0, -9.81]
+time: {dt: auto}
+output: {every: 0.005}
+materials:
+  soil: {density: 2650.0, kn: 1200.0, ks: 300.0, eta_n: 0.01, eta_s: 0.005, mu: 0.5, kt: 600.0, eta_t: 1.0, cd: 0.04}
+  wall: {kn: 1200.0, ks: 300.0, eta_n: 0.01, eta_s: 0.005, mu: 0.3}
+  root: {density: 2650.0, kn: 1200.0, ks: 300.0, eta_n: 0.01, eta_s: 0.005, mu: 0.5, kt: 6000.0, eta_t: 1.0, cd: 0.125}
+  glass: {kn: 1200.0, ks: 300.0, eta_n: 0.01, eta_s: 0.005, mu: 0.0}
+block:
+  packing: fcc
+  size: [0.03, 0.008, 0.016]
+  radius: 0.001
+  material: soil
+  jitter: 0.05
+  seed: 1
+  fixed_base: true
+  container: {material: wall, across: glass}     # the ends go at form_links, the glass walls stay
+roots: {material: root, diameter: 0.004, spacing: 0.012, layout: grid}
+blade: {material: wall, depth: 0.008, speed: 0.8, thickness: 0.005, height: 0.03}   # width: the slab's
+stages:
+- {kind: consolidation, duration: 0.03}
+- {kind: form_links}
+- {kind: settle, duration: 0.005}
+- {kind: cutting, output_every: 0.002}
