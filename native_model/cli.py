@@ -63,28 +63,20 @@ def cmd_run(args):
     sim = _load(args.scene, args.allow_unstable_dt, progress=not args.quiet, threads=args.threads)
     for w in sim.warnings:
         print(f"warning: {args.scene}: {w}", file=sys.stderr)
-    if getattr(sim.scene, "dimensions", 2) == 3:
-        for flag, given in (("--consolidate-only", args.consolidate_only), ("--save-state", args.save_state),
-                            ("--resume", args.resume), ("--shared-state", args.shared_state)):
-            if given:
-                raise SceneError(args.scene, flag, "a 3D run cannot save or resume its state yet",
-                                 f"leave {flag} out for a 3D scene")
-        res = sim.run(args.out)
-    else:
-        resume = _shared(sim, args) if args.shared_state else args.resume
-        if args.consolidate_only and args.shared_state and resume:
-            from .run.saved_state import copy_state
-            copy_state(resume, args.consolidate_only)
-            if not args.quiet:
-                print(f"[native] {sim.scene.name}: the consolidation in {resume} holds this scene's "
-                      f"-> {args.consolidate_only}", file=sys.stderr)
-            return 0
-        if args.consolidate_only:
-            sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
-            if not args.quiet:
-                print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
-            return 0
-        res = sim.run(args.out, save_state=args.save_state, resume=resume)
+    resume = _shared(sim, args) if args.shared_state else args.resume
+    if args.consolidate_only and args.shared_state and resume:
+        from .run.saved_state import copy_state
+        copy_state(resume, args.consolidate_only)
+        if not args.quiet:
+            print(f"[native] {sim.scene.name}: the consolidation in {resume} holds this scene's "
+                  f"-> {args.consolidate_only}", file=sys.stderr)
+        return 0
+    if args.consolidate_only:
+        sim.run(None, save_state=args.consolidate_only, stop_at_cut=True)
+        if not args.quiet:
+            print(f"[native] {sim.scene.name}: state before cutting -> {args.consolidate_only}", file=sys.stderr)
+        return 0
+    res = sim.run(args.out, save_state=args.save_state, resume=resume)
     if not args.quiet:
         m = res.meta
         print(f"[native] {m['scene']}: {m['status']}, {m['steps']} steps of {m['dt']:.3g} s "

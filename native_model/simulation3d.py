@@ -266,14 +266,14 @@ class Simulation3D:
     def run(self, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
         """Run time.duration with a row every output.every, or the scene's stages; write the result
         layout into out_dir if given.  Returns a RunResult; raises UnstableRun (after writing what
-        there is, with status "unstable") when the integration blows up.  A 3D state cannot be
-        saved or resumed yet."""
-        if save_state is not None or resume is not None or stop_at_cut:
-            raise SceneError(self.scene.source, "--save-state/--resume", "a 3D run cannot save or resume its "
-                             "state yet", "run the 3D scene whole")
+        there is, with status "unstable") when the integration blows up.  save_state, resume and
+        stop_at_cut as :meth:`Simulation.run` (a staged scene's state before its cut)."""
         if self.scene.stages:
             from .run.stages import run_stages
-            return run_stages(self, out_dir)
+            return run_stages(self, out_dir, save_state=save_state, resume=resume, stop_at_cut=stop_at_cut)
+        if save_state is not None or resume is not None or stop_at_cut:
+            raise SceneError(self.scene.source, "stages", "a scene without stages has no state before a cut to "
+                             "save or resume", "leave --save-state, --resume and --consolidate-only out")
         if out_dir is None:
             return self._run(None)
         with ResultDir(out_dir, self.scene.source) as rd:

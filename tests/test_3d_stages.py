@@ -177,10 +177,21 @@ def test_bad_3d_stage_input_names_the_key(change, key, words):
     assert key in str(e.value) and words in str(e.value) and "\n" not in str(e.value)
 
 
-def test_a_3d_run_refuses_to_save_or_resume_its_state(tmp_path):
-    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(SCENE_FILE), "--out", str(tmp_path / "o"),
-                        "--save-state", str(tmp_path / "s.npz")], cwd=ROOT, capture_output=True, text=True)
-    assert p.returncode == 2 and "--save-state" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+def test_a_3d_cut_resumed_from_its_consolidated_state_is_bit_identical(staged_cut, tmp_path):
+    """--consolidate-only saves the state before the cut; --resume from it writes the same bytes as
+    the run straight through (timeseries, final, links); another scene's state is refused."""
+    state, out = tmp_path / "state.npz", tmp_path / "resumed"
+    run = lambda *a: subprocess.run([sys.executable, "-m", "native_model", "run", *map(str, a), "--quiet"],
+                                    cwd=ROOT, capture_output=True, text=True)
+    p = run(SCENE_FILE, "--consolidate-only", state)
+    assert p.returncode == 0 and state.is_file(), p.stderr
+    p = run(SCENE_FILE, "--resume", state, "--out", out)
+    assert p.returncode == 0, p.stderr
+    for name in ("timeseries.csv", "final.csv", "links.csv"):
+        assert (out / name).read_bytes() == (staged_cut / name).read_bytes(), name
+    p = run(ROOT / "scenes" / "small3d" / "slab_cut_roots12.yaml", "--resume", state, "--out", tmp_path / "other")
+    assert p.returncode == 2 and "consolidated from a different scene" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
 
 
 def test_a_staged_3d_scene_is_not_resolved_for_the_adapters(tmp_path):
