@@ -19,6 +19,8 @@ scenes:
   - scenes/small/fig14_root08.yaml
   - scenes/small/fig14_root20.yaml
   - scenes/small/rolling_root12_v04.yaml
+  - scenes/small3d/slab_cut.yaml              # 3D: a glass-walled slab cut by a plane-strain blade
+  - scenes/small3d/slab_cut_roots12.yaml      # 3D: the same with a grid of 4 mm roots
 expected: scenes/verification/expected.yaml
 studies:
   work_precision:       # error against stepping time (docs/pipeline.md); the fuller sweep: config/work_precision.yaml

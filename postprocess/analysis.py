@@ -38,12 +38,18 @@ def cutting_window(run, skip_fraction=0.25, ahead=0.0):
 def draft(run, skip_fraction=0.25):
     """Mean and peak draft (N, the soil's resistance against the blade's motion:
     minus the x force of the elements on the blade) while the blade is in the block,
-    and the mean vertical force (N, positive up)."""
+    and the mean vertical force (N, positive up); a 3D run's also the mean side force (N, along y,
+    across the cut: blade_fy there, its vertical blade_fz)."""
     w = cutting_window(run, skip_fraction)
+    three = "blade_fz" in w.columns
     if w.empty:
-        return {"mean_draft": float("nan"), "peak_draft": float("nan"), "mean_vertical": float("nan")}
-    return {"mean_draft": float(-w["blade_fx"].mean()), "peak_draft": float((-w["blade_fx"]).max()),
-            "mean_vertical": float(w["blade_fy"].mean())}
+        return {"mean_draft": float("nan"), "peak_draft": float("nan"), "mean_vertical": float("nan"),
+                **({"mean_side": float("nan")} if three else {})}
+    out = {"mean_draft": float(-w["blade_fx"].mean()), "peak_draft": float((-w["blade_fx"]).max()),
+           "mean_vertical": float(w["blade_fz" if three else "blade_fy"].mean())}
+    if three:
+        out["mean_side"] = float(w["blade_fy"].mean())
+    return out
 
 
 def clods(final, links):

@@ -20,6 +20,16 @@ class Run:
     def has_blade(self):
         return "blade_fx" in self.timeseries.columns
 
+    @property
+    def dimensions(self):
+        return int(self.meta.get("dimensions", 2))
+
+    def side_view(self, frame=None):
+        """The elements (final.csv, or ``frame``) in the plane of the cut: x and the height as x, y
+        (a 3D run's z is its height; 2D frames as they are)."""
+        df = self.final if frame is None else frame
+        return df.assign(y=df["z"]) if self.dimensions == 3 else df
+
     def snapshot(self, index):
         return pd.read_csv(self.path / "snapshots" / f"snap_{int(index):04d}.csv")
 

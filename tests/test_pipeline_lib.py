@@ -119,6 +119,18 @@ def test_which_engine_can_run_a_scene(name, yade, liggghts):
         assert ok == liggghts and (ok or why)
 
 
+@pytest.mark.parametrize("name", ["small3d/slab_cut.yaml", "small3d/slab_cut_roots12.yaml"])
+def test_a_staged_3d_scene_runs_on_native_alone_without_resolving_it(name):
+    sc = load_scene(ROOT / "scenes" / name)
+
+    def resolved():
+        raise AssertionError("a staged 3D scene is refused before it is resolved")
+    assert engines.can_run("native", sc, resolved, None) == (True, "")
+    for engine in ("yade", "liggghts"):
+        ok, why = engines.can_run(engine, sc, resolved, CAPS[engine])
+        assert not ok and "staged 3D" in why
+
+
 def test_the_theory_study_is_checked_against_the_sweeps():
     sweeps = {"depth": {"vary": {"blade.depth": [0.01]}}, "speed": {"vary": {"blade.speed": [0.4]}}}
     studies.check_theory({"t": {"sweeps": ["depth"]}}, sweeps)

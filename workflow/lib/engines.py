@@ -11,6 +11,8 @@ def can_run(engine, scene, resolved, caps):
         return True, ""
     if getattr(scene, "dimensions", 2) not in caps.get("dimensions", [2]):
         return False, f"a {scene.dimensions}D scene"
+    if getattr(scene, "dimensions", 2) == 3 and scene.stages:
+        return False, "a staged 3D scene (the adapter runs a 3D scene as one stage)"
     missing = [law for law in scene.laws if law not in caps["laws"]]
     bond = [law for law in missing if law in caps.get("bond_laws", ())]
     if bond and bond == missing:

@@ -11,7 +11,8 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from native_model import SceneError, Simulation, consolidation_key, load_scene, resolved_scene, scene_from_dict, signature
+from native_model import (SceneError, Simulation, Simulation3D, consolidation_key, load_scene, resolved_scene,
+                          scene_from_dict, signature)
 from pipeline import ConfigError
 from pipeline import engines as _engines, scenes as _scenes, studies as _studies
 
@@ -125,7 +126,9 @@ def base_scene(sid):
 @functools.lru_cache(maxsize=None)
 def resolved_base(sid):
     """The resolved scene (every element and contact parameter) that the adapters read."""
-    return resolved_scene(Simulation(base_scene(sid), allow_unstable_dt=True))
+    scene = base_scene(sid)
+    engine = Simulation3D if getattr(scene, "dimensions", 2) == 3 else Simulation
+    return resolved_scene(engine(scene, allow_unstable_dt=True))
 
 
 @functools.lru_cache(maxsize=None)

@@ -45,7 +45,7 @@ for e, run in runs.items():
     if "max_pair_overlap_ratio" in run.meta:
         row["max_pair_overlap_ratio_run"] = run.meta["max_pair_overlap_ratio"]
     f0 = run.final.iloc[0]
-    for k in ("vx", "vy", "omega"):
+    for k in (("vx", "vy", "omega") if run.dimensions == 2 else ("vx", "vy", "vz", "wx", "wy", "wz")):
         row[f"final_{k}"] = float(f0[k])
         if k in expected:
             ref = expected[k]
@@ -95,11 +95,12 @@ else:
 ax.legend()
 ax.grid(alpha=0.3)
 # the final state of each engine, side by side, on the same axes limits
+# (a 3D run from the side: x and z)
 allx = np.concatenate([r.final["x"].to_numpy() for r in runs.values()])
-ally = np.concatenate([r.final["y"].to_numpy() for r in runs.values()])
+ally = np.concatenate([r.side_view()["y"].to_numpy() for r in runs.values()])
 rmax = max(float(r.final["r"].max()) for r in runs.values())
 for ax, (e, run) in zip(axes[1:], runs.items()):
-    plots.draw_elements(ax, run.final)
+    plots.draw_elements(ax, run.side_view())
     ax.set_xlim(allx.min() - 3 * rmax, allx.max() + 3 * rmax)
     ax.set_ylim(ally.min() - 3 * rmax, ally.max() + 3 * rmax)
     ax.set_aspect("equal")

@@ -61,7 +61,7 @@ SECTIONS = {
     "verification": ("Verification scenes: analytic answers",
                      ["final v_x (m/s)", "final v_y (m/s)", "final omega (rad/s)", "error vs analytic",
                       "tolerance", "", "vs native (largest)", "tolerance", "", "energy residual"]),
-    "cut": ("Blade cuts", ["mean draft (N per depth)", "peak draft (N per depth)", "links broken", "mean draft / native", "tolerance", "",
+    "cut": ("Blade cuts", ["mean draft (N; 2D: per depth)", "peak draft (N; 2D: per depth)", "links broken", "mean draft / native", "tolerance", "",
                            "wall time (s)"]),
     "other": ("Other scenes", ["energy residual", "max overlap / r", "coordination", "links broken", "wall time (s)"]),
 }
