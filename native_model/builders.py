@@ -271,6 +271,31 @@ def fcc_block(origin, size, radius):
     return pts[:, 0] + x0, pts[:, 1] + y0, pts[:, 2] + z0, np.full(len(pts), float(radius))
 
 
+def poured_block3(origin, size, radius, polydispersity, seed, solid_fraction=0.60):
+    """Spheres for a poured 3D block (as ``poured_block``): as many as fill L x W x H at
+    ``solid_fraction`` (a random packing of spheres settles near 0.6), radii uniform in r (1 +-
+    polydispersity), each placed at random within its cell of a loose grid (a cell 1.05 of the
+    largest diameter across) that rises above H; the consolidation stage rains them into the
+    container.  Reproducible for a given seed.  Returns (x, y, z, r)."""
+    x0, y0, z0 = origin
+    L, W, H = size
+    rng = np.random.default_rng(seed)
+    p = float(polydispersity)
+    mean_volume = 4.0 / 3.0 * math.pi * radius ** 3 * (1.0 + p * p)
+    count = int(round(solid_fraction * L * W * H / mean_volume))
+    r = radius * (1.0 + p * rng.uniform(-1.0, 1.0, count))
+    pitch = 2.0 * radius * (1.0 + p) * 1.05
+    nx, ny = max(1, int(math.floor(L / pitch))), max(1, int(math.floor(W / pitch)))
+    px, py = L / nx, W / ny
+    k = np.arange(count)
+    cx = x0 + (k % nx + 0.5) * px
+    cy = y0 + ((k // nx) % ny + 0.5) * py
+    cz = z0 + (k // (nx * ny) + 0.5) * pitch
+    room = lambda cell: 0.9 * np.maximum(0.5 * cell - r, 0.0)        # noqa: E731
+    return (cx + room(px) * rng.uniform(-1.0, 1.0, count), cy + room(py) * rng.uniform(-1.0, 1.0, count),
+            cz + room(pitch) * rng.uniform(-1.0, 1.0, count), r)
+
+
 def jitter_block3(x, y, z, r, jitter, seed):
     """The 3D jittered packing (as jitter_block): each sphere shrinks to r (1 - jitter u) and moves
     by up to what it lost, uniformly in a ball (its new sphere stays inside the old)."""

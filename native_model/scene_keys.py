@@ -89,12 +89,15 @@ MESH = (
 )
 
 BLOCK_3D = (
-    Key("packing", "enum", "", REQUIRED, "fcc", "fcc: the face-centred cubic lattice (12 contacts a sphere)"),
+    Key("packing", "enum", "", REQUIRED, "fcc | poured",
+        "fcc: the face-centred cubic lattice (12 contacts a sphere); poured: rained under gravity"),
     Key("origin", "vector3", "m", [0.0, 0.0, 0.0], "[x, y, z]", "the corner at the lowest x, y, z"),
     Key("size", "vector3", "m", REQUIRED, "[length, width, height] > 0", "the box the spheres fill"),
     _num("radius", "m", REQUIRED, "> 0", "sphere radius"),
-    Key("seed", "integer", "", "none", ">= 0", "the jitter's random seed"),
-    _num("jitter", "-", "none", "0 to < 0.5 (with seed)", "each sphere shrunk by up to jitter x r and moved within its site"),
+    Key("seed", "integer", "", "none (poured: 0)", ">= 0", "the packing's random seed (fcc: with jitter)"),
+    _num("jitter", "-", "none", "0 to < 0.5 (fcc only, with seed)",
+         "each sphere shrunk by up to jitter x r and moved within its site"),
+    _num("polydispersity", "-", 0.0, "0 to < 0.5 (poured only)", "radii uniform in r (1 +- polydispersity)"),
     Key("material", "string", "", REQUIRED, "an element material"),
     Key("container", "mapping", "", "none", "{material, across}", "the floor and four sides, one-sided planes"),
     Key("fixed_base", "bool", "", False, "true | false", "fix the bottom layer at form_links (the soil bin's floor)"),

@@ -263,3 +263,37 @@ def test_a_3d_root_scene_links_its_roots_at_t0(tmp_path):
     res = Simulation3D(s).run(tmp_path / "o")
     assert res.meta["links_at_t0"] == len(s.initial_link_pairs) > 0
     assert res.status == "ok" and res.timeseries["n_links"][0] == res.meta["links_at_t0"]
+
+
+# ---------------------------------------------------------------- a poured 3D block
+def test_a_poured_3d_block_is_seeded_loose_and_inside_its_footprint():
+    origin, size, r, p = (0.01, -0.004, 0.0), (0.03, 0.008, 0.016), 1e-3, 0.2
+    x, y, z, rr = builders.poured_block3(origin, size, r, p, seed=4)
+    again = builders.poured_block3(origin, size, r, p, seed=4)
+    other = builders.poured_block3(origin, size, r, p, seed=5)
+    assert all(np.array_equal(a, b) for a, b in zip((x, y, z, rr), again))
+    assert not np.array_equal(x, other[0])
+    # as many as fill the box at a solid fraction of 0.6 (E[r^3] = r^3 (1 + p^2) for r uniform in r (1 +- p))
+    assert len(x) == round(0.6 * np.prod(size) / (4.0 / 3.0 * np.pi * r ** 3 * (1 + p * p)))
+    assert rr.min() >= r * (1 - p) and rr.max() <= r * (1 + p)
+    assert (x - rr >= origin[0]).all() and (x + rr <= origin[0] + size[0]).all()
+    assert (y - rr >= origin[1]).all() and (y + rr <= origin[1] + size[1]).all() and (z - rr >= 0).all()
+    d = np.sqrt((x[:, None] - x) ** 2 + (y[:, None] - y) ** 2 + (z[:, None] - z) ** 2) + np.eye(len(x))
+    assert (d >= rr[:, None] + rr[None, :]).all(), "no two spheres overlap before they fall"
+
+
+def test_a_poured_3d_block_rains_into_a_random_packing(tmp_path):
+    """The poured slab after its consolidation: the solid fraction under the consolidated surface
+    (the spheres' volume over the footprint times the height: 0.52 in one run) is a random packing's,
+    no denser than random close packing (about 0.64) and no looser than a random loose packing of
+    frictional spheres (about 0.55) less what the glass walls and the rough top take from a slab
+    four diameters across (0.50)."""
+    out = tmp_path / "p"
+    p = subprocess.run([sys.executable, "-m", "native_model", "run", str(ROOT / "scenes" / "small3d" /
+                        "slab_cut_poured.yaml"), "--out", str(out), "--quiet"], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    meta = json.loads((out / "meta.json").read_text())
+    h = meta["packing"]["consolidated_height"]
+    r = pd.read_csv(out / "final.csv")["r"].to_numpy()
+    phi = np.sum(4.0 / 3.0 * np.pi * r ** 3) / (0.03 * 0.008 * h)
+    assert 0.50 <= phi <= 0.64, phi

@@ -172,11 +172,45 @@ def parse_walls3(v, ctx, out):
                face_body=np.array(body, np.int64), wall_names=names, wall_tag=tags)
 
 
+def fcc_block3(v, ctx, info, origin, size, radius, out):
+    """The FCC lattice's spheres, jittered when the block asks (seed and jitter together)."""
+    if "polydispersity" in v:
+        ctx.fail("block.polydispersity", "only a poured block has it", "remove it or use packing: poured")
+    x, y, z, r = builders.fcc_block(origin, size, radius)
+    out["lattice3"] = (x, y, z, radius)        # the sites before any jitter: roots are chosen on them
+    if ("seed" in v) != ("jitter" in v):
+        have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
+        ctx.fail(f"block.{have}", f"a block with {have} needs {lack} too (a jittered lattice)",
+                 "give both, e.g. jitter: 0.05, seed: 1, or neither")
+    if "jitter" in v:
+        jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
+        if jitter >= 0.5:
+            ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
+        seed = check_seed(v["seed"], ctx)
+        info.update(jitter=jitter, seed=seed)
+        x, y, z, r = builders.jitter_block3(x, y, z, r, jitter, seed)
+    return x, y, z, r
+
+
+def poured_block3(v, ctx, info, origin, size, radius):
+    """A poured block's spheres on a loose grid rising above the block (the consolidation rains them
+    into the container), radii uniform in r (1 +- polydispersity), seeded."""
+    if "jitter" in v:
+        ctx.fail("block.jitter", "only an FCC block is jittered", "remove jitter or use packing: fcc")
+    poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
+    if poly >= 0.5:
+        ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
+    seed = check_seed(v.get("seed", 0), ctx)
+    info.update(polydispersity=poly, seed=seed)
+    return builders.poured_block3(origin, size, radius, poly, seed)
+
+
 def parse_block3(v, ctx, out):
-    """A 3D block: an FCC lattice filling a box, jittered or not, and its container of planes."""
+    """A 3D block: an FCC lattice filling a box (jittered or not) or a poured block, and its
+    container of planes."""
     ctx.mapping(v, "block", K.names(K.BLOCK_3D), K.required(K.BLOCK_3D))
-    if v["packing"] != "fcc":
-        ctx.fail("block.packing", f"{v['packing']!r} is not a 3D packing", "use fcc (poured blocks come later)")
+    if v["packing"] not in ("fcc", "poured"):
+        ctx.fail("block.packing", f"{v['packing']!r} is not a 3D packing", "use fcc or poured")
     origin = vector3(ctx, v.get("origin", [0.0, 0.0, 0.0]), "block.origin")
     size = vector3(ctx, v["size"], "block.size")
     radius = ctx.number(v["radius"], "block.radius", 0.0, strict=True)
@@ -191,20 +225,11 @@ def parse_block3(v, ctx, out):
     if not count <= limits.MAX_ELEMENTS:
         ctx.fail("block", f"would make {count:.3g} spheres, more than one run takes ({limits.MAX_ELEMENTS})",
                  "give a smaller block or a larger radius")
-    info = {"packing": "fcc", "origin": origin, "size": size, "radius": radius, "material": v["material"]}
-    x, y, z, r = builders.fcc_block(origin, size, radius)
-    out["lattice3"] = (x, y, z, radius)        # the sites before any jitter: roots are chosen on them
-    if ("seed" in v) != ("jitter" in v):
-        have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
-        ctx.fail(f"block.{have}", f"a block with {have} needs {lack} too (a jittered lattice)",
-                 "give both, e.g. jitter: 0.05, seed: 1, or neither")
-    if "jitter" in v:
-        jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
-        if jitter >= 0.5:
-            ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
-        seed = check_seed(v["seed"], ctx)
-        info.update(jitter=jitter, seed=seed)
-        x, y, z, r = builders.jitter_block3(x, y, z, r, jitter, seed)
+    info = {"packing": v["packing"], "origin": origin, "size": size, "radius": radius, "material": v["material"]}
+    if v["packing"] == "poured":
+        x, y, z, r = poured_block3(v, ctx, info, origin, size, radius)
+    else:
+        x, y, z, r = fcc_block3(v, ctx, info, origin, size, radius, out)
     n0 = len(out["r"])
     out["x"] = np.concatenate([out["x"], x])
     out["y"] = np.concatenate([out["y"], y])
