@@ -21,6 +21,8 @@ scenes:
   - scenes/small/rolling_root12_v04.yaml
   - scenes/small3d/slab_cut.yaml              # 3D: a glass-walled slab cut by a plane-strain blade
   - scenes/small3d/slab_cut_roots12.yaml      # 3D: the same with a grid of 4 mm roots
+  - scenes/small3d/slab_cut_poured.yaml       # 3D: the same slab poured
+  - scenes/small3d/narrow_cut.yaml            # 3D: a 10 mm blade in a block 30 mm wide
 expected: scenes/verification/expected.yaml
 studies:
   work_precision:       # error against stepping time (docs/pipeline.md); the fuller sweep: config/work_precision.yaml

@@ -178,7 +178,7 @@ class Simulation3D:
             self._advance_pending()
 
     def write_snapshot(self, folder, index, row):
-        write_snapshot3(self, folder, index, row["t"])
+        write_snapshot3(self, folder, index, row)
 
     def advance(self, nsteps):
         """Advance nsteps without a measured row; False on a non-finite state."""
@@ -253,7 +253,7 @@ class Simulation3D:
         row = self.row()
         every = self.scene.snapshot_every
         if out is not None and every is not None and row["t"] >= self.snapshots * every - 0.5 * self.dt:
-            write_snapshot3(self, out / "snapshots", self.snapshots, row["t"])   # the first row at or
+            write_snapshot3(self, out / "snapshots", self.snapshots, row)        # the first row at or
             self.snapshots += 1                                                # after each multiple
         if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
             return f"non-finite state near t = {row['t']:.6g} s (dt = {self.dt:.3g} s): the integration blew up"

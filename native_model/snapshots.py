@@ -6,7 +6,8 @@ DIR/snapshots/index.csv       index, t, stage, blade_x
 DIR/links.csv                 i, j, force (intact tensile links at the end; force > 0 in tension)
 
 A 3D run's snapshots (``write_snapshot3``): id, material, x, y, z, r, vx, vy, vz, wx, wy, wz, fcontact, and
-the VTU's points in 3D with the velocity and spin vectors; index.csv without the stage and blade.
+the VTU's points in 3D with the velocity and spin vectors; index.csv as 2D's (a stage-less run's stage
+is "run").
 """
 from pathlib import Path
 
@@ -53,8 +54,9 @@ def _write_vtu(path, sim):
     mesh.write(str(path))
 
 
-def write_snapshot3(sim, folder, index, t):
-    """A 3D run's snapshot ``index`` at time t (s): CSV, VTU and its line of index.csv."""
+def write_snapshot3(sim, folder, index, row):
+    """A 3D run's snapshot ``index`` of the row ``row`` (its t, and its stage and blade_x where a
+    staged run has them): CSV, VTU and its line of index.csv (2D's columns)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     p, v = sim.particles, sim.vsync
@@ -75,8 +77,8 @@ def write_snapshot3(sim, folder, index, t):
     new = not idx.exists()
     with open(idx, "a") as fh:
         if new:
-            fh.write("index,t\n")
-        fh.write(f"{index},{fmt(t)}\n")
+            fh.write("index,t,stage,blade_x\n")
+        fh.write(f"{index},{fmt(row['t'])},{row.get('stage', 'run')},{fmt(row.get('blade_x', float('nan')))}\n")
 
 
 def write_links(sim, path):

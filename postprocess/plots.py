@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from matplotlib.patches import Circle, Polygon, Rectangle  # noqa: E402
 
 from . import analysis, measures  # noqa: E402
 
@@ -245,3 +245,30 @@ def blade_sides(runs, labels, out, window=15):
     fig.tight_layout()
     fig.savefig(out, dpi=140)
     plt.close(fig)
+
+
+def top_view(ax, run, along=0.6):
+    """A 3D cut from above (x, y): each element at its place when the cut started, coloured by how far
+    it has moved by the snapshot whose blade front is nearest ``along`` of the block's length (the
+    soil the blade fails, ahead of it and to its sides: the crescent of a narrow tine), the blade's
+    footprint then.  Returns the elements' collection, or None without two cutting snapshots."""
+    snaps = run.snapshots
+    cut = snaps[snaps["stage"] == "cutting"] if snaps is not None else None
+    blk, blade = run.meta.get("block") or {}, run.meta.get("blade") or {}
+    if cut is None or len(cut) < 2 or not blk or not blade:
+        return None
+    x0, L = blk["origin"][0], blk["size"][0]
+    k = int(np.argmin(np.abs(cut["blade_x"].to_numpy() - (x0 + along * L))))
+    a, b = run.snapshot(cut["index"].iloc[0]), run.snapshot(cut["index"].iloc[k])
+    moved = np.sqrt((b["x"] - a["x"]) ** 2 + (b["y"] - a["y"]) ** 2 + (b["z"] - a["z"]) ** 2) * 1e3
+    order = np.argsort(a["z"].to_numpy())                     # the top layer drawn last
+    sc = ax.scatter(a["x"].to_numpy()[order], a["y"].to_numpy()[order], c=moved.to_numpy()[order],
+                    s=4, cmap="magma_r", vmin=0.0, vmax=max(float(np.percentile(moved, 98)), 1e-9))
+    front, (y0, y1) = float(cut["blade_x"].iloc[k]), blade["y"]
+    ax.add_patch(Rectangle((front - blade["thickness"], y0), blade["thickness"], y1 - y0, facecolor="0.3",
+                           edgecolor="k", lw=0.6))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), along the cut")
+    ax.set_ylabel("y (m), across")
+    ax.set_title(f"from above: displacement since the cut began, t = {cut['t'].iloc[k]:.3f} s", fontsize=9)
+    return sc

@@ -297,3 +297,37 @@ def test_a_poured_3d_block_rains_into_a_random_packing(tmp_path):
     r = pd.read_csv(out / "final.csv")["r"].to_numpy()
     phi = np.sum(4.0 / 3.0 * np.pi * r ** 3) / (0.03 * 0.008 * h)
     assert 0.50 <= phi <= 0.64, phi
+
+
+def test_the_top_view_colours_each_element_by_its_displacement_since_the_cut_began(tmp_path):
+    """postprocess.plots.top_view on a run directory of two cutting snapshots: each element drawn at
+    its first place, its colour the distance to its second (mm); the blade's footprint at the
+    second snapshot's front; nothing drawn without two cutting snapshots."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from postprocess import plots
+    from postprocess.io import load_run
+    run_dir = tmp_path / "run"
+    (run_dir / "snapshots").mkdir(parents=True)
+    a = pd.DataFrame({"id": [0, 1, 2], "x": [0.0, 0.01, 0.02], "y": [0.0, 0.005, 0.01], "z": [0.001, 0.003, 0.002]})
+    b = a.assign(x=a["x"] + [0.0, 0.003, 0.0], z=a["z"] + [0.0, 0.0, 0.004])
+    a.to_csv(run_dir / "snapshots" / "snap_0000.csv", index=False)
+    b.to_csv(run_dir / "snapshots" / "snap_0001.csv", index=False)
+    pd.DataFrame({"index": [0, 1], "t": [0.1, 0.2], "stage": ["cutting"] * 2, "blade_x": [0.0, 0.024]}).to_csv(
+        run_dir / "snapshots" / "index.csv", index=False)
+    meta = {"dimensions": 3, "block": {"origin": [0, 0, 0], "size": [0.04, 0.01, 0.01]},
+            "blade": {"thickness": 0.005, "y": [0.002, 0.008]}}
+    (run_dir / "meta.json").write_text(json.dumps(meta))
+    pd.DataFrame({"t": [0.0], "blade_fx": [0.0], "stage": ["cutting"]}).to_csv(run_dir / "timeseries.csv", index=False)
+    a.assign(r=1e-3).to_csv(run_dir / "final.csv", index=False)
+    fig, ax = plt.subplots()
+    sc = plots.top_view(ax, load_run(run_dir))
+    order = np.argsort(a["z"].to_numpy())
+    assert np.allclose(sc.get_array(), np.array([0.0, 3.0, 4.0])[order])
+    assert np.allclose(sc.get_offsets(), a[["x", "y"]].to_numpy()[order])
+    (blade,) = ax.patches
+    assert blade.get_xy() == pytest.approx((0.019, 0.002)) and blade.get_width() == pytest.approx(0.005)
+    (run_dir / "snapshots" / "index.csv").write_text("index,t,stage,blade_x\n0,0.1,cutting,0.0\n")
+    assert plots.top_view(ax, load_run(run_dir)) is None
+    plt.close(fig)

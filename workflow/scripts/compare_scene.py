@@ -63,7 +63,10 @@ if "native" in runs:
             df[f"{col}_vs_native"] = (df[col] - ref[col]) / (abs(ref[col]) if ref[col] else 1.0)
 df.to_csv(snakemake.output.metrics, index=False)
 
-fig, axes = plt.subplots(1, 1 + len(runs), figsize=(5 * (1 + len(runs)), 4), squeeze=False)
+# a 3D cut with snapshots through it gets a panel from above (the crescent of a narrow blade)
+tops = [r for r in runs.values() if r.dimensions == 3 and r.has_blade and r.snapshots is not None]
+fig, axes = plt.subplots(1, 1 + len(runs) + len(tops[:1]), figsize=(5 * (1 + len(runs) + len(tops[:1])), 4),
+                         squeeze=False)
 axes = axes[0]
 ax = axes[0]
 if not runs:
@@ -105,6 +108,12 @@ for ax, (e, run) in zip(axes[1:], runs.items()):
     ax.set_ylim(ally.min() - 3 * rmax, ally.max() + 3 * rmax)
     ax.set_aspect("equal")
     ax.set_title(f"{e}: final state")
+if tops:
+    sc = plots.top_view(axes[-1], tops[0])
+    if sc is not None:
+        fig.colorbar(sc, ax=axes[-1], shrink=0.8, label="displacement (mm)")
+    else:
+        axes[-1].set_axis_off()
 fig.suptitle(scene)
 fig.tight_layout()
 fig.savefig(snakemake.output.overview, dpi=120)
