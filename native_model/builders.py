@@ -416,3 +416,24 @@ def fcc_roots(x, y, z, origin, size, diameter, spacing, layout, first=None):
             owed -= n
             root[near[_nearest_balanced(off, n, carry)]] = k
     return root
+
+
+def band_roots3(x, y, origin, size, diameter, spacing, layout, first=None):
+    """Vertical roots of a poured 3D block (no lattice): the elements whose centre lies within the
+    root's cross-section, a disk of diameter d about each axis of the grid (``fcc_roots``' axes) or
+    the band [axis - d/2, axis + d/2) of a sheet.  Returns the root index of every element, -1 for
+    soil."""
+    x0, y0, _ = origin
+    L, W, _ = size
+    cx, cy = np.asarray(x, float) - x0, np.asarray(y, float) - y0
+    root = np.full(len(cx), -1, int)
+    k = 0
+    for ax in _root_axes(L, diameter, spacing, first):
+        if layout == "sheet":
+            root[(cx >= ax - 0.5 * diameter - 1e-12) & (cx < ax + 0.5 * diameter - 1e-12)] = k
+            k += 1
+            continue
+        for ay in _root_axes(W, diameter, spacing, None):
+            root[(cx - ax) ** 2 + (cy - ay) ** 2 < (0.5 * diameter) ** 2] = k
+            k += 1
+    return root

@@ -279,7 +279,7 @@ BAD = [
     ({"gravity": [0, -9.81]}, "gravity", "2D pair"),
     ({"particles": [{"x": 0, "y": 0, "z": 0.002, "r": R, "material": "soil", "omega": 3.0}]},
      "particles[0].omega", "2D spin"),
-    ({"roots": {"material": "soil", "diameter": 0.004, "spacing": 0.012}}, "roots", "needs an FCC block"),
+    ({"roots": {"material": "soil", "diameter": 0.004, "spacing": 0.012}}, "roots", "needs a block"),
     ({"block": {"packing": "hex", "size": [0.01, 0.01, 0.01], "radius": R, "material": "soil"}}, "block.packing",
      "not a 3D packing"),
 ]

@@ -331,3 +331,28 @@ def test_the_top_view_colours_each_element_by_its_displacement_since_the_cut_beg
     (run_dir / "snapshots" / "index.csv").write_text("index,t,stage,blade_x\n0,0.1,cutting,0.0\n")
     assert plots.top_view(ax, load_run(run_dir)) is None
     plt.close(fig)
+
+
+def test_roots_in_a_poured_3d_block_take_the_elements_in_their_cross_section():
+    d = read_yaml(ROOT / "scenes" / "small3d" / "slab_cut_poured.yaml")
+    d["materials"]["root"] = dict(d["materials"]["soil"], kt=6000.0, cd=0.125)
+    d["roots"] = {"material": "root", "diameter": 0.004, "spacing": 0.012}
+    s = scene_from_dict(d, source="<poured roots>")
+    is_root = np.array(s.material_names)[s.material] == "root"
+    axes = [(0.006, 0.006), (0.018, 0.006)]                  # 30 x 8 mm: x 6, 18 mm; y 6 mm
+    near = np.zeros(len(s.x), bool)
+    for ax, ay in axes:
+        near |= (s.x - ax) ** 2 + (s.y - ay) ** 2 < 0.002 ** 2
+    assert np.array_equal(is_root, near) and s.roots["sites"] == "band" and s.roots["count"] == 2
+    # linked at t = 0: every pair of one root within (1 + c_d)(r_i + r_j), and no other (the loose
+    # grid's few: the rest link at form_links, as 2D's poured roots)
+    idx = np.flatnonzero(is_root)
+    want = set()
+    for a in idx:
+        for b in idx[idx > a]:
+            same = min(range(2), key=lambda k: (s.x[a] - axes[k][0]) ** 2) == \
+                min(range(2), key=lambda k: (s.x[b] - axes[k][0]) ** 2)
+            gap = np.sqrt((s.x[a] - s.x[b]) ** 2 + (s.y[a] - s.y[b]) ** 2 + (s.z[a] - s.z[b]) ** 2)
+            if same and gap <= 1.125 * (s.r[a] + s.r[b]):
+                want.add((int(a), int(b)))
+    assert set(map(tuple, s.initial_link_pairs)) == want

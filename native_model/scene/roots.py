@@ -106,10 +106,12 @@ def lattice_roots(v, ctx, out, mat, d, sp, orient, first):
 
 def parse_roots3(v, ctx, out):
     """3D straight roots: vertical cylinders on a square grid, or sheets across the whole width, of
-    the FCC block's own sites (``builders.fcc_roots``), every pair of one root's sites that are
-    lattice neighbours (2r apart) linked at t = 0 at its present gap."""
-    if out.get("lattice3") is None:
-        ctx.fail("roots", "needs an FCC block to grow in", "add a block section with packing: fcc")
+    the block's own elements: on an FCC block its sites (``builders.fcc_roots``), every pair of one
+    root's sites that are lattice neighbours (2r apart) linked at t = 0 at its present gap; on a
+    poured block the elements in each root's cross-section (``builders.band_roots3``), linked where
+    they lie within the link's reach (1 + c_d)(r_i + r_j) at t = 0, as 2D's."""
+    if "block" not in out:
+        ctx.fail("roots", "needs a block to grow in", "add a block section (packing: fcc or poured)")
     if isinstance(v, dict) and v.get("architecture", "straight") != "straight":
         ctx.fail("roots.architecture", f"{v['architecture']!r}: grown and RSML roots are 2D's only so far",
                  "use straight roots (layout: grid or sheet) in a 3D scene")
@@ -131,17 +133,25 @@ def parse_roots3(v, ctx, out):
     if first is not None and not (0.5 * d <= first <= L - 0.5 * d):
         ctx.fail("roots.first", f"a root at {first:g} m sticks out of the block (0 to {L:g} m along the cut)",
                  f"give first between {0.5 * d:g} and {L - 0.5 * d:g} m")
-    x, y, z, r = out["lattice3"]
     k0, k1 = blk["elements"]
-    root = builders.fcc_roots(x, y, z, blk["origin"], blk["size"], d, sp, layout, first)
+    if out.get("lattice3") is not None:          # an FCC block: the sites nearest each axis, lattice links
+        x, y, z, r = out["lattice3"]
+        root = builders.fcc_roots(x, y, z, blk["origin"], blk["size"], d, sp, layout, first)
+        reach = lambda i, j: 2.0 * r * (1.0 + 1e-6)                               # noqa: E731
+    else:                                        # a poured block: the elements in each root's cross-section
+        x, y, z, r = out["x"][k0:k1], out["y"][k0:k1], out["z"][k0:k1], out["r"][k0:k1]
+        root = builders.band_roots3(x, y, blk["origin"], blk["size"], d, sp, layout, first)
+        cd = float(out["materials"][v["material"]].get("cd", 0.0))
+        reach = lambda i, j: (1.0 + cd) * (r[i] + r[j])                          # noqa: E731
     if not (root >= 0).any():
         ctx.fail("roots", "no root fits in the block", "reduce roots.spacing or roots.first")
     out["material"][k0:k1][root >= 0] = mat
-    pairs = builders.root_neighbour_pairs(root, x, y, lambda i, j: 2.0 * r * (1.0 + 1e-6), z=z)
+    pairs = builders.root_neighbour_pairs(root, x, y, reach, z=z)
     count = int(root.max()) + 1
     length = count * H if layout == "grid" else 0.0
     out["roots"] = {"material": v["material"], "diameter": d, "spacing": sp, "layout": layout, "form": "lattice",
-                    "count": count, "elements": int((root >= 0).sum()), "sites": "lattice",
+                    "count": count, "elements": int((root >= 0).sum()),
+                    "sites": "lattice" if out.get("lattice3") is not None else "band",
                     **({"root_length_density_cm_per_cm3": root_length_density(length, L, H, W)}
                        if layout == "grid" else {"sheet_volume_fraction": count * d / L})}
     out["initial_link_pairs"] = [(k0 + i, k0 + j) for i, j in pairs]
