@@ -342,8 +342,9 @@ def reference_markdown():
             "`block.container` (3D): the floor z = origin and the four sides x = origin, origin + length and "
             "y = origin, origin + width, one-sided planes; `form_links` takes the two ends (x) away and keeps the "
             "two walls across the cut (y):", "", _table(CONTAINER_3D, "block.container."), "",
-            "### `roots` (3D)", "", "Vertical straight roots of the block's own elements (FCC sites, or a poured block's in the root's cross-section), linked along the root "
-            "from t = 0 (the sites a root takes: docs/three_d.md).", "", _table(ROOTS_3D, "roots."), "",
+            "### `roots` (3D)", "", "Vertical straight roots of the block's own elements (FCC sites, or a poured "
+            "block's in the root's cross-section), linked along the root from t = 0 (the sites a root takes: "
+            "docs/three_d.md).", "", _table(ROOTS_3D, "roots."), "",
             "### `blade` (3D)", "", "The 2D tine's side view (x-z) extruded across y, one body of triangles "
             "(an element touches it once); `stages` read as in 2D.", "", _table(BLADE_3D, "blade."), ""]
     return "\n".join(out).rstrip("\n") + "\n"
