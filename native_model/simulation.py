@@ -208,6 +208,7 @@ class Simulation:
     """
 
     final_columns = FINAL_COLUMNS
+    extra_columns = ()                  # timeseries.csv's columns past the stage and the blade's (3D: walls)
 
     def __init__(self, scene, allow_unstable_dt=False, progress=False, threads=1):
         self.scene = scene

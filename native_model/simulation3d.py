@@ -10,28 +10,23 @@ contacts and links, and each wall body's force f{x,y,z} as ``wall<k>_fx`` ...), 
 z, vx, vy, vz, wx, wy, wz), meta.json.
 """
 import math
-import sys
 import time
 
 import numba
 import numpy as np
 
 from . import __version__, kernel3d as K
-from .errors import SceneError, UnstableRun
+from .errors import SceneError
 from .materials import pair_tables
-from .output import FINAL_COLUMNS_3D, ResultDir, TIMESERIES_COLUMNS, TimeseriesWriter, fmt, write_meta
-from .result import RunResult
+from .output import FINAL_COLUMNS_3D
 from .run.limits import check_budget
-from .run.record import runaway_energy
 from .simulation import (Simulation, advance_growing, checked_masses, compiled_entry, link_reach,
                          pair_overlap_problem, rebuild_growing, time_step)
 from .stability import contact_bounds, lattice_bounds, limiting
 from .simulation import _threading_layer
-from .snapshots import write_links, write_snapshot3
+from .snapshots import write_snapshot3
 from .state import BONDED, empty_broken, thread_work
 from .kernel3d.state import Spheres, empty_face_pairs, empty_pairs3, faces as make_faces
-
-PROGRESS_EVERY = 5.0
 
 
 class Simulation3D:
@@ -215,9 +210,10 @@ class Simulation3D:
             out[f"wall{b}_fx"], out[f"wall{b}_fy"], out[f"wall{b}_fz"] = f
         return out
 
-    def columns(self):
-        return TIMESERIES_COLUMNS + tuple(f"wall{b}_f{c}" for b in range(len(self.scene.wall_names))
-                                          for c in "xyz")
+    @property
+    def extra_columns(self):
+        """Each wall entry's force f{x,y,z} (the elements' on it at the row's step) after 2D's columns."""
+        return tuple(f"wall{b}_f{c}" for b in range(len(self.scene.wall_names)) for c in "xyz")
 
     def links(self):
         n = self.pairs.n[0]
@@ -249,82 +245,11 @@ class Simulation3D:
         }
 
     # ------------------------------------------------------------ run
-    def _record(self, rows, writer, out=None):
-        row = self.row()
-        every = self.scene.snapshot_every
-        if out is not None and every is not None and row["t"] >= self.snapshots * every - 0.5 * self.dt:
-            write_snapshot3(self, out / "snapshots", self.snapshots, row)        # the first row at or
-            self.snapshots += 1                                                # after each multiple
-        if not all(np.isfinite(row[c]) for c in TIMESERIES_COLUMNS):
-            return f"non-finite state near t = {row['t']:.6g} s (dt = {self.dt:.3g} s): the integration blew up"
-        gained = runaway_energy(self, row)
-        rows.append(row)
-        if writer is not None:
-            writer.write(row)
-        return gained
-
     def run(self, out_dir=None, save_state=None, resume=None, stop_at_cut=False):
-        """Run time.duration with a row every output.every, or the scene's stages; write the result
-        layout into out_dir if given.  Returns a RunResult; raises UnstableRun (after writing what
-        there is, with status "unstable") when the integration blows up.  save_state, resume and
+        """Run the scene's stages (a scene without stages: one stage of time.duration with a row every
+        output.every) through the stage runner both engines share (``run/stages.py``); write the
+        result layout into out_dir if given.  Returns a RunResult; raises UnstableRun (after writing
+        what there is, with status "unstable") when the integration blows up.  save_state, resume and
         stop_at_cut as :meth:`Simulation.run` (a staged scene's state before its cut)."""
-        if self.scene.stages:
-            from .run.stages import run_stages
-            return run_stages(self, out_dir, save_state=save_state, resume=resume, stop_at_cut=stop_at_cut)
-        if save_state is not None or resume is not None or stop_at_cut:
-            raise SceneError(self.scene.source, "stages", "a scene without stages has no state before a cut to "
-                             "save or resume", "leave --save-state, --resume and --consolidate-only out")
-        if out_dir is None:
-            return self._run(None)
-        with ResultDir(out_dir, self.scene.source) as rd:
-            result = self._run(rd.path)
-            rd.commit()
-        return result
-
-    def _run(self, out):
-        s = self.scene
-        t_start = time.perf_counter()
-        self.compile()
-        every = max(1, int(round(s.output_every / self.dt)))
-        total = int(round(s.duration / self.dt))
-        writer = None
-        if out is not None:
-            write_meta(out / "meta.json", self.meta("running", 0.0))
-            writer = TimeseriesWriter(out / "timeseries.csv", self.columns())
-        rows, problem, last_print = [], None, t_start
-        try:
-            while problem is None:
-                # a row at t = steps_done dt: the force pass and the kick, the drift left pending
-                if not self._advance(1, measure=True, drift_last=False):
-                    problem = f"non-finite state near t = {self.steps_done * self.dt:.6g} s: the integration blew up"
-                    break
-                problem = self._record(rows, writer, out)
-                if problem or self.steps_done >= total:
-                    break
-                n = min(every, total - self.steps_done)
-                if n > 1 and not self._advance(n - 1, measure=False, drift_last=True):
-                    problem = f"non-finite state before t = {(self.steps_done + n) * self.dt:.6g} s"
-                self.steps_done += n
-                if self.progress and time.perf_counter() - last_print > PROGRESS_EVERY:
-                    last_print = time.perf_counter()
-                    print(f"[native] {s.name}: t = {self.steps_done * self.dt:.4g} s "
-                          f"({100 * self.steps_done / max(total, 1):.0f} %)", file=sys.stderr, flush=True)
-        finally:
-            if writer is not None:
-                writer.close()
-        status = "unstable" if problem else "ok"
-        wall = time.perf_counter() - t_start
-        if out is not None:
-            with open(out / "final.csv", "w", newline="") as fh:
-                fh.write(",".join(FINAL_COLUMNS_3D) + "\n")
-                for r in self.final_rows():
-                    fh.write(",".join(r[c] if isinstance(r[c], str) else fmt(r[c]) for c in FINAL_COLUMNS_3D)
-                             + "\n")
-            write_links(self, out / "links.csv")
-            write_meta(out / "meta.json", self.meta(status, wall, problem or ""))
-        cols = self.columns()
-        result = RunResult(status=status, timeseries={c: np.array([r[c] for r in rows]) for c in cols},
-                           meta=self.meta(status, wall, problem or ""), message=problem or "")
-        if problem:
-            raise UnstableRun(f"{s.source}: {problem}")
-        return result
+        from .run.stages import run_stages
+        return run_stages(self, out_dir, save_state=save_state, resume=resume, stop_at_cut=stop_at_cut)

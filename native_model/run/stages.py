@@ -149,7 +149,8 @@ def last_row(sim, rec, st, snap):
 
 def _run(sim, out, save_state, resume, stop_at_cut):
     scene = sim.scene
-    columns = TIMESERIES_COLUMNS + ("stage",) + (blade_columns(sim) if scene.blade is not None else ())
+    columns = (TIMESERIES_COLUMNS + ("stage",) + (blade_columns(sim) if scene.blade is not None else ())
+               + sim.extra_columns)
     stages = stages_of(scene)
     if stop_at_cut and not any(st["kind"] == "cutting" for st in stages):
         raise SceneError(scene.source, "stages", "no cutting stage to stop before", "drop --consolidate-only")
