@@ -37,10 +37,7 @@ def parse_block(v, ctx, out):
     if v["packing"] == "hex":
         if "polydispersity" in v:
             ctx.fail("block.polydispersity", "only a poured block has it", "remove it or use packing: poured")
-        if ("seed" in v) != ("jitter" in v):
-            have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
-            ctx.fail(f"block.{have}", f"a hex block with {have} needs {lack} too (a jittered lattice)",
-                     "give both, e.g. jitter: 0.05, seed: 1, or neither")
+        check_jitter_pair(v, ctx, "a hex block")
         rows = None
         if "rows" in v:
             rows_f = ctx.number(v["rows"], "block.rows", 1.0)
@@ -52,23 +49,13 @@ def parse_block(v, ctx, out):
         check_count(ctx, "block", per_row * n_rows)
         x, y, r = builders.hex_block(origin, size, radius, rows)
         out["lattice"] = (x, y, radius)        # the sites before any jitter: roots are chosen on them
-        if "jitter" in v:
-            jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
-            if jitter >= 0.5:
-                ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
-            seed = check_seed(v["seed"], ctx)
-            info.update(jitter=jitter, seed=seed)
-            x, y, r = builders.jitter_block(x, y, r, jitter, seed)
+        jitter = parse_jitter(v, ctx, info)
+        if jitter:
+            x, y, r = builders.jitter_block(x, y, r, *jitter)
     else:
         if "rows" in v:
             ctx.fail("block.rows", "only a hex block has rows", "remove rows or use packing: hex")
-        poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
-        if poly >= 0.5:
-            ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
-        if "jitter" in v:
-            ctx.fail("block.jitter", "only a hex block is jittered", "remove jitter or use packing: hex")
-        seed = check_seed(v.get("seed", 0), ctx)
-        info.update(polydispersity=poly, seed=seed)
+        poly, seed = parse_poured(v, ctx, info, "hex")
         check_count(ctx, "block", 0.82 * size[0] * size[1] / (math.pi * radius ** 2))
         x, y, r = builders.poured_block(origin, size, radius, poly, seed)
     out["block_first"] = len(out["r"])
@@ -84,3 +71,35 @@ def parse_block(v, ctx, out):
         add_walls(out, builders.container_walls(origin, size, height, 0.5 * size[0]), cmat)
         info["container"] = {"material": c["material"], "height": height}
     out["block"] = info
+
+
+def check_jitter_pair(v, ctx, noun):
+    """A lattice block is jittered with both a seed and a jitter, or neither."""
+    if ("seed" in v) != ("jitter" in v):
+        have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
+        ctx.fail(f"block.{have}", f"{noun} with {have} needs {lack} too (a jittered lattice)",
+                 "give both, e.g. jitter: 0.05, seed: 1, or neither")
+
+
+def parse_jitter(v, ctx, info):
+    """(jitter, seed) of a jittered lattice block, into info; None when it is not jittered."""
+    if "jitter" not in v:
+        return None
+    jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
+    if jitter >= 0.5:
+        ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
+    seed = check_seed(v["seed"], ctx)
+    info.update(jitter=jitter, seed=seed)
+    return jitter, seed
+
+
+def parse_poured(v, ctx, info, lattice):
+    """(polydispersity, seed) of a poured block (2D and 3D), into info; a jitter is the lattice's."""
+    poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
+    if poly >= 0.5:
+        ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
+    if "jitter" in v:
+        ctx.fail("block.jitter", f"only a {lattice} block is jittered", f"remove jitter or use packing: {lattice}")
+    seed = check_seed(v.get("seed", 0), ctx)
+    info.update(polydispersity=poly, seed=seed)
+    return poly, seed

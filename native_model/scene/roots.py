@@ -26,6 +26,19 @@ def straight_density(count, orientation, blk, out):
             "root_length_density_cm_per_cm3": root_length_density(length, w, h, t)}
 
 
+def root_basics(v, ctx, out):
+    """(material index, diameter, spacing) of a straight roots section, checked (2D and 3D)."""
+    mat = material_ref(v["material"], "roots.material", ctx, out)
+    if "density" not in out["materials"][v["material"]]:
+        ctx.fail(f"materials.{v['material']}.density", "missing: root elements need a density",
+                 "add density (kg/m^3)")
+    d = ctx.number(v["diameter"], "roots.diameter", 0.0, strict=True)
+    sp = ctx.number(v["spacing"], "roots.spacing", 0.0, strict=True)
+    if sp < d:
+        ctx.fail("roots.spacing", f"{sp:g} m is less than the diameter {d:g} m", "space roots at least a diameter apart")
+    return mat, d, sp
+
+
 def parse_roots(v, ctx, out):
     if "block" not in out:
         ctx.fail("roots", "needs a block to grow in", "add a block section")
@@ -37,14 +50,7 @@ def parse_roots(v, ctx, out):
     if isinstance(v, dict):
         v = {k: val for k, val in v.items() if k != "architecture"}
     ctx.mapping(v, "roots", ROOT_KEYS, ("material", "diameter", "spacing"))
-    mat = material_ref(v["material"], "roots.material", ctx, out)
-    if "density" not in out["materials"][v["material"]]:
-        ctx.fail(f"materials.{v['material']}.density", "missing: root elements need a density",
-                 "add density (kg/m^3)")
-    d = ctx.number(v["diameter"], "roots.diameter", 0.0, strict=True)
-    sp = ctx.number(v["spacing"], "roots.spacing", 0.0, strict=True)
-    if sp < d:
-        ctx.fail("roots.spacing", f"{sp:g} m is less than the diameter {d:g} m", "space roots at least a diameter apart")
+    mat, d, sp = root_basics(v, ctx, out)
     orient = v.get("orientation", "vertical")
     if orient not in ("vertical", "horizontal"):
         ctx.fail("roots.orientation", f"unknown orientation {orient!r}", "use vertical or horizontal")
@@ -116,14 +122,7 @@ def parse_roots3(v, ctx, out):
         ctx.fail("roots.architecture", f"{v['architecture']!r}: grown and RSML roots are 2D's only so far",
                  "use straight roots (layout: grid or sheet) in a 3D scene")
     ctx.mapping(v, "roots", K.names(K.ROOTS_3D), K.required(K.ROOTS_3D))
-    mat = material_ref(v["material"], "roots.material", ctx, out)
-    if "density" not in out["materials"][v["material"]]:
-        ctx.fail(f"materials.{v['material']}.density", "missing: root elements need a density",
-                 "add density (kg/m^3)")
-    d = ctx.number(v["diameter"], "roots.diameter", 0.0, strict=True)
-    sp = ctx.number(v["spacing"], "roots.spacing", 0.0, strict=True)
-    if sp < d:
-        ctx.fail("roots.spacing", f"{sp:g} m is less than the diameter {d:g} m", "space roots at least a diameter apart")
+    mat, d, sp = root_basics(v, ctx, out)
     layout = v.get("layout", "grid")
     if layout not in ("grid", "sheet"):
         ctx.fail("roots.layout", f"unknown layout {layout!r}", "use grid (cylinders) or sheet (across the width)")

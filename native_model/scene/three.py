@@ -18,10 +18,11 @@ import numpy as np
 
 from .. import builders, scene_keys as K
 from ..kernel3d.state import PLANE, TRIANGLE
-from .checks import Checks, MIN_WALL_LENGTH, check_seed, check_stages_or_time, material_ref, parse_sections
+from .checks import Checks, MIN_WALL_LENGTH, check_stages_or_time, material_ref, parse_sections
 from . import checks as limits
 from .model3d import Scene3
 from .blade import blade_info, check_blade_shape
+from .block import check_jitter_pair, parse_jitter, parse_poured
 from .roots import parse_roots3
 from .sections import (particle_common, parse_checks, parse_integrator, parse_links, parse_materials, parse_name,
                        parse_neighbor, parse_output, parse_pairs, parse_stages, parse_tangential, parse_time)
@@ -178,30 +179,17 @@ def fcc_block3(v, ctx, info, origin, size, radius, out):
         ctx.fail("block.polydispersity", "only a poured block has it", "remove it or use packing: poured")
     x, y, z, r = builders.fcc_block(origin, size, radius)
     out["lattice3"] = (x, y, z, radius)        # the sites before any jitter: roots are chosen on them
-    if ("seed" in v) != ("jitter" in v):
-        have, lack = ("seed", "jitter") if "seed" in v else ("jitter", "seed")
-        ctx.fail(f"block.{have}", f"a block with {have} needs {lack} too (a jittered lattice)",
-                 "give both, e.g. jitter: 0.05, seed: 1, or neither")
-    if "jitter" in v:
-        jitter = ctx.number(v["jitter"], "block.jitter", 0.0)
-        if jitter >= 0.5:
-            ctx.fail("block.jitter", f"{jitter:g} is too wide", "keep it below 0.5 (a fraction of the radius)")
-        seed = check_seed(v["seed"], ctx)
-        info.update(jitter=jitter, seed=seed)
-        x, y, z, r = builders.jitter_block3(x, y, z, r, jitter, seed)
+    check_jitter_pair(v, ctx, "an FCC block")
+    jitter = parse_jitter(v, ctx, info)
+    if jitter:
+        x, y, z, r = builders.jitter_block3(x, y, z, r, *jitter)
     return x, y, z, r
 
 
 def poured_block3(v, ctx, info, origin, size, radius):
     """A poured block's spheres on a loose grid rising above the block (the consolidation rains them
     into the container), radii uniform in r (1 +- polydispersity), seeded."""
-    if "jitter" in v:
-        ctx.fail("block.jitter", "only an FCC block is jittered", "remove jitter or use packing: fcc")
-    poly = ctx.number(v.get("polydispersity", 0.0), "block.polydispersity", 0.0)
-    if poly >= 0.5:
-        ctx.fail("block.polydispersity", f"{poly:g} is too wide", "keep it below 0.5")
-    seed = check_seed(v.get("seed", 0), ctx)
-    info.update(polydispersity=poly, seed=seed)
+    poly, seed = parse_poured(v, ctx, info, "fcc")
     return builders.poured_block3(origin, size, radius, poly, seed)
 
 
