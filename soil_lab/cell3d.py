@@ -1,0 +1,108 @@
+"""A 3D lab cell: a sample of one material of a 3D scene, made the way the scene makes its block (an
+FCC lattice, jittered as the block is, or a poured packing), in a box of six one-sided planes (a
+true-triaxial cell's platens), with what a lab reads off it: each platen's compressive stress.
+
+The sample takes from the scene what makes the material (materials, contact pairs, link options,
+integrator, tangential options, time step) and leaves out the block, the roots, the blade, the stages
+and gravity, as the 2D cell does (``cell.py``).  Platens are the scene's wall stiffness, frictionless
+and undamped (``cell.lab_materials``).  Stresses are whole: a 3D sample has no out-of-plane depth.
+
+Axes: x along the cut, y across, z up; the platens are named bottom, top (z), left, right (x),
+front, back (y), each plane's normal into the sample.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from native_model import Simulation3D, builders, scene_from_dict
+
+from .cell import KEEP, Cell, lab_materials
+
+PLATENS3 = ("bottom", "top", "left", "right", "front", "back")
+_AXIS = {"bottom": 2, "top": 2, "left": 0, "right": 0, "front": 1, "back": 1}
+_SIGN = {"bottom": 1.0, "top": -1.0, "left": 1.0, "right": -1.0, "front": 1.0, "back": -1.0}  # the normal's
+
+
+def sample_elements3(block, size, seed, jitter=None):
+    """Sphere centres and radii filling [0, L] x [0, W] x [0, H] as the scene's 3D block packs: the
+    FCC lattice (jittered by ``jitter``, default the block's, with ``seed``), or a poured packing with
+    the block's polydispersity (it rises above H: the platens consolidate it)."""
+    r = float(block["radius"])
+    if block["packing"] == "fcc":
+        x, y, z, rad = builders.fcc_block((0.0, 0.0, 0.0), size, r)
+        j = block.get("jitter", 0.0) if jitter is None else jitter
+        if j > 0:
+            x, y, z, rad = builders.jitter_block3(x, y, z, rad, j, seed)
+        return x, y, z, rad
+    return builders.poured_block3((0.0, 0.0, 0.0), size, r, block.get("polydispersity", 0.0), seed)
+
+
+def box_planes(lo, hi):
+    """The six platens of the box [lo, hi] (3-vectors) as (name, point, normal into the sample)."""
+    out = []
+    for name in PLATENS3:
+        ax, sign = _AXIS[name], _SIGN[name]
+        point = np.array(lo if sign > 0 else hi, float)
+        normal = np.zeros(3)
+        normal[ax] = sign
+        out.append((name, point, normal))
+    return out
+
+
+def lab_scene3(scene, material, x, y, z, r, planes, name, duration=1.0):
+    """A 3D scene dict for the native engine: the sample's spheres and the cell's planes ([(name,
+    point, normal)], each of the frictionless platen material), with the scene's contact physics."""
+    import copy
+    d = {k: copy.deepcopy(scene.raw[k]) for k in KEEP if k in scene.raw and k != "mass"}
+    d.update(name=name, dimensions=3, gravity=[0.0, 0.0, 0.0],
+             time={"dt": scene.raw["time"]["dt"], "duration": float(duration)}, output={"every": float(duration)},
+             materials=lab_materials(scene, material))
+    pairs = [p for p in scene.raw.get("pairs", []) if all(m in d["materials"] for m in p["materials"])]
+    if pairs:
+        d["pairs"] = copy.deepcopy(pairs)
+    d["particles"] = [{"x": float(a), "y": float(b), "z": float(c), "r": float(e), "material": material}
+                      for a, b, c, e in zip(x, y, z, r)]
+    d["walls"] = [{"kind": "plane", "point": [float(v) for v in p], "normal": [float(v) for v in n],
+                   "material": "lab_platen"} for _, p, n in planes]
+    return d
+
+
+@dataclass(eq=False)
+class Cell3(Cell):
+    """A running 3D lab sample in its box of six platens (``Cell``'s stepping and force readings:
+    the mean force on each platen over an advance, (6, 3) N)."""
+
+    def position(self, name):
+        """The platen's place along its axis (m)."""
+        return float(self.sim.walls.a[self.walls[name], _AXIS[name]])
+
+    def set_speed(self, name, v):
+        """Move the platen along its axis at v (m/s, positive inward: into the sample)."""
+        w = self.walls[name]
+        self.sim.flush_drift()
+        self.sim.walls.vel[w] = 0.0
+        self.sim.walls.vel[w, _AXIS[name]] = _SIGN[name] * v
+
+    def box(self):
+        """(length, width, height) of the box the platens make (m)."""
+        return (self.position("right") - self.position("left"), self.position("back") - self.position("front"),
+                self.position("top") - self.position("bottom"))
+
+    def stresses(self, force):
+        """Compressive stress (Pa) on each platen from the mean forces on them (the elements push a
+        platen against its normal: the stress is minus the force along the normal over the face)."""
+        L, W, H = self.box()
+        area = {0: W * H, 1: L * H, 2: L * W}
+        return {n: -_SIGN[n] * float(force[self.walls[n], _AXIS[n]]) / area[_AXIS[n]] for n in PLATENS3}
+
+
+def build_cell3(scene, material, size, seed, jitter=None, threads=1, name="lab3d"):
+    """A 3D cell around a fresh sample: six platens at the sample's extent (each touching its outer
+    spheres)."""
+    x, y, z, r = sample_elements3(scene.block, size, seed, jitter)
+    lo = np.array([np.min(x - r), np.min(y - r), np.min(z - r)])
+    hi = np.array([np.max(x + r), np.max(y + r), np.max(z + r)])
+    planes = box_planes(lo, hi)
+    d = lab_scene3(scene, material, x, y, z, r, planes, name)
+    sim = Simulation3D(scene_from_dict(d, f"{scene.source} (3D lab sample)"), threads=threads)
+    return Cell3(sim=sim, walls={n: k for k, (n, _, _) in enumerate(planes)}, depth=1.0, source=scene.source)
