@@ -11,8 +11,7 @@ from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
-from native_model import (SceneError, Simulation, Simulation3D, consolidation_key, load_scene, resolved_scene,
-                          scene_from_dict, signature)
+from native_model import SceneError, Simulation, Simulation3D, consolidation_key, load_scene, resolved_scene, scene_from_dict, signature
 from pipeline import ConfigError
 from pipeline import engines as _engines, scenes as _scenes, studies as _studies
 
