@@ -376,8 +376,7 @@ def fcc_roots(x, y, z, origin, size, diameter, spacing, layout, first=None):
     from row to row so the root's volume is the root's own (an FCC row along x has a pitch of
     2 sqrt(2) r: a 4 mm sheet of r = 1 mm sites takes 1 or 2 sites a row, 1.41 on average); which
     of the nearest sites keeps the root compact and its centre line on the axis
-    (``_nearest_balanced``).  Returns the root index of every
-    site, -1 for soil."""
+    (``_nearest_balanced``).  Returns the root index of every site, -1 for soil."""
     x0, y0, _ = origin
     L, W, _ = size
     pts = np.column_stack([np.asarray(x, float) - x0, np.asarray(y, float) - y0, np.asarray(z, float)])
@@ -389,22 +388,22 @@ def fcc_roots(x, y, z, origin, size, diameter, spacing, layout, first=None):
     else:
         axes = [(a, b) for a in _root_axes(L, diameter, spacing, first) for b in _root_axes(W, diameter, spacing, None)]
         _, row = np.unique(np.round(pts[:, 2] / (1e-6 * diameter)).astype(np.int64), return_inverse=True)
-    rows = []                     # each row's sites in x order, their x, and the share a root takes of it
+    rows = []                     # each row's sites in x order, their x, the share a root takes, its reach
     for m in range(row.max() + 1):
         idx = np.flatnonzero(row == m)
         idx = idx[np.argsort(pts[idx, 0], kind="stable")]
-        if ay_none := (layout == "sheet"):
+        if layout == "sheet":
             pitch = float(np.median(np.diff(pts[idx, 0]))) if len(idx) > 1 else diameter
             share, reach = diameter / pitch, diameter + 2.0 * pitch
         else:
             xy = pts[idx, :2]
             nn = float(np.sqrt(np.min(np.sum((xy[1:] - xy[0]) ** 2, axis=1)))) if len(idx) > 1 else diameter
             share, reach = 0.25 * np.pi * diameter ** 2 / (nn * nn), diameter + 2.0 * nn   # a square layer
-        rows.append((idx, pts[idx, 0], share, reach, ay_none))
+        rows.append((idx, pts[idx, 0], share, reach))
     for k, (ax, ay) in enumerate(axes):
         carry = np.zeros(1 if ay is None else 2)
         owed = 0.0
-        for idx, xs, share, reach, _ in rows:
+        for idx, xs, share, reach in rows:
             near = idx[np.searchsorted(xs, ax - reach):np.searchsorted(xs, ax + reach, side="right")]
             if ay is None:
                 off = pts[near, :1] - ax

@@ -92,11 +92,9 @@ class Simulation3D:
         self.steps_done = 0
         self.compile_seconds = None
         self._entry_for = None              # (step loop, buffers, entry point): simulation.compiled_entry
-        self.step_seconds = 0.0
         self.energy_start = None
         self.links_at_t0 = None             # links made at t = 0 (none in 3D yet), set by a staged run
         self.consolidation = None
-        self.snapshots = 0
         check_budget(self)
         self._rebuild_now()
         self._check_initial_overlaps()
@@ -123,12 +121,9 @@ class Simulation3D:
         loop = K.advance3_for(self.settings)
 
         def call(left, measure, drift_last):
-            t0 = time.perf_counter()
             args = self._loop_args(left, measure, drift_last)
             self._entry_for = compiled_entry(self._entry_for, loop, args)
-            out = self._entry_for[2](*args)
-            self.step_seconds += time.perf_counter() - t0
-            return out
+            return self._entry_for[2](*args)
         return advance_growing(self, call, nsteps, measure, drift_last)
 
     def _rebuild_now(self):
@@ -170,26 +165,21 @@ class Simulation3D:
     def flush_drift(self):
         """Apply a pending drift now (before the stage runner changes a face's velocity)."""
         if self.ctrl[K.C_PENDING_DRIFT]:
-            self._advance_pending()
+            K.advance3_for(self.settings)(*self._loop_args(0, False, True))
 
     def write_snapshot(self, folder, index, row):
         write_snapshot3(self, folder, index, row)
 
     def advance(self, nsteps):
         """Advance nsteps without a measured row; False on a non-finite state."""
-        if self.ctrl[K.C_PENDING_DRIFT]:
-            self._advance_pending()
+        self.flush_drift()
         ok = self._advance(int(nsteps), measure=False, drift_last=True)
         self.steps_done += int(nsteps)
         return ok
 
-    def _advance_pending(self):
-        K.advance3_for(self.settings)(*self._loop_args(0, False, True))
-
     def measure(self):
         """Measure a row at the present time (a force pass and a kick, the drift left pending)."""
-        if self.ctrl[K.C_PENDING_DRIFT]:
-            self._advance_pending()
+        self.flush_drift()
         return self._advance(1, measure=True, drift_last=False)
 
     def wall_forces(self):
@@ -235,7 +225,7 @@ class Simulation3D:
             "dt_limiting_contact": lim.describe() if lim else None,
             "dt_fraction_of_bound": self.dt / self.dt_bound if math.isfinite(self.dt_bound) else 0.0,
             "contact_bounds": [b.as_dict() for b in self.bounds], "steps": self.steps_done,
-            "wall_seconds": wall_seconds, "step_seconds": self.step_seconds,
+            "wall_seconds": wall_seconds,
             "compile_seconds": self.compile_seconds, "n_particles": self.scene.n_particles, "status": status,
             "message": message, "warnings": self.warnings, "laws": self.scene.laws, "mass_model": "sphere",
             "slider_limits": self.scene.slider_limits, "arm": self.scene.arm,

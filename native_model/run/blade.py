@@ -57,14 +57,15 @@ def place_blade(sim):
                         "the block fell apart or left its place before cutting")
     front = float(np.min(p.pos[above, 0] - p.radius[above])) - b["start_gap"]
     idx = blade_walls(sim)
-    if up_axis(sim) == 2:
+    if up_axis(sim) == 2:                     # 3D: the prism's triangles, moved
         from ..scene.three import blade_triangles
         tri = blade_triangles(b, front, tip_y)
         sim.walls.a[idx], sim.walls.b[idx], sim.walls.c[idx] = tri[:, 0], tri[:, 1], tri[:, 2]
-    for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"],
-                                                     b.get("bevel", "back")) if up_axis(sim) == 1 else ()):
-        sim.walls.a[k] = a
-        sim.walls.b[k] = c
+    else:
+        for k, (a, c) in zip(idx, blade_polygon(front, tip_y, b["thickness"], b["tip_angle"], b["height"],
+                                                b.get("bevel", "back"))):
+            sim.walls.a[k] = a
+            sim.walls.b[k] = c
     sim.walls.active[idx] = 1
     sim.ctrl[kernel.C_REBUILD] = 1
     return front, tip_y

@@ -20,12 +20,14 @@ def wall_contact_energy(sim, walls):
     n = wp.n[0]
     sel = np.isin(wp.w[:n], np.asarray(walls, np.int64))
     three = p.pos.shape[1] == 3
-    if three:
-        from ..kernel3d.geometry import face_gap
+    ks = np.flatnonzero(sel)
+    if three:                                 # every selected pair's centre-face distance at once
+        from ..kernel3d.geometry import face_gaps
+        gaps = face_gaps(W, p.pos, wp.i[ks].astype(np.int64), wp.w[ks].astype(np.int64))
     e = 0.0
-    for k in np.flatnonzero(sel):
+    for q, k in enumerate(ks):
         i, w = int(wp.i[k]), int(wp.w[k])
-        gap = face_gap(W, w, *p.pos[i])[0] if three else _segment_gap(W, w, p.pos[i])
+        gap = float(gaps[q]) if three else _segment_gap(W, w, p.pos[i])
         overlap = p.radius[i] - gap
         vals = sim.PW[p.material[i], W.material[w]]
         es2, mr2 = (float(wp.es[k] @ wp.es[k]), float(wp.mr[k] @ wp.mr[k])) if three else (wp.es[k] ** 2,
