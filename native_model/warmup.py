@@ -1,11 +1,14 @@
 """Compile every step-loop variant into the JIT cache, so a user's first run steps at once.
 
 ``tools/setup.sh`` runs ``python -m native_model compile``.  Each variant of
-``kernel.ADVANCE`` (the physics a scene uses: tension and rolling resistance on
-or off) is compiled from a two-element scene that asks for that physics; the
-neighbour rebuild comes with the first.  The variants are compiled in separate
-processes, two at a time (this machine's cores): the cache's lock serialises
-only their writes (jit.py).
+``kernel.ADVANCE`` and ``kernel3d.ADVANCE3`` (the physics a scene uses: tension
+and rolling resistance on or off; 2D or 3D) is compiled from a two-element scene
+that asks for that physics; the neighbour rebuild comes with the first.  The
+variants are compiled in separate processes, two at a time (this machine's
+cores): the cache's lock serialises only their writes (jit.py).  A 3D step loop
+takes about two minutes to compile cold on one core here (a 2D one well under
+one), which is why the 3D ones are here too: a first 3D run, and the tests,
+would otherwise pay it in the run.
 """
 import subprocess
 import sys
@@ -22,8 +25,11 @@ VARIANTS = {
 
 
 def variant_scene(name):
-    """A two-element scene, with a wall, whose physics selects step loop ``name``."""
+    """A two-element scene, with a wall, whose physics selects step loop ``name`` (``3d_<name>``:
+    two spheres on a plane, the 3D engine's loop)."""
     from .scene import scene_from_dict
+    if name.startswith("3d_"):
+        return _variant_scene3(name[3:])
     soil = dict(_BASE, **VARIANTS[name])
     return scene_from_dict({
         "name": f"compile_{name}", "mass": {"model": "disk", "thickness": 0.042},
@@ -35,10 +41,30 @@ def variant_scene(name):
     }, source=f"<compile {name}>")
 
 
+def _variant_scene3(name):
+    from .scene import scene_from_dict
+    soil = dict(_BASE, **VARIANTS[name])
+    return scene_from_dict({
+        "name": f"compile_3d_{name}", "dimensions": 3, "gravity": [0.0, 0.0, -9.81],
+        "time": {"dt": 1.0e-6, "duration": 1.0e-5}, "output": {"every": 1.0e-5},
+        "materials": {"soil": soil, "wall": {k: v for k, v in _BASE.items() if k != "density"}},
+        "particles": [{"x": 0.0, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"},
+                      {"x": 0.0021, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"}],
+        "walls": [{"kind": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0], "material": "wall"}],
+    }, source=f"<compile 3d_{name}>")
+
+
+def all_variants():
+    """Every step loop's name: the 3D ones (``3d_<name>``) first, the longest compiles started first."""
+    return [f"3d_{n}" for n in VARIANTS] + list(VARIANTS)
+
+
 def compile_variant(name):
     """Compile (or load) one step loop; returns (seconds, laws)."""
     from .simulation import Simulation
-    sim = Simulation(variant_scene(name))
+    from .simulation3d import Simulation3D
+    scene = variant_scene(name)
+    sim = (Simulation3D if name.startswith("3d_") else Simulation)(scene)
     t0 = time.perf_counter()
     sim.compile()
     return time.perf_counter() - t0, sim.scene.laws
@@ -47,7 +73,7 @@ def compile_variant(name):
 def compile_all(progress=True, jobs=2):
     """Every variant, ``jobs`` processes at a time; raises RuntimeError naming a variant that failed."""
     t0 = time.perf_counter()
-    names = list(VARIANTS)
+    names = all_variants()
     running = []
     failed = []
     while names or running:
@@ -65,10 +91,10 @@ def compile_all(progress=True, jobs=2):
     if failed:
         raise RuntimeError("compiling the step loops failed: " + "; ".join(failed))
     if progress:
-        print(f"[compile] all {len(VARIANTS)} step loops in the cache ({time.perf_counter() - t0:.0f} s)",
+        print(f"[compile] all {len(all_variants())} step loops in the cache ({time.perf_counter() - t0:.0f} s)",
               file=sys.stderr, flush=True)
 
 
 def _child(name):
     seconds, laws = compile_variant(name)
-    print(f"{name:16s} {seconds:6.1f} s  ({' + '.join(laws)})")
+    print(f"{name:18s} {seconds:6.1f} s  ({' + '.join(laws)})")

@@ -17,6 +17,7 @@ import numpy as np
 from native_model import SceneError, Simulation, UnstableRun, builders, params, scene_from_dict
 
 PLATEN = "lab_platen"                 # the scene's wall stiffness, frictionless and undamped
+INWARD = {"bottom": (0.0, 1.0), "top": (0.0, -1.0), "left": (1.0, 0.0), "right": (-1.0, 0.0)}
 KEEP = ("mass", "links", "integrator", "tangential", "neighbor")
 
 
@@ -109,7 +110,13 @@ def box_walls(x0, y0, x1, y1, overhang, materials=(PLATEN, PLATEN, PLATEN, PLATE
 
 @dataclass(eq=False)
 class Cell:
-    """A running lab sample: the simulation, the platens by name and the sample's depth."""
+    """A running lab sample: the simulation, the platens by name and the sample's depth.
+
+    What the protocols ask of a cell, 2D or 3D (``cell3d.Cell3``): ``advance``, ``stresses``,
+    ``set_speed`` (a servo's: inward, keeping the speed across), ``drive`` and ``stop`` (the whole
+    velocity), ``strain_length``, ``extent`` (area in 2D, volume in 3D), ``lateral`` (the platens that
+    hold the confining stress in axial compression), ``solid_mass``, ``impedance``."""
+    lateral = ("left", "right")
     sim: Simulation
     walls: dict                       # name -> wall index
     depth: float
@@ -165,9 +172,31 @@ class Cell:
         vel[0] = tx + v * nx
         vel[1] = ty + v * ny
 
+    def set_speed(self, name, v):
+        """The servo's move: the platen inward at v (m/s), its speed across kept."""
+        self.set_normal_velocity(name, v, INWARD[name])
+
+    def drive(self, name, v):
+        """Move the platen inward at v (m/s), nothing across."""
+        nx, ny = INWARD[name]
+        self.set_velocity(name, v * nx, v * ny)
+
+    def stop(self, name):
+        self.set_velocity(name, 0.0, 0.0)
+
     def box(self):
         """(width, height) of the box the four platens make (m)."""
         return self.x("right") - self.x("left"), self.y("top") - self.y("bottom")
+
+    def strain_length(self, name):
+        """The box's length along the platen's normal (m)."""
+        W, H = self.box()
+        return W if name in ("left", "right") else H
+
+    def extent(self):
+        """The box's area (m^2; a 3D cell's: its volume)."""
+        W, H = self.box()
+        return W * H
 
     def stresses(self, force):
         """Compressive stress (Pa) on each platen of the box from the mean forces on them."""

@@ -10,11 +10,12 @@ and undamped (``cell.lab_materials``).  Stresses are whole: a 3D sample has no o
 Axes: x along the cut, y across, z up; the platens are named bottom, top (z), left, right (x),
 front, back (y), each plane's normal into the sample.
 """
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
-from native_model import Simulation3D, builders, scene_from_dict
+from native_model import Simulation3D, builders, params, scene_from_dict
 
 from .cell import KEEP, Cell, lab_materials
 
@@ -70,18 +71,39 @@ def lab_scene3(scene, material, x, y, z, r, planes, name, duration=1.0):
 @dataclass(eq=False)
 class Cell3(Cell):
     """A running 3D lab sample in its box of six platens (``Cell``'s stepping and force readings:
-    the mean force on each platen over an advance, (6, 3) N)."""
+    the mean force on each platen over an advance, (6, 3) N; the protocols' interface as ``Cell``
+    gives it, for six platens)."""
+
+    lateral = ("left", "right", "front", "back")
 
     def position(self, name):
         """The platen's place along its axis (m)."""
         return float(self.sim.walls.a[self.walls[name], _AXIS[name]])
 
     def set_speed(self, name, v):
-        """Move the platen along its axis at v (m/s, positive inward: into the sample)."""
+        """Move the platen along its axis at v (m/s, positive inward: into the sample), keeping its
+        speed across."""
         w = self.walls[name]
         self.sim.flush_drift()
-        self.sim.walls.vel[w] = 0.0
         self.sim.walls.vel[w, _AXIS[name]] = _SIGN[name] * v
+
+    def drive(self, name, v):
+        """Move the platen inward at v (m/s), nothing across."""
+        self.stop(name)
+        self.set_speed(name, v)
+
+    def stop(self, name):
+        self.sim.flush_drift()
+        self.sim.walls.vel[self.walls[name]] = 0.0
+
+    def strain_length(self, name):
+        """The box's length along the platen's normal (m)."""
+        return self.box()[_AXIS[name]]
+
+    def extent(self):
+        """The box's volume (m^3)."""
+        L, W, H = self.box()
+        return L * W * H
 
     def box(self):
         """(length, width, height) of the box the platens make (m)."""
@@ -94,6 +116,27 @@ class Cell3(Cell):
         L, W, H = self.box()
         area = {0: W * H, 1: L * H, 2: L * W}
         return {n: -_SIGN[n] * float(force[self.walls[n], _AXIS[n]]) / area[_AXIS[n]] for n in PLATENS3}
+
+    @functools.cached_property
+    def _impedance(self):
+        """Stress per platen speed (Pa s/m) the contact dashpots give at once: one element on the
+        platen per mean diameter squared, each with the element-platen eta_n."""
+        p = self.sim.particles
+        mats, span = np.unique(p.material), (2.0 * float(np.mean(p.radius))) ** 2
+        return {n: float(np.max(self.sim.PW[mats, self.sim.walls.material[w], params.ETA_N])) / span
+                for n, w in self.walls.items()}
+
+
+def stiffness_scale3(scene, material):
+    """A modulus scale of the sample (Pa) for the servo gains: an FCC lattice of normal springs k
+    along a cube edge has C11 = 2 k / a, a = 2 sqrt(2) r the cube's side (C12 = C44 = k / a), with
+    its 12 contacts a sphere; a loose sample keeps about 4 (frictional spheres' isostatic number), so
+    the scale is a third of C11.  Still above what a jittered or poured sample shows at the lab's few
+    hundred Pa (E50 1.6e4-3.4e4 Pa measured on the slab cut's soil against C11 8.5e5), and the gains
+    fall with the scale: at a tenth of C11 the sides overshoot, at a twenty-fifth the seating rings
+    (measured; docs/soil_lab.md)."""
+    k = float(scene.materials[material]["kn"])
+    return (4.0 / 12.0) * 2.0 * k / (2.0 * np.sqrt(2.0) * float(scene.block["radius"]))
 
 
 def build_cell3(scene, material, size, seed, jitter=None, threads=1, name="lab3d"):

@@ -61,7 +61,7 @@ def plan_from(args):
         raise SceneError(s, "--jitter", f"{args.jitter:g} is outside [0, 0.5)", "give --jitter 0.05, say")
     return Plan(material=args.material,
                 pressures=_numbers(args.pressures, "--pressures", s) if args.pressures else None,
-                samples=args.samples, size=_numbers(args.size, "--size", s, 2),
+                samples=args.samples, size=_numbers(args.size, "--size", s),
                 rate=_positive(args.rate, "--rate", s, 10.0),
                 strain_max=_positive(args.strain_max, "--strain-max", s, 0.6), tests=tests,
                 rate_check=_positive(args.rate_check, "--rate-check", s, 1.0) if args.rate_check else 0.0,
@@ -325,7 +325,8 @@ def main(argv=None, prog="soil_lab"):
     ap.add_argument("--pressures", help="confining / normal stresses (Pa), comma-separated "
                                         "(default 0.5, 1, 2 x the block's mean overburden stress)")
     ap.add_argument("--samples", type=int, default=3, help="packings (seeds 1..N) per stress (default 3)")
-    ap.add_argument("--size", default="0.04,0.08", help="biaxial and tension sample width,height (m)")
+    ap.add_argument("--size", default="0.04,0.08", help="biaxial and tension sample width,height (m); a 3D "
+                    "scene's triaxial sample length,width,height, or width,height for a square section")
     ap.add_argument("--rate", type=float, default=0.25, help="biaxial axial strain rate (1/s, default 0.25)")
     ap.add_argument("--strain-max", type=float, default=0.30, help="biaxial axial strain at the end (default 0.3)")
     ap.add_argument("--rate-check", type=float, default=0.5,

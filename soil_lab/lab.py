@@ -2,6 +2,11 @@
 (and a second rate), direct tension when the material has links, the soil sliding on the tool's
 material; the readings with their uncertainty (lab.json) and the curves (CSV).
 
+A 3D scene's material is tested in the 3D cell (``cell3d.py``): the compression test is then a
+true-triaxial one (six platens, the four sides servo-held at the confining stress), under the same
+name (``biaxial``: the curves and readings keep their columns); tension and the interface are 2D's
+only so far (refused in one line).
+
 Every sample is seated first at the scene's own mean overburden stress (the block's weight over its
 width, halved: the stress the block's soil is linked at), linked as the scene links its block
 (its form_links tolerance), then brought to the test's stress.
@@ -18,6 +23,7 @@ from native_model import SceneError, form_links
 
 from . import fit
 from .cell import PLATEN, build_cell, check_material, depth, stiffness_scale, wall_material
+from .cell3d import PLATENS3, build_cell3, stiffness_scale3
 from .protocols import Settings, biaxial, consolidate, interface, tension
 
 TESTS = ("biaxial", "tension", "interface")
@@ -46,22 +52,63 @@ class Plan:
     settings: Settings = field(default_factory=Settings)
 
 
+def three(scene):
+    return getattr(scene, "dimensions", 2) == 3
+
+
+def cell_depth(scene):
+    """The depth a cell's stresses are over: the 2D mass model's; 1 in 3D (whole stresses)."""
+    return 1.0 if three(scene) else depth(scene)
+
+
+def modulus_scale(scene, material):
+    return stiffness_scale3(scene, material) if three(scene) else stiffness_scale(scene, material)
+
+
 def seat_pressure(scene, d):
-    """The block's mean overburden stress (Pa): half its weight over its width and depth."""
-    g = float(np.hypot(*scene.gravity))
+    """The block's mean overburden stress (Pa): half its weight over its width and depth (3D: over
+    its footprint)."""
     mass, _ = scene.masses()
+    if three(scene):
+        L, W = scene.block["size"][:2]
+        return 0.5 * float(np.linalg.norm(scene.gravity)) * float(mass[~scene.fixed].sum()) / (L * W)
+    g = float(np.hypot(*scene.gravity))
     return 0.5 * g * float(mass[~scene.fixed].sum()) / (scene.block["size"][0] * d)
+
+
+def sample_size(scene, size):
+    """The compression and tension sample's size: (width, height) in 2D; in 3D (length, width,
+    height), a (width, height) pair meaning a square section."""
+    if three(scene) and len(size) == 2:
+        return (size[0], size[0], size[1])
+    return tuple(size)
+
+
+def check_plan(scene, plan):
+    """One line for what a scene's dimensions cannot run."""
+    if three(scene):
+        other = [t for t in plan.tests if t != "biaxial"]
+        if other:
+            raise SceneError(scene.source, "--tests", f"{other[0]} is a 2D test so far: a 3D scene's lab runs the "
+                             "triaxial test only", "give --tests biaxial for a 3D scene")
+        if len(plan.size) not in (2, 3):
+            raise SceneError(scene.source, "--size", f"{plan.size}: give the sample's length,width,height (m)",
+                             "e.g. --size 0.02,0.02,0.04 (or width,height for a square section)")
+    elif len(plan.size) != 2:
+        raise SceneError(scene.source, "--size", f"{plan.size}: a 2D sample is width,height (m)", "e.g. --size 0.04,0.08")
 
 
 def resolved(scene, plan):
     """The plan with its defaults filled from the scene: the seat stress and the pressures."""
     from dataclasses import replace
-    seat = plan.seat_pressure if plan.seat_pressure is not None else seat_pressure(scene, depth(scene))
+    check_plan(scene, plan)
+    seat = plan.seat_pressure if plan.seat_pressure is not None else seat_pressure(scene, cell_depth(scene))
     if not seat > 0:
         raise SceneError(scene.source, "gravity", "the scene has no weight to seat the lab samples at",
                          "give --seat-pressure (Pa)")
     press = plan.pressures if plan.pressures else tuple(f * seat for f in (0.5, 1.0, 2.0))
-    return replace(plan, seat_pressure=seat, pressures=tuple(float(p) for p in press))
+    return replace(plan, seat_pressure=seat, pressures=tuple(float(p) for p in press),
+                   size=sample_size(scene, plan.size))
 
 
 def link_tolerance(scene):
@@ -91,8 +138,11 @@ def linked_cell(scene, plan, size, seed, seat_walls, walls=None, tool=None):
     """A sample seated by ``seat_walls`` at the overburden stress and linked as the scene links its
     block: what every test of one packing (seed) starts from, whatever stress it is then taken to."""
     st = plan.settings
-    cell = build_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
-    modulus = stiffness_scale(scene, plan.material)
+    if three(scene):
+        cell = build_cell3(scene, plan.material, size, seed, plan.jitter, plan.threads)
+    else:
+        cell = build_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
+    modulus = modulus_scale(scene, plan.material)
     seat = plan.seat_pressure
     if scene.block["packing"] == "poured" and "top" in seat_walls:
         consolidate(cell, {"top": seat}, modulus, st)      # settle it first as a pour does: from the top only
@@ -115,15 +165,21 @@ def seated_cell(scene, plan, size, seed, seat_walls, targets, walls=None, tool=N
         if linked is not None:
             linked[key] = copy.deepcopy((cell, info))
     if targets:
-        consolidate(cell, targets, stiffness_scale(scene, plan.material), plan.settings)
+        consolidate(cell, targets, modulus_scale(scene, plan.material), plan.settings)
     return cell, info
 
 
 BOX = ("bottom", "top", "left", "right")
 
 
+def box(scene):
+    """The compression cell's platens."""
+    return PLATENS3 if three(scene) else BOX
+
+
 def run_biaxial(scene, plan, progress):
-    st, modulus = plan.settings, stiffness_scale(scene, plan.material)
+    st, modulus = plan.settings, modulus_scale(scene, plan.material)
+    BOX = box(scene)
     tests, curves = [], []
     runs = [(p, s, plan.rate) for p in plan.pressures for s in seeds(scene, plan)]
     if plan.rate_check:
@@ -132,8 +188,7 @@ def run_biaxial(scene, plan, progress):
     for k, (p, seed, rate) in enumerate(runs):
         t0 = time.perf_counter()
         cell, info = seated_cell(scene, plan, plan.size, seed, BOX, {n: p for n in BOX}, linked=linked)
-        W, H = cell.box()
-        density = cell.solid_mass() / (W * H * cell.depth)
+        density = cell.solid_mass() / (cell.extent() * cell.depth)
         rows = biaxial(cell, p, rate, plan.strain_max, modulus, st)
         i = fit.peak(rows)
         q = fit.smooth([r["q"] for r in rows], 5)
@@ -232,7 +287,8 @@ def readings(scene, plan, biax, tens, inter):
     main = [t for t in biax if t["rate"] == plan.rate]
     ids = [t["test"] for t in main]
     if main:
-        src = (f"Mohr-Coulomb line through the peak (sigma3, sigma1) of {len(main)} biaxial tests "
+        word = "triaxial" if three(scene) else "biaxial"
+        src = (f"Mohr-Coulomb line through the peak (sigma3, sigma1) of {len(main)} {word} tests "
                f"({len(plan.pressures)} confining stresses x {len(main) // len(plan.pressures)} samples)")
         phi, c, line = fit.mohr_coulomb_or_none([t["sigma3_peak"] for t in main], [t["sigma1_peak"] for t in main], src)
         out["friction_angle_deg"], out["cohesion_pa"] = dict(phi, tests=ids), dict(c, tests=ids)
@@ -244,11 +300,12 @@ def readings(scene, plan, biax, tens, inter):
                                       src.replace("peak", "residual (last 20 % of strain)"))
         out["friction_angle_residual_deg"], out["cohesion_residual_pa"] = dict(phr, tests=ids), dict(cr, tests=ids)
         out["young_modulus_pa"] = dict(fit.mean_value([t["young_modulus_e50"] for t in main],
-                                                      "E50, secant at half the peak deviator, mean of the biaxial "
+                                                      f"E50, secant at half the peak deviator, mean of the {word} "
                                                       "tests"), tests=ids)
         out["bulk_density"] = dict(fit.mean_value([t["bulk_density"] for t in main],
-                                                  "element mass over the seated sample's area and depth (kg/m^3), "
-                                                  "mean of the biaxial tests"), tests=ids)
+                                                  "element mass over the seated sample's "
+                                                  + ("volume" if three(scene) else "area and depth")
+                                                  + f" (kg/m^3), mean of the {word} tests"), tests=ids)
         slow = {t["pressure"]: t for t in biax if t["rate"] != plan.rate}
         pairs = [(t, slow[t["pressure"]]) for t in main if t["seed"] == slow.get(t["pressure"], {}).get("seed")]
         out["rate_check"] = {"rates": [plan.rate, plan.rate * plan.rate_check],
@@ -274,12 +331,24 @@ def readings(scene, plan, biax, tens, inter):
     return out
 
 
+def _units2(scene, d):
+    return {"depth_m": d, "depth_from": f"{scene.mass_model} mass model" +
+            (" (disk thickness)" if scene.mass_model == "disk" else " (mean element diameter)"),
+            "stress_units": f"Pa of the {d:g} m out-of-plane depth; compression positive"}
+
+
+def _units3():
+    return {"dimensions": 3, "stress_units": "Pa (whole stresses of a 3D sample); compression positive",
+            "compression_test": "true triaxial: six frictionless platens, the four sides servo-held at the "
+                                "confining stress, the top driven down (the curves keep the biaxial test's name)"}
+
+
 def run_lab(scene, plan, progress=False):
     """Run the plan on the scene's material; returns (lab dict, curves dict name -> rows)."""
     check_material(scene, plan.material)
     plan = resolved(scene, plan)
     t0 = time.perf_counter()
-    d = depth(scene)
+    d = cell_depth(scene)
     linked = has_links(scene, plan.material)
     biax = curves_b = tens = curves_t = inter = curves_i = None
     if "biaxial" in plan.tests:
@@ -290,9 +359,7 @@ def run_lab(scene, plan, progress=False):
         inter, curves_i = run_interface(scene, plan, progress)
     lab = {"status": "complete", "scene": scene.source, "material": plan.material,
            "engine_version": __import__("native_model").__version__,
-           "depth_m": d, "depth_from": f"{scene.mass_model} mass model" +
-           (" (disk thickness)" if scene.mass_model == "disk" else " (mean element diameter)"),
-           "stress_units": f"Pa of the {d:g} m out-of-plane depth; compression positive",
+           **(_units3() if three(scene) else _units2(scene, d)),
            "gravity": "off in the samples (the platens set the stresses)",
            "packing": scene.block["packing"], "deterministic_packing": deterministic(scene, plan),
            "seeds": seeds(scene, plan), "links": linked,

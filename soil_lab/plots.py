@@ -40,9 +40,11 @@ def biaxial_curves(curves, lab, path):
     for p, c in col.items():
         a.plot([], [], color=c, label=f"sigma3 = {p:.4g} Pa")
     a.plot([], [], ":", color="grey", label="second rate")
-    a.set(xlabel="axial strain (%)", ylabel="deviator q = sigma1 - sigma3 (kPa)", title="biaxial compression")
+    a.set(xlabel="axial strain (%)", ylabel="deviator q = sigma1 - sigma3 (kPa)",
+          title="triaxial compression" if lab.get("dimensions") == 3 else "biaxial compression")
     b.set(xlabel="axial strain (%)", ylabel="volumetric strain (%, compression +)", title="volume change")
-    fig.suptitle(f"{lab['material']} of {lab['scene']}: stresses in Pa of {lab['depth_m']:g} m depth", fontsize=9)
+    units = "whole stresses in Pa (3D)" if lab.get("dimensions") == 3 else f"stresses in Pa of {lab['depth_m']:g} m depth"
+    fig.suptitle(f"{lab['material']} of {lab['scene']}: {units}", fontsize=9)
     _finish(fig, (a, b), path, a)
 
 

@@ -18,8 +18,6 @@ from native_model import packing_state
 
 from .servo import servo_gain, servo_speed
 
-INWARD = {"bottom": (0.0, 1.0), "top": (0.0, -1.0), "left": (1.0, 0.0), "right": (-1.0, 0.0)}
-
 
 @dataclass(frozen=True)
 class Settings:
@@ -52,7 +50,7 @@ def _servo(cell, targets, gains, stresses, st, integral):
         gain, v_max = gains[name]
         v, integral[name] = servo_speed(stresses[name], target, gain, v_max, integral.get(name, 0.0), T,
                                         st.integral_time)
-        cell.set_normal_velocity(name, v, INWARD[name])
+        cell.set_speed(name, v)
 
 
 def _interval(cell, targets, modulus, st, integral):
@@ -73,13 +71,12 @@ def gains_for(cell, names, modulus, st):
     its own speed at once, through the contact dashpots and the sample's impedance rho c: the gain
     stays below 0.3 / Z of that (above 1 / Z it rings at the servo interval, measured).  Returns
     name -> (gain, fastest speed)."""
-    W, H = cell.box()
-    rho = cell.solid_mass() / (W * H * cell.depth)
+    rho = cell.solid_mass() / (cell.extent() * cell.depth)
     c = math.sqrt(modulus / rho)
     T = st.servo_steps * cell.dt
     out = {}
     for n in names:
-        L = W if n in ("left", "right") else H
+        L = cell.strain_length(n)
         z = cell.impedance(n) + rho * c
         out[n] = (min(servo_gain(L, modulus, max(T, 2.0 * L / c), st.servo_fraction), 0.3 / z),
                   st.strain_rate_max * 0.5 * L)
@@ -102,39 +99,40 @@ def consolidate(cell, targets, modulus, st):
         read = {n: sum(r[n] for r in recent) / len(recent) for n in targets}     # one interval: its own reading
         good = good + 1 if all(abs(read[n] - p) <= tol_pa[n] for n, p in targets.items()) else 0
     for n in targets:
-        cell.set_velocity(n, 0.0, 0.0)
+        cell.stop(n)
     return cell.t - t0
 
 
 def biaxial(cell, sigma3, rate, strain_max, modulus, st):
     """Axial compression at the nominal strain rate ``rate`` (1/s) to ``strain_max``, the top platen
-    driven down, the bottom fixed, the sides servo-held at ``sigma3``.  Rows: t, axial strain,
-    volumetric strain (area, compression positive), sigma1 (mean of top and bottom), sigma3 (mean of
-    the sides), deviator q, links."""
-    W0, H0 = cell.box()
-    A0 = W0 * H0
-    cell.set_velocity("top", 0.0, -rate * H0)
-    cell.set_velocity("bottom", 0.0, 0.0)
-    sides = {"left": sigma3, "right": sigma3}
+    driven down, the bottom fixed, the sides (``cell.lateral``: two in 2D, the biaxial test; four in
+    3D, the triaxial test) servo-held at ``sigma3``.  Rows: t, axial strain, volumetric strain (area
+    in 2D, volume in 3D; compression positive), sigma1 (mean of top and bottom), sigma3 (mean of the
+    sides), deviator q, links."""
+    H0 = cell.strain_length("top")
+    A0 = cell.extent()
+    cell.drive("top", rate * H0)
+    cell.stop("bottom")
+    sides = {n: sigma3 for n in cell.lateral}
     rows, acc, k, integral = [], np.zeros(2), 0, {}
     t0 = cell.t
     while True:
         _, s = _interval(cell, sides, modulus, st, integral)
-        acc += (0.5 * (s["top"] + s["bottom"]), 0.5 * (s["left"] + s["right"]))
+        acc += (0.5 * (s["top"] + s["bottom"]), sum(s[n] for n in cell.lateral) / len(cell.lateral))
         k += 1
         if k == st.record_every:
-            W, H = cell.box()
+            H = cell.strain_length("top")
             s1, s3 = acc / k
             ea = (H0 - H) / H0
             pack = packing_state(cell.sim)
-            rows.append({"t": cell.t - t0, "axial_strain": ea, "volumetric_strain": (A0 - W * H) / A0,
+            rows.append({"t": cell.t - t0, "axial_strain": ea, "volumetric_strain": (A0 - cell.extent()) / A0,
                          "sigma1": s1, "sigma3": s3, "q": s1 - s3, "n_links": cell.n_links(),
                          "mean_overlap_ratio": pack["mean_overlap_ratio"],
                          "max_overlap_ratio": pack["max_overlap_ratio"]})
             acc[:], k = 0.0, 0
             if ea >= strain_max:
                 break
-    cell.set_velocity("top", 0.0, 0.0)
+    cell.stop("top")
     return rows
 
 

@@ -30,7 +30,7 @@ def run_engine(engine, d, tmp, source=None):
     from native_model import Simulation3D
     engine_class = Simulation3D if d.get("dimensions", 2) == 3 else Simulation
     sim = engine_class(scene_from_dict(d, str(source or f"<{d['name']}>")))
-    scene_json = tmp / f"{d['name']}.json"
+    scene_json = tmp / f"{d['name']}_{engine}.json"      # one each: run_many runs engines side by side
     scene_json.write_text(json.dumps(resolved_scene(sim)))
     out = tmp / f"{d['name']}_{engine}"
     if engine == "native":
@@ -43,6 +43,22 @@ def run_engine(engine, d, tmp, source=None):
     p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     final = pd.read_csv(out / "final.csv") if p.returncode == 0 else None
     return p.returncode, final, p.stderr
+
+
+def run_many(jobs, tmp):
+    """run_engine over ``jobs`` (engine, scene dict) two at a time (the machine's two cores: the
+    YADE and LIGGGHTS runs are processes of their own, native's kernel releases the GIL; each run's
+    result is its own, as run alone); returns {(engine, name): load_run of its output}."""
+    from concurrent.futures import ThreadPoolExecutor
+    from postprocess.io import load_run
+
+    def one(job):
+        eng, d = job
+        rc, _, err = run_engine(eng, d, tmp)
+        assert rc == 0, f"{eng} {d['name']}: {err}"
+        return (eng, d["name"]), load_run(tmp / f"{d['name']}_{eng}")
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        return dict(pool.map(one, jobs))
 
 
 ENGINES = ["native"] + (["yade"] if HAVE_YADE else []) + (["liggghts"] if HAVE_LIGGGHTS else [])
@@ -135,16 +151,11 @@ def test_cohesionless_cut_three_engines_mean_draft(tmp_path):
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
-    from postprocess.io import load_run
     from postprocess.stats import mean_ci
-    drafts = {eng: [] for eng in ENGINES}
-    for seed in SEEDS:
-        d = make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed,
-                             sphere_mass=True, slider="spring", arm="contact_point")
-        for eng in ENGINES:
-            rc, _, err = run_engine(eng, d, tmp_path)
-            assert rc == 0, err
-            drafts[eng].append(summary(load_run(tmp_path / f"{d['name']}_{eng}"))["mean_draft"])
+    scenes = [make_scenes.base("small", f"cut_nt_{seed}", roots=None, tension=False, packing="poured", seed=seed,
+                               sphere_mass=True, slider="spring", arm="contact_point") for seed in SEEDS]
+    runs = run_many([(eng, d) for d in scenes for eng in ENGINES], tmp_path)
+    drafts = {eng: [summary(runs[eng, d["name"]])["mean_draft"] for d in scenes] for eng in ENGINES}
     for eng, v in drafts.items():
         print(f"{eng}: mean draft per packing {np.round(v, 4).tolist()} N, mean {np.mean(v):.4g} N")
     for a in ENGINES:
@@ -166,17 +177,17 @@ def test_bonded_cut_native_vs_yade_cohfrict(tmp_path):
     sys.path.insert(0, str(ROOT / "scenes"))
     import make_scenes
     from postprocess.analysis import summary
-    from postprocess.io import load_run
-    got = {"native": [], "yade": []}
+    scenes = []
     for seed in SEEDS:
         d = make_scenes.base("small", f"cut_bonded_{seed}", roots=None, yade_compatible=True, packing="poured",
                              seed=seed)
         d["block"]["polydispersity"] = 0.0          # CohFrict's k_n follows E r: one radius
-        for eng in got:
-            rc, _, err = run_engine(eng, d, tmp_path)
-            assert rc == 0, err
-            s = summary(load_run(tmp_path / f"{d['name']}_{eng}"))
-            got[eng].append((s["mean_draft"], s["n_links_broken"]))
+        scenes.append(d)
+    runs = run_many([(eng, d) for d in scenes for eng in ("native", "yade")], tmp_path)
+    got = {}
+    for eng in ("native", "yade"):
+        sums = [summary(runs[eng, d["name"]]) for d in scenes]
+        got[eng] = [(s["mean_draft"], s["n_links_broken"]) for s in sums]
     for eng, v in got.items():
         print(f"{eng}: mean draft per packing {[round(x, 3) for x, _ in v]} N, links broken {[n for _, n in v]}")
     draft = {eng: np.mean([x for x, _ in v]) for eng, v in got.items()}

@@ -71,3 +71,109 @@ def test_a_3d_cell_samples_the_block_s_packing():
         build_cell3(scene_from_dict({**scene3().raw, "block": {"packing": "fcc", "size": [0.02, 0.02, 0.02],
                                                                "radius": 0.001, "material": "soil"}}, "<bare>"),
                     "soil", (0.012, 0.012, 0.012), seed=0)
+
+
+def _network_modulus(pos, r, lo, hi, m0, da):
+    """Young's modulus and Poisson's ratio of the static network along z under a constant lateral
+    stress: the sample pressed by m0 on all six platens (every contact closed: the answer is linear
+    from there), then the top by da more with the sides moved so their stresses stay the preload's
+    (solved from two more solves, the network being linear while no contact opens)."""
+    size = hi - lo
+    area = np.array([size[1] * size[2], size[0] * size[2], size[0] * size[1]])
+
+    def sides(extra):
+        moves = {n: m0 for n in PLATENS3}
+        for n, v in extra.items():
+            moves[n] += v
+        f, _ = platen_forces(pos, r, KN, KS, KN, lo, hi, moves)
+        return np.array([0.5 * (f["left"] + f["right"]) / area[0], 0.5 * (f["front"] + f["back"]) / area[1],
+                         0.5 * (f["top"] + f["bottom"]) / area[2]])
+    base = sides({})
+    top = sides({"top": da}) - base
+    ex = sides({"left": da, "right": da}) - base
+    ey = sides({"front": da, "back": da}) - base
+    a, b = np.linalg.solve(np.array([[ex[0], ey[0]], [ex[1], ey[1]]]), -top[:2])   # lateral stresses unchanged
+    dsz = top[2] + a * ex[2] + b * ey[2]
+    ez = da / size[2]
+    return dsz / ez, np.array([2 * a * da / size[0], 2 * b * da / size[1]]) / ez, base
+
+
+def test_a_3d_triaxial_test_reads_the_static_network_s_modulus_and_poisson_ratio():
+    """The triaxial test (protocols.consolidate, then protocols.biaxial with the four sides
+    servo-held) on a perfect FCC sample: seated isotropically at 1.5 kPa, every platen reads it within
+    the servo's 2 %; compressed axially at 0.05/s to 1.5e-3 with the sides held, the sides read
+    the confining stress within 2 % and the slope of q against the axial strain over 3e-4 .. 1.2e-3
+    is the static network's Young's modulus under a constant lateral stress (tests/static_network.py,
+    the same spheres seated at the same stress) within 1 %, the volumetric strain's slope
+    1 - 2 nu within 0.02 of the network's (a wave crosses the 12 mm sample some 40 times per 1e-3 of
+    strain; measured: E 5.572e5 against 5.568e5 Pa, 1 - 2 nu 0.683 against 0.694)."""
+    from soil_lab.cell3d import stiffness_scale3
+    from soil_lab.protocols import Settings, biaxial, consolidate
+    sc = scene3()
+    cell = build_cell3(sc, "soil", (0.012, 0.012, 0.012), seed=0, jitter=0.0)
+    p = cell.sim.particles
+    pos0, r = p.pos.copy(), p.radius.copy()
+    lo = np.array([cell.position(n) for n in ("left", "front", "bottom")])
+    hi = np.array([cell.position(n) for n in ("right", "back", "top")])
+    modulus = stiffness_scale3(sc, "soil")
+    st = Settings(servo_steps=20, record_every=2)
+    sigma0 = 1500.0
+    consolidate(cell, {n: sigma0 for n in PLATENS3}, modulus, st)
+    seated = cell.stresses(cell.advance(st.servo_steps)[0])
+    for n in PLATENS3:
+        assert seated[n] == pytest.approx(sigma0, rel=0.02), n
+    m0 = float(np.mean([hi[2] - cell.position("top"), cell.position("bottom") - lo[2]]))
+    rows = biaxial(cell, sigma0, 0.05, 1.5e-3, modulus, st)
+    ea = np.array([x["axial_strain"] for x in rows])
+    q = np.array([x["q"] for x in rows])
+    ev = np.array([x["volumetric_strain"] for x in rows])
+    s3 = np.array([x["sigma3"] for x in rows])
+    fit = (ea > 3e-4) & (ea < 1.2e-3)
+    assert np.count_nonzero(fit) >= 10
+    assert np.all(np.abs(s3[fit] / sigma0 - 1.0) < 0.02)
+    E = np.polyfit(ea[fit], q[fit], 1)[0]
+    slope_v = np.polyfit(ea[fit], ev[fit], 1)[0]
+    E_net, lateral, base = _network_modulus(pos0, r, lo, hi, m0, 1e-6)
+    nu_net = -lateral.mean()
+    print(f"engine E {E:.5g} Pa, dev/dea {slope_v:.4f}; network E {E_net:.5g} Pa, nu {lateral}, "
+          f"preload {base} Pa at m0 {m0:.3g} m")
+    assert E == pytest.approx(E_net, rel=0.01)
+    assert slope_v == pytest.approx(1.0 - 2.0 * nu_net, abs=0.02)
+
+
+def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
+    """``python -m soil_lab`` on a 3D scene runs the triaxial test in the 3D cell (one sample of the
+    slab cut's soil, 10 x 10 x 20 mm, at the three default stresses): lab.json says so and carries
+    phi, c, E50 and the density with their intervals; the sides' servo holds the confining stress
+    within 20 % on every recorded row and 3 % on their mean (measured at 0.05/s: within 17 %, the
+    worst at 53 Pa as the peak passes; at 0.25/s the sides lag to 1.9x) and the density is the elements' mass over the seated box (solid
+    fraction between a loose random packing's 0.55 and FCC's 0.74); a 2D-only test is refused in
+    one line."""
+    import json
+    import math
+    import subprocess
+    import sys
+    from pathlib import Path
+    import pandas as pd
+    root = Path(__file__).resolve().parents[1]
+    scene = str(root / "scenes/small3d/slab_cut.yaml")
+    out = tmp_path / "lab3"
+    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(out), "--tests", "biaxial",
+                        "--samples", "1", "--size", "0.01,0.02", "--strain-max", "0.03", "--rate", "0.05", "--rate-check", "0",
+                        "--quiet"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    lab = json.loads((out / "lab.json").read_text())
+    assert lab["dimensions"] == 3 and "triaxial" in lab["compression_test"] and lab["plan"]["size"] == [0.01, 0.01, 0.02]
+    for key in ("friction_angle_deg", "cohesion_pa", "bulk_density", "young_modulus_pa"):
+        v = lab[key]
+        assert math.isfinite(v["value"]) and v["n"] == 3 and v["ci95"][0] <= v["value"] <= v["ci95"][1], key
+    curves = pd.read_csv(out / "biaxial.csv")
+    held = curves["sigma3"] / curves["pressure"] - 1.0
+    assert held.abs().max() < 0.20 and abs(held.mean()) < 0.03, held.describe()
+    assert 0.55 * 2650.0 < lab["bulk_density"]["value"] < 0.74 * 2650.0
+    for f in lab["figures"] + lab["curves"]:
+        assert (out / f).stat().st_size > 0
+    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(tmp_path / "x"), "--tests", "tension",
+                        "--quiet"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "--tests" in p.stderr, p.stderr
+    assert not (tmp_path / "x" / "lab.json").exists()
