@@ -115,8 +115,10 @@ class Cell:
     What the protocols ask of a cell, 2D or 3D (``cell3d.Cell3``): ``advance``, ``stresses``,
     ``set_speed`` (a servo's: inward, keeping the speed across), ``drive`` and ``stop`` (the whole
     velocity), ``strain_length``, ``extent`` (area in 2D, volume in 3D), ``lateral`` (the platens that
-    hold the confining stress in axial compression), ``solid_mass``, ``impedance``."""
+    hold the confining stress in axial compression), ``solid_mass``, ``impedance``; for tension
+    ``up`` (the vertical axis), ``grip``, ``cross_section`` and ``section_area``."""
     lateral = ("left", "right")
+    up = 1
     sim: Simulation
     walls: dict                       # name -> wall index
     depth: float
@@ -232,6 +234,18 @@ class Cell:
     def remove_walls(self, names):
         from native_model import remove_walls
         remove_walls(self.sim, [self.walls[n] for n in names])
+
+    def grip(self, select, v):
+        """Make the selected elements a kinematic grip moving up at v (m/s)."""
+        self.kinematic(select, 0.0, v)
+
+    def cross_section(self, pos, r):
+        """The sample's horizontal extent (m): {"width": along x}."""
+        width = float(np.max(pos[:, 0] + r) - np.min(pos[:, 0] - r))
+        return {"width": width}
+
+    def section_area(self, geo):
+        return geo["width"] * self.depth
 
     def kinematic(self, select, vx=0.0, vy=0.0):
         """Make the selected elements kinematic grips moving at (vx, vy)."""

@@ -75,6 +75,7 @@ class Cell3(Cell):
     gives it, for six platens)."""
 
     lateral = ("left", "right", "front", "back")
+    up = 2
 
     def position(self, name):
         """The platen's place along its axis (m)."""
@@ -116,6 +117,25 @@ class Cell3(Cell):
         L, W, H = self.box()
         area = {0: W * H, 1: L * H, 2: L * W}
         return {n: -_SIGN[n] * float(force[self.walls[n], _AXIS[n]]) / area[_AXIS[n]] for n in PLATENS3}
+
+    def grip(self, select, v):
+        """Make the selected elements a kinematic grip moving up (z) at v (m/s)."""
+        p = self.sim.particles
+        self.sim.flush_drift()
+        p.fixed[select] = 1
+        p.inv_mass[select] = 0.0
+        p.inv_inertia[select] = 0.0
+        p.vel[select] = 0.0
+        p.vel[select, 2] = v
+        p.omega[select] = 0.0
+
+    def cross_section(self, pos, r):
+        """The sample's horizontal extent (m): {"length": along x, "width": across, y}."""
+        return {"length": float(np.max(pos[:, 0] + r) - np.min(pos[:, 0] - r)),
+                "width": float(np.max(pos[:, 1] + r) - np.min(pos[:, 1] - r))}
+
+    def section_area(self, geo):
+        return geo["length"] * geo["width"]
 
     @functools.cached_property
     def _impedance(self):

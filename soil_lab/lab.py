@@ -4,8 +4,8 @@ material; the readings with their uncertainty (lab.json) and the curves (CSV).
 
 A 3D scene's material is tested in the 3D cell (``cell3d.py``): the compression test is then a
 true-triaxial one (six platens, the four sides servo-held at the confining stress), under the same
-name (``biaxial``: the curves and readings keep their columns); tension and the interface are 2D's
-only so far (refused in one line).
+name (``biaxial``: the curves and readings keep their columns), and direct tension between grips of
+its bottom and top layers; the interface is 2D's only so far (refused in one line).
 
 Every sample is seated first at the scene's own mean overburden stress (the block's weight over its
 width, halved: the stress the block's soil is linked at), linked as the scene links its block
@@ -87,10 +87,10 @@ def sample_size(scene, size):
 def check_plan(scene, plan):
     """One line for what a scene's dimensions cannot run."""
     if three(scene):
-        other = [t for t in plan.tests if t != "biaxial"]
+        other = [t for t in plan.tests if t not in ("biaxial", "tension")]
         if other:
             raise SceneError(scene.source, "--tests", f"{other[0]} is a 2D test so far: a 3D scene's lab runs the "
-                             "triaxial test only", "give --tests biaxial for a 3D scene")
+                             "triaxial and tension tests", "give --tests biaxial,tension for a 3D scene")
         if len(plan.size) not in (2, 3):
             raise SceneError(scene.source, "--size", f"{plan.size}: give the sample's length,width,height (m)",
                              "e.g. --size 0.02,0.02,0.04 (or width,height for a square section)")
@@ -219,12 +219,12 @@ def run_tension(scene, plan, progress):
     tests, curves = [], []
     for k, seed in enumerate(seeds(scene, plan)):
         t0 = time.perf_counter()
-        cell, info = seated_cell(scene, plan, plan.size, seed, BOX, {})
+        cell, info = seated_cell(scene, plan, plan.size, seed, box(scene), {})
         rows, geo = tension(cell, plan.tension_rate, plan.tension_strain_max, st)
         i = fit.peak(rows, "force", window=3)
         f = fit.smooth([r["force"] for r in rows], 3)
         test = {"test": k, "seed": seed, "peak_force": float(f[i]),
-                "tensile_strength": float(f[i]) / (geo["width"] * cell.depth),
+                "tensile_strength": float(f[i]) / cell.section_area(geo),
                 "strain_at_peak": rows[i]["strain"], "links_at_start": rows[0]["n_links"],
                 "links_at_end": rows[-1]["n_links"], "seconds": time.perf_counter() - t0, **geo, **info}
         tests.append(test)
@@ -314,8 +314,9 @@ def readings(scene, plan, biax, tens, inter):
     if tens is not None:
         if tens:
             out["tensile_strength_pa"] = dict(fit.mean_value([t["tensile_strength"] for t in tens],
-                                                             "direct tension, peak pull over the sample's width "
-                                                             "and depth, mean of the samples"),
+                                                             "direct tension, peak pull over the sample's "
+                                                             + ("section" if three(scene) else "width and depth")
+                                                             + ", mean of the samples"),
                                               tests=[t["test"] for t in tens])
         else:
             out["tensile_strength_pa"] = {"value": 0.0, "std_error": 0.0, "ci95": [0.0, 0.0], "n": 0,

@@ -141,18 +141,19 @@ def tension(cell, rate, strain_max, st, grip=3.0):
     radii of its bottom and top become kinematic grips and the top one is pulled up at ``rate`` (1/s)
     of the sample's height.  The pull is the grip's power over its speed.  Ends at ``strain_max``
     or when the pull has fallen below 5 % of its peak (broken through).  Rows: t, strain, force (N),
-    stress (Pa on the sample's width), links."""
+    stress (Pa on the sample's section: its width and depth in 2D), links."""
     cell.remove_walls(list(cell.walls))
     cell.advance(max(1, int(round(st.relax_time / cell.dt))))
     p = cell.sim.particles
-    y, r = p.pos[:, 1], p.radius
+    y, r = p.pos[:, cell.up], p.radius
     lo, hi = float(np.min(y - r)), float(np.max(y + r))
-    width = float(np.max(p.pos[:, 0] + r) - np.min(p.pos[:, 0] - r))
+    geo = cell.cross_section(p.pos, r)
+    area = cell.section_area(geo)
     L0 = hi - lo
     v = rate * L0
     rmean = float(np.mean(r))
-    cell.kinematic(y - r < lo + grip * rmean, 0.0, 0.0)
-    cell.kinematic(y + r > hi - grip * rmean, 0.0, v)
+    cell.grip(y - r < lo + grip * rmean, 0.0)
+    cell.grip(y + r > hi - grip * rmean, v)
     cell.advance(1)                      # the power of the step that set the grips going is not a pull
     rows, acc, k, peak = [], 0.0, 0, 0.0
     t0 = cell.t
@@ -164,12 +165,12 @@ def tension(cell, rate, strain_max, st, grip=3.0):
             force = acc / k
             strain = v * (cell.t - t0) / L0
             rows.append({"t": cell.t - t0, "strain": strain, "force": force,
-                         "stress": force / (width * cell.depth), "n_links": cell.n_links()})
+                         "stress": force / area, "n_links": cell.n_links()})
             acc, k = 0.0, 0
             peak = max(peak, force)
             if strain >= strain_max or (peak > 0 and force < 0.05 * peak and strain > 0.02):
                 break
-    return rows, {"width": width, "length": L0}
+    return rows, {**geo, "height": L0} if cell.up == 2 else {**geo, "length": L0}
 
 
 def interface(cell, sigma_n, speed, travel, modulus, st):

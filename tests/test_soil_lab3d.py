@@ -144,7 +144,7 @@ def test_a_3d_triaxial_test_reads_the_static_network_s_modulus_and_poisson_ratio
 def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
     """``python -m soil_lab`` on a 3D scene runs the triaxial test in the 3D cell (one sample of the
     slab cut's soil, 10 x 10 x 20 mm, at the three default stresses): lab.json says so and carries
-    phi, c, E50 and the density with their intervals; the sides' servo holds the confining stress
+    phi, c, E50, the density and (direct tension) the tensile strength with their intervals; the sides' servo holds the confining stress
     within 20 % on every recorded row and 3 % on their mean (measured at 0.05/s: within 17 %, the
     worst at 53 Pa as the peak passes; at 0.25/s the sides lag to 1.9x) and the density is the elements' mass over the seated box (solid
     fraction between a loose random packing's 0.55 and FCC's 0.74); a 2D-only test is refused in
@@ -158,7 +158,7 @@ def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
     root = Path(__file__).resolve().parents[1]
     scene = str(root / "scenes/small3d/slab_cut.yaml")
     out = tmp_path / "lab3"
-    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(out), "--tests", "biaxial",
+    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(out), "--tests", "biaxial,tension",
                         "--samples", "1", "--size", "0.01,0.02", "--strain-max", "0.03", "--rate", "0.05", "--rate-check", "0",
                         "--quiet"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stderr
@@ -167,13 +167,49 @@ def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
     for key in ("friction_angle_deg", "cohesion_pa", "bulk_density", "young_modulus_pa"):
         v = lab[key]
         assert math.isfinite(v["value"]) and v["n"] == 3 and v["ci95"][0] <= v["value"] <= v["ci95"][1], key
+    t = lab["tests"]["tension"][0]
+    assert lab["tensile_strength_pa"]["value"] == pytest.approx(t["peak_force"] / (t["length"] * t["width"]))
+    assert t["links_at_end"] < t["links_at_start"]          # pulled through
     curves = pd.read_csv(out / "biaxial.csv")
     held = curves["sigma3"] / curves["pressure"] - 1.0
     assert held.abs().max() < 0.20 and abs(held.mean()) < 0.03, held.describe()
     assert 0.55 * 2650.0 < lab["bulk_density"]["value"] < 0.74 * 2650.0
     for f in lab["figures"] + lab["curves"]:
         assert (out / f).stat().st_size > 0
-    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(tmp_path / "x"), "--tests", "tension",
+    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(tmp_path / "x"), "--tests", "interface",
                         "--quiet"], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "--tests" in p.stderr, p.stderr
     assert not (tmp_path / "x" / "lab.json").exists()
+
+
+def test_the_3d_pull_is_what_the_links_across_a_section_carry():
+    """Direct tension in the 3D cell (protocols.tension: the platens taken away, grips of the bottom
+    and top layers, the top pulled up): a perfect FCC sample, every touching pair linked
+    (k_t 800 N/m, c_d 0.125), 10 x 10 x 30 mm, pulled to 4 % nominal strain before any link breaks;
+    the pull read from the grip's power equals the sum of the link forces' vertical parts across
+    each of three horizontal sections between the grips within 1 % (measured within 0.2 %) (the 2D test's check, test_soil_lab.py), and the stress is that
+    pull over the sample's section."""
+    from native_model import form_links
+    from soil_lab.protocols import Settings, tension
+    raw = scene3().raw
+    raw["materials"]["soil"].update(kt=800.0, eta_t=1.0e9, cd=0.125)
+    sc = scene_from_dict(raw, "<lab3 linked>")
+    cell = build_cell3(sc, "soil", (0.01, 0.01, 0.03), seed=0, jitter=0.0)
+    assert form_links(cell.sim, 0.02) > 0
+    n0 = cell.n_links()
+    rows, geo = tension(cell, 0.25, 0.04, Settings())
+    assert cell.n_links() == n0 and rows[-1]["strain"] >= 0.04
+    pull = rows[-1]["force"]
+    assert pull > 0 and rows[-1]["stress"] == pytest.approx(pull / (geo["length"] * geo["width"]), rel=1e-12)
+    # a row's pull is the mean over its interval, and before any link breaks it rises linearly: at
+    # the row's end (where the links are read) it is half a row's rise more (2.6 % here; at 0.05/s 0.5 %)
+    pull += 0.5 * (rows[-1]["force"] - rows[-2]["force"])
+    i, j, f = cell.sim.links()
+    p = cell.sim.particles.pos
+    d = p[j] - p[i]
+    free = cell.sim.particles.fixed == 0
+    lo, hi = float(p[free, 2].min()), float(p[free, 2].max())     # between the grips
+    for z in np.linspace(lo, hi, 5)[1:-1] + 1e-4:
+        cross = (np.minimum(p[i, 2], p[j, 2]) < z) & (np.maximum(p[i, 2], p[j, 2]) > z)
+        carried = float(np.sum(f[cross] * np.abs(d[cross, 2]) / np.linalg.norm(d[cross], axis=1)))
+        assert carried == pytest.approx(pull, rel=0.01), z
