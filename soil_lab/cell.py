@@ -116,9 +116,11 @@ class Cell:
     ``set_speed`` (a servo's: inward, keeping the speed across), ``drive`` and ``stop`` (the whole
     velocity), ``strain_length``, ``extent`` (area in 2D, volume in 3D), ``lateral`` (the platens that
     hold the confining stress in axial compression), ``solid_mass``, ``impedance``; for tension
-    ``up`` (the vertical axis), ``grip``, ``cross_section`` and ``section_area``."""
+    ``up`` (the vertical axis), ``grip``, ``cross_section`` and ``section_area``; for the shear box
+    ``frame`` (the platens that carry the soil), ``carry`` and ``plate_stresses``."""
     lateral = ("left", "right")
     up = 1
+    frame = ("top", "left", "right")
     sim: Simulation
     walls: dict                       # name -> wall index
     depth: float
@@ -185,6 +187,17 @@ class Cell:
 
     def stop(self, name):
         self.set_velocity(name, 0.0, 0.0)
+
+    def carry(self, name, v):
+        """The shear box's frame: the platen along x at v (m/s), nothing across."""
+        self.set_velocity(name, v, 0.0)
+
+    def plate_stresses(self, force):
+        """(tau, sigma_n) in Pa the soil puts on the shear box plate's middle (``bottom``) from the
+        mean wall forces: along x, and pressing it, over its length and the depth."""
+        w = self.walls["bottom"]
+        length = float(np.hypot(*(self.sim.walls.b[w] - self.sim.walls.a[w])))
+        return force[w, 0] / (length * self.depth), -force[w, 1] / (length * self.depth)
 
     def box(self):
         """(width, height) of the box the four platens make (m)."""

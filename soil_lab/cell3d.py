@@ -11,13 +11,15 @@ Axes: x along the cut, y across, z up; the platens are named bottom, top (z), le
 front, back (y), each plane's normal into the sample.
 """
 import functools
-from dataclasses import dataclass
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from native_model import Simulation3D, builders, params, scene_from_dict
 
-from .cell import KEEP, Cell, lab_materials
+from .cell import KEEP, PLATEN, Cell, lab_materials
 
 PLATENS3 = ("bottom", "top", "left", "right", "front", "back")
 _AXIS = {"bottom": 2, "top": 2, "left": 0, "right": 0, "front": 1, "back": 1}
@@ -50,22 +52,81 @@ def box_planes(lo, hi):
     return out
 
 
-def lab_scene3(scene, material, x, y, z, r, planes, name, duration=1.0):
-    """A 3D scene dict for the native engine: the sample's spheres and the cell's planes ([(name,
-    point, normal)], each of the frictionless platen material), with the scene's contact physics."""
+def lab_scene3(scene, material, x, y, z, r, walls, name, tool=None, mesh_dir=None, duration=1.0):
+    """A 3D scene dict for the native engine: the sample's spheres and the cell's walls (``walls``:
+    entries of :func:`plane` and :func:`mesh`; a mesh's triangles are written as an STL file into
+    ``mesh_dir``), with the scene's contact physics; the platens are of the frictionless platen
+    material, a shear box's plate of the ``tool``'s."""
     import copy
     d = {k: copy.deepcopy(scene.raw[k]) for k in KEEP if k in scene.raw and k != "mass"}
     d.update(name=name, dimensions=3, gravity=[0.0, 0.0, 0.0],
              time={"dt": scene.raw["time"]["dt"], "duration": float(duration)}, output={"every": float(duration)},
-             materials=lab_materials(scene, material))
+             materials=lab_materials(scene, material, tool))
     pairs = [p for p in scene.raw.get("pairs", []) if all(m in d["materials"] for m in p["materials"])]
     if pairs:
         d["pairs"] = copy.deepcopy(pairs)
     d["particles"] = [{"x": float(a), "y": float(b), "z": float(c), "r": float(e), "material": material}
                       for a, b, c, e in zip(x, y, z, r)]
-    d["walls"] = [{"kind": "plane", "point": [float(v) for v in p], "normal": [float(v) for v in n],
-                   "material": "lab_platen"} for _, p, n in planes]
+    d["walls"] = []
+    for k, w in enumerate(walls):
+        if w["kind"] == "plane":
+            d["walls"].append({"kind": "plane", "point": [float(v) for v in w["point"]],
+                               "normal": [float(v) for v in w["normal"]], "material": w["material"]})
+        else:
+            import meshio
+            tri = np.concatenate([t for _, t in w["groups"]])
+            path = Path(mesh_dir) / f"wall{k}.stl"
+            meshio.write_points_cells(str(path), tri.reshape(-1, 3), [("triangle", np.arange(3 * len(tri)).reshape(-1, 3))],
+                                      binary=False)
+            d["walls"].append({"kind": "mesh", "file": str(path), "material": w["material"]})
     return d
+
+
+def plane(name, point, normal, material=PLATEN):
+    """A cell wall: a one-sided plane (the normal into the sample)."""
+    return {"kind": "plane", "groups": [(name, None)], "point": point, "normal": normal, "material": material}
+
+
+def mesh(groups, material=PLATEN):
+    """A cell wall of triangles, one body (an element touches it once): ``groups`` [(name,
+    (T, 3, 3) triangles)], each name read and moved as one."""
+    return {"kind": "mesh", "groups": [(n, np.asarray(t, float)) for n, t in groups], "material": material}
+
+
+def rectangle(corner, u, v):
+    """The rectangle corner + [0, 1] u + [0, 1] v as two triangles, their normal along u x v."""
+    c, u, v = (np.asarray(a, float) for a in (corner, u, v))
+    return np.array([[c, c + u, c + u + v], [c, c + u + v, c + v]])
+
+
+def box_walls3(lo, hi):
+    """The six platens of the box [lo, hi]."""
+    return [plane(n, p, nrm) for n, p, nrm in box_planes(lo, hi)]
+
+
+def shear_box3(tool, radius, travel):
+    """The 3D interface shear box (the 2D one, ``lab.shear_box_walls``, extruded across y): a fixed
+    plate of the tool's material under the sample (one body of three rectangles along x; the middle
+    one, ``bottom``, where the stresses are read, under the sample's interior for the whole slide),
+    a frictionless top platen and frictionless sides across the slide (``left``, ``right``: stopping
+    0.3 radii above the plate, so no element passes under them) that carry the soil along the plate,
+    and frictionless planes along it (``front``, ``back``: parallel to the slide, they stay)."""
+    def walls(lo, hi, over):
+        (x0, y0, z0), (x1, y1, z1) = lo, hi
+        lift, long, margin = 0.3 * radius, 3.0 * (x1 - x0), 4.0 * radius
+        a, b = x0 + travel + margin, x1 - margin
+        if b - a < 4.0 * radius:
+            raise ValueError(f"the interface sample ({1e3 * (x1 - x0):.3g} mm) is too short for a slide of "
+                             f"{1e3 * travel:.3g} mm: make it longer than the travel plus 12 radii")
+        ya, span, up = y0 - over, (y1 - y0) + 2.0 * over, (z1 + over) - (z0 + lift)
+        strip = lambda xa, xb: rectangle((xa, ya, z0), (xb - xa, 0.0, 0.0), (0.0, span, 0.0))     # normal +z
+        return [mesh([("plate_left", strip(x0 - long, a)), ("bottom", strip(a, b)), ("plate_right", strip(b, x1 + long))],
+                     tool),
+                plane("top", (x0, y0, z1), (0.0, 0.0, -1.0)),
+                mesh([("left", rectangle((x0, ya, z0 + lift), (0.0, span, 0.0), (0.0, 0.0, up)))]),     # normal +x
+                mesh([("right", rectangle((x1, ya, z0 + lift), (0.0, 0.0, up), (0.0, span, 0.0)))]),    # normal -x
+                plane("front", (x0, y0, z0), (0.0, 1.0, 0.0)), plane("back", (x0, y1, z0), (0.0, -1.0, 0.0))]
+    return walls
 
 
 @dataclass(eq=False)
@@ -76,6 +137,8 @@ class Cell3(Cell):
 
     lateral = ("left", "right", "front", "back")
     up = 2
+    frame = ("top", "left", "right")
+    groups: dict = field(default=None)    # name -> the faces it is read and moved as (one, or a mesh's part)
 
     def position(self, name):
         """The platen's place along its axis (m)."""
@@ -84,9 +147,8 @@ class Cell3(Cell):
     def set_speed(self, name, v):
         """Move the platen along its axis at v (m/s, positive inward: into the sample), keeping its
         speed across."""
-        w = self.walls[name]
         self.sim.flush_drift()
-        self.sim.walls.vel[w, _AXIS[name]] = _SIGN[name] * v
+        self.sim.walls.vel[self.groups[name], _AXIS[name]] = _SIGN[name] * v
 
     def drive(self, name, v):
         """Move the platen inward at v (m/s), nothing across."""
@@ -95,7 +157,23 @@ class Cell3(Cell):
 
     def stop(self, name):
         self.sim.flush_drift()
-        self.sim.walls.vel[self.walls[name]] = 0.0
+        self.sim.walls.vel[self.groups[name]] = 0.0
+
+    def carry(self, name, v):
+        """The shear box's frame: the wall along x at v (m/s), keeping its other speeds (the top's servo)."""
+        self.sim.flush_drift()
+        self.sim.walls.vel[self.groups[name], 0] = v
+
+    def plate_stresses(self, force):
+        """(tau, sigma_n) in Pa the soil puts on the shear box plate's middle (``bottom``): along x,
+        and pressing it, over its length and the box's width (the soil's, between front and back)."""
+        faces = self.groups["bottom"]
+        fx, _, fz = np.sum(force[faces], axis=0)
+        w = self.sim.walls
+        xs = np.concatenate([w.a[faces, 0], w.b[faces, 0], w.c[faces, 0]])
+        length = float(np.max(xs) - np.min(xs))
+        area = length * (self.position("back") - self.position("front"))
+        return float(fx) / area, -float(fz) / area
 
     def strain_length(self, name):
         """The box's length along the platen's normal (m)."""
@@ -116,7 +194,7 @@ class Cell3(Cell):
         platen against its normal: the stress is minus the force along the normal over the face)."""
         L, W, H = self.box()
         area = {0: W * H, 1: L * H, 2: L * W}
-        return {n: -_SIGN[n] * float(force[self.walls[n], _AXIS[n]]) / area[_AXIS[n]] for n in PLATENS3}
+        return {n: -_SIGN[n] * float(np.sum(force[self.groups[n], _AXIS[n]])) / area[_AXIS[n]] for n in PLATENS3}
 
     def grip(self, select, v):
         """Make the selected elements a kinematic grip moving up (z) at v (m/s)."""
@@ -159,13 +237,22 @@ def stiffness_scale3(scene, material):
     return (4.0 / 12.0) * 2.0 * k / (2.0 * np.sqrt(2.0) * float(scene.block["radius"]))
 
 
-def build_cell3(scene, material, size, seed, jitter=None, threads=1, name="lab3d"):
-    """A 3D cell around a fresh sample: six platens at the sample's extent (each touching its outer
-    spheres)."""
+def build_cell3(scene, material, size, seed, jitter=None, threads=1, walls=None, tool=None, name="lab3d"):
+    """A 3D cell around a fresh sample: ``walls`` (a function of the sample's extent lo, hi and an
+    overhang returning the walls, as :func:`shear_box3`) defaults to the six platens at the
+    sample's extent (each touching its outer spheres)."""
     x, y, z, r = sample_elements3(scene.block, size, seed, jitter)
     lo = np.array([np.min(x - r), np.min(y - r), np.min(z - r)])
     hi = np.array([np.max(x + r), np.max(y + r), np.max(z + r)])
-    planes = box_planes(lo, hi)
-    d = lab_scene3(scene, material, x, y, z, r, planes, name)
-    sim = Simulation3D(scene_from_dict(d, f"{scene.source} (3D lab sample)"), threads=threads)
-    return Cell3(sim=sim, walls={n: k for k, (n, _, _) in enumerate(planes)}, depth=1.0, source=scene.source)
+    spec = box_walls3(lo, hi) if walls is None else walls(lo, hi, 0.5 * float(np.max(hi - lo)))
+    with tempfile.TemporaryDirectory(prefix="lab3d_") as tmp:      # the meshes are read at once
+        d = lab_scene3(scene, material, x, y, z, r, spec, name, tool, tmp)
+        sim = Simulation3D(scene_from_dict(d, f"{scene.source} (3D lab sample)"), threads=threads)
+    groups, k = {}, 0
+    for w in spec:
+        for n, tri in w["groups"]:
+            count = 1 if tri is None else len(tri)
+            groups[n] = np.arange(k, k + count)
+            k += count
+    return Cell3(sim=sim, walls={n: int(g[0]) for n, g in groups.items()}, depth=1.0, source=scene.source,
+                 groups=groups)

@@ -4,8 +4,8 @@ material; the readings with their uncertainty (lab.json) and the curves (CSV).
 
 A 3D scene's material is tested in the 3D cell (``cell3d.py``): the compression test is then a
 true-triaxial one (six platens, the four sides servo-held at the confining stress), under the same
-name (``biaxial``: the curves and readings keep their columns), and direct tension between grips of
-its bottom and top layers; the interface is 2D's only so far (refused in one line).
+name (``biaxial``: the curves and readings keep their columns), direct tension between grips of
+its bottom and top layers, and the shear box extruded across y (``cell3d.shear_box3``).
 
 Every sample is seated first at the scene's own mean overburden stress (the block's weight over its
 width, halved: the stress the block's soil is linked at), linked as the scene links its block
@@ -23,7 +23,7 @@ from native_model import SceneError, form_links
 
 from . import fit
 from .cell import PLATEN, build_cell, check_material, depth, stiffness_scale, wall_material
-from .cell3d import PLATENS3, build_cell3, stiffness_scale3
+from .cell3d import PLATENS3, build_cell3, shear_box3, stiffness_scale3
 from .protocols import Settings, biaxial, consolidate, interface, tension
 
 TESTS = ("biaxial", "tension", "interface")
@@ -84,13 +84,17 @@ def sample_size(scene, size):
     return tuple(size)
 
 
+def interface_size(scene, size):
+    """The shear box sample: (length, height) in 2D; in 3D (length, width, height), a (length,
+    height) pair meaning half the length across."""
+    if three(scene) and len(size) == 2:
+        return (size[0], 0.5 * size[0], size[1])
+    return tuple(size)
+
+
 def check_plan(scene, plan):
     """One line for what a scene's dimensions cannot run."""
     if three(scene):
-        other = [t for t in plan.tests if t not in ("biaxial", "tension")]
-        if other:
-            raise SceneError(scene.source, "--tests", f"{other[0]} is a 2D test so far: a 3D scene's lab runs the "
-                             "triaxial and tension tests", "give --tests biaxial,tension for a 3D scene")
         if len(plan.size) not in (2, 3):
             raise SceneError(scene.source, "--size", f"{plan.size}: give the sample's length,width,height (m)",
                              "e.g. --size 0.02,0.02,0.04 (or width,height for a square section)")
@@ -108,7 +112,7 @@ def resolved(scene, plan):
                          "give --seat-pressure (Pa)")
     press = plan.pressures if plan.pressures else tuple(f * seat for f in (0.5, 1.0, 2.0))
     return replace(plan, seat_pressure=seat, pressures=tuple(float(p) for p in press),
-                   size=sample_size(scene, plan.size))
+                   size=sample_size(scene, plan.size), interface_size=interface_size(scene, plan.interface_size))
 
 
 def link_tolerance(scene):
@@ -139,7 +143,7 @@ def linked_cell(scene, plan, size, seed, seat_walls, walls=None, tool=None):
     block: what every test of one packing (seed) starts from, whatever stress it is then taken to."""
     st = plan.settings
     if three(scene):
-        cell = build_cell3(scene, plan.material, size, seed, plan.jitter, plan.threads)
+        cell = build_cell3(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
     else:
         cell = build_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
     modulus = modulus_scale(scene, plan.material)
@@ -260,7 +264,7 @@ def shear_box_walls(tool, radius, travel):
 def run_interface(scene, plan, progress):
     st, modulus = plan.settings, stiffness_scale(scene, plan.material)
     tool = wall_material(scene)
-    walls = shear_box_walls(tool, float(scene.block["radius"]), plan.slide_travel)
+    walls = (shear_box3 if three(scene) else shear_box_walls)(tool, float(scene.block["radius"]), plan.slide_travel)
     tests, curves = [], []
     runs = [(p, s) for p in plan.pressures for s in seeds(scene, plan)]
     linked = {}

@@ -174,20 +174,18 @@ def tension(cell, rate, strain_max, st, grip=3.0):
 
 
 def interface(cell, sigma_n, speed, travel, modulus, st):
-    """A shear box: the frame (the top platen, which holds ``sigma_n``, and the sides) carries the soil
-    at ``speed`` along the fixed plate for ``travel`` (m).  Rows: t, slip (m), tau and sigma_n that the
-    soil puts on the plate's middle segment (``bottom``; Pa of its length and the sample's depth),
-    tau / sigma_n."""
+    """A shear box: the frame (``cell.frame``: the top platen, which holds ``sigma_n``, and the sides
+    across the slide) carries the soil at ``speed`` along the fixed plate (along x) for ``travel`` (m).
+    Rows: t, slip (m), tau and sigma_n that the soil puts on the plate's middle (``bottom``; Pa of
+    its length and the sample's depth in 2D, of its length and the box's width in 3D), tau / sigma_n."""
     top = {"top": sigma_n}
-    for name in ("top", "left", "right"):
-        cell.set_velocity(name, speed, 0.0)
-    w = cell.walls["bottom"]
-    length = float(np.hypot(*(cell.sim.walls.b[w] - cell.sim.walls.a[w])))
+    for name in cell.frame:
+        cell.carry(name, speed)
     rows, acc, k, integral = [], np.zeros(2), 0, {}
     t0 = cell.t
     while True:
         f, _ = _interval(cell, top, modulus, st, integral)
-        acc += (f[w, 0] / (length * cell.depth), -f[w, 1] / (length * cell.depth))
+        acc += cell.plate_stresses(f)
         k += 1
         if k == st.record_every:
             tau, sn = acc / k
@@ -197,6 +195,6 @@ def interface(cell, sigma_n, speed, travel, modulus, st):
             acc[:], k = 0.0, 0
             if slip >= travel:
                 break
-    for name in ("top", "left", "right"):
-        cell.set_velocity(name, 0.0, 0.0)
+    for name in cell.frame:
+        cell.stop(name)
     return rows

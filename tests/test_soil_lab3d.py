@@ -147,8 +147,8 @@ def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
     phi, c, E50, the density and (direct tension) the tensile strength with their intervals; the sides' servo holds the confining stress
     within 20 % on every recorded row and 3 % on their mean (measured at 0.05/s: within 17 %, the
     worst at 53 Pa as the peak passes; at 0.25/s the sides lag to 1.9x) and the density is the elements' mass over the seated box (solid
-    fraction between a loose random packing's 0.55 and FCC's 0.74); a 2D-only test is refused in
-    one line."""
+    fraction between a loose random packing's 0.55 and FCC's 0.74); a size of four numbers is
+    refused in one line."""
     import json
     import math
     import subprocess
@@ -176,9 +176,9 @@ def test_the_lab_command_runs_triaxial_tests_on_a_3d_scene(tmp_path):
     assert 0.55 * 2650.0 < lab["bulk_density"]["value"] < 0.74 * 2650.0
     for f in lab["figures"] + lab["curves"]:
         assert (out / f).stat().st_size > 0
-    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(tmp_path / "x"), "--tests", "interface",
-                        "--quiet"], capture_output=True, text=True, cwd=tmp_path)
-    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "--tests" in p.stderr, p.stderr
+    p = subprocess.run([sys.executable, "-m", "soil_lab", scene, "--out", str(tmp_path / "x"), "--size",
+                        "0.01,0.01,0.01,0.01", "--quiet"], capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "--size" in p.stderr, p.stderr
     assert not (tmp_path / "x" / "lab.json").exists()
 
 
@@ -213,3 +213,31 @@ def test_the_3d_pull_is_what_the_links_across_a_section_carry():
         cross = (np.minimum(p[i, 2], p[j, 2]) < z) & (np.maximum(p[i, 2], p[j, 2]) > z)
         carried = float(np.sum(f[cross] * np.abs(d[cross, 2]) / np.linalg.norm(d[cross], axis=1)))
         assert carried == pytest.approx(pull, rel=0.01), z
+
+
+def test_the_3d_shear_box_slides_along_a_plate_weaker_than_the_soil():
+    """The interface test in 3D (cell3d.shear_box3: the 2D shear box extruded across y, the frame
+    carrying a poured soil without links, mu 0.75, along a plate of mu 0.1 under a servo-held normal
+    stress): every test's tau / sigma_n on the plate's middle is the plate's mu within 5 % (below
+    it by at most that, the contacts on the plate sliding; above it the Coulomb slider cannot go:
+    measured 0.1000 and 0.0996 at 100 and 250 Pa; the plate's middle reads 106 and 252 Pa of
+    normal stress under the top's 100 and 250) and the adhesion is zero within 2 Pa.  (At a plate mu of 0.2
+    the reading falls to 0.178-0.185: the spheres next to the plate begin to roll, as in 2D when the
+    tool is stronger than the soil; docs/soil_lab.md.)"""
+    from soil_lab.lab import Plan, readings, resolved, run_interface
+    raw = scene3().raw
+    raw["block"] = {"packing": "poured", "size": [0.02, 0.02, 0.02], "radius": 0.001, "polydispersity": 0.2,
+                    "material": "soil", "container": {"material": "wall"}}
+    raw["gravity"] = [0.0, 0.0, -9.81]
+    raw["materials"]["soil"]["mu"] = 0.75
+    raw["materials"]["wall"]["mu"] = 0.1
+    sc = scene_from_dict(raw, "<poured 3D, plate mu 0.1>")
+    plan = resolved(sc, Plan(samples=1, pressures=(100.0, 250.0), interface_size=(0.03, 0.01), tests=("interface",)))
+    assert plan.interface_size == (0.03, 0.015, 0.01)
+    tests, curves = run_interface(sc, plan, progress=False)
+    for t in tests:
+        print(f"sigma_n {t['pressure']:g} Pa: tau/sigma_n {t['ratio']:.4f}, read sigma_n {t['sigma_n']:.1f} Pa")
+        assert 0.95 * 0.1 <= t["ratio"] <= 0.1 * 1.001
+        assert t["sigma_n"] == pytest.approx(t["pressure"], rel=0.10)     # the top's servo; the middle reads more
+    lab = readings(sc, plan, [], None, tests)
+    assert abs(lab["wall_adhesion_pa"]["value"]) < 2.0
