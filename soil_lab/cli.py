@@ -3,6 +3,8 @@
        (the springs' stiffness, k_t and mu for a soil, the tool's mu for its delta)
    python -m soil_lab pooled DIR/calibration.json
        (the knobs a fit of all the search's peaks at once gives for the target, with its intervals)
+   python -m soil_lab root-stiffness SCENE.yaml --material root
+       (a straight root's axial stiffness, 2D or 3D, per metre of root sheet: soil_lab/roots.py)
 
 The scene's material in a virtual soil laboratory: biaxial tests at three confining stresses and a
 second rate, direct tension (when the material has links), the soil sliding on the tool's
@@ -311,8 +313,47 @@ def pooled_main(argv, prog):
     return 0
 
 
+def root_main(argv, prog):
+    """python -m soil_lab root-stiffness SCENE.yaml [--material root]: a straight root's axial stiffness EA
+    (N per unit strain) and per metre of the root sheet's depth, 2D or 3D (soil_lab/roots.py)."""
+    ap = argparse.ArgumentParser(prog=f"{prog} root-stiffness", description=root_main.__doc__.split(":", 1)[1].strip())
+    ap.add_argument("scene")
+    ap.add_argument("--material", default="root", help="the root material (default root)")
+    ap.add_argument("--diameter", type=float, default=0.004, help="the root's diameter (m, default 0.004)")
+    ap.add_argument("--height", type=float, default=0.03, help="the sample's length along the pull (m, default 0.03)")
+    ap.add_argument("--width", type=float, default=0.042, help="3D: the sheet's width across (m, default 0.042)")
+    ap.add_argument("--strain", type=float, default=0.005, help="the slope is read over 0.1 %% .. this (default 0.005)")
+    ap.add_argument("--jitter", type=float, default=0.0, help="lattice jitter of the sample (default 0: perfect)")
+    ap.add_argument("--out", help="write the reading as JSON here")
+    args = ap.parse_args(argv)
+
+    def go():
+        from native_model import load_scene
+        from .roots import axial_stiffness
+        s = args.scene
+        for key in ("diameter", "height", "width"):
+            _positive(getattr(args, key), f"--{key}", s, 1.0)
+        scene = load_scene(s)
+        got = axial_stiffness(scene, args.material, args.diameter, args.height, args.width, jitter=args.jitter,
+                              strain=args.strain)
+        got["scene"], got["material"] = s, args.material
+        if args.out:
+            out = Path(args.out)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            tmp = out.with_name(out.name + ".part")
+            tmp.write_text(json.dumps(got, indent=1) + "\n")
+            os.replace(tmp, out)
+        print(f"[root] {s} ({args.material}, {got['dimensions']}D): EA {got['ea']:.4g} N, "
+              f"{got['ea_per_m']:.4g} N/m of sheet depth ({got['n_elements']} elements, {got['links']} links, "
+              f"{got['links_at_end']} at the end)")
+        return 0
+    return _run(go, args.scene)
+
+
 def main(argv=None, prog="soil_lab"):
     argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["root-stiffness"]:
+        return root_main(argv[1:], prog)
     if argv[:1] == ["calibrate"]:
         return calibrate_main(argv[1:], prog)
     if argv[:1] == ["pooled"]:

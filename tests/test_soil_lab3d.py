@@ -241,3 +241,62 @@ def test_the_3d_shear_box_slides_along_a_plate_weaker_than_the_soil():
         assert t["sigma_n"] == pytest.approx(t["pressure"], rel=0.10)     # the top's servo; the middle reads more
     lab = readings(sc, plan, [], None, tests)
     assert abs(lab["wall_adhesion_pa"]["value"]) < 2.0
+
+
+def _pulled_network(pos, r, k, grip, L0):
+    """EA (N per unit strain) of the central spring network of every touching pair (stiffness k,
+    pulling or pushing alike), the spheres within ``grip`` of the bottom held, those within ``grip``
+    of the top moved up together: a sparse linear solve, nothing of the engine's."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+    n = len(r)
+    i, j = np.triu_indices(n, 1)
+    dvec = pos[j] - pos[i]
+    dist = np.linalg.norm(dvec, axis=1)
+    touch = dist <= (r[i] + r[j]) * (1 + 1e-9)
+    i, j, nv = i[touch], j[touch], dvec[touch] / dist[touch][:, None]
+    z = pos[:, 2]
+    lo, hi = float(np.min(z - r)), float(np.max(z + r))
+    bottom, top = z - r < lo + grip, z + r > hi - grip
+    u0 = np.zeros((n, 3))
+    u0[top, 2] = 1e-6
+    known = np.repeat(bottom | top, 3)
+    rows, cols, vals = [], [], []
+    for a, b, m in zip(i, j, nv):
+        blk = k * np.outer(m, m)
+        for p_, q_, sgn in ((a, a, 1), (b, b, 1), (a, b, -1), (b, a, -1)):
+            rr, cc = np.meshgrid(np.arange(3 * p_, 3 * p_ + 3), np.arange(3 * q_, 3 * q_ + 3), indexing="ij")
+            rows.append(rr.ravel())
+            cols.append(cc.ravel())
+            vals.append(sgn * blk.ravel())
+    K = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(3 * n, 3 * n))
+    free = ~known
+    u = u0.ravel().copy()
+    Kff = K[free][:, free] + sp.identity(int(free.sum())) * 1e-9 * k       # floppy surface modes held
+    u[free] = spl.spsolve(Kff.tocsc(), -K[free][:, known] @ u[known])
+    f = K @ u
+    return float(np.sum(f.reshape(n, 3)[top, 2])) / (1e-6 / L0)
+
+
+def test_a_3d_root_sheet_s_axial_stiffness_is_its_spring_network_s():
+    """soil_lab/roots.py on a 3D root sheet (4 mm thick, 20 mm long, 14 and 28 mm wide, perfect FCC
+    spheres, every touching pair linked: nothing else within the reach 1.125 (r_i + r_j)): with k_n = k_t (links pulling, contacts pushing: one spring each way)
+    and k_s = 0 the sample is a linear central spring network, and its EA read from the lab's
+    tension test (slope of the pull against the strain, 0.1 .. 0.5 %) equals the network's, solved
+    statically, within 3 % (measured 1.5 %).  Per metre of sheet the reading grows with the width
+    (1437, 1784, 1969 N/m at 14, 28, 56 mm: the free edges are softer), so sheets are compared at
+    one width."""
+    from soil_lab.roots import axial_stiffness
+    raw = scene3().raw
+    raw["materials"]["root"] = {"density": 2650.0, "kn": 1000.0, "ks": 0.0, "eta_n": 0.01, "eta_s": 0.0,
+                                "mu": 0.5, "kt": 1000.0, "cd": 0.125}
+    sc = scene_from_dict(raw, "<root sheet>")
+    for width in (0.014, 0.028):
+        got = axial_stiffness(sc, "root", 0.004, 0.02, width=width)
+        cell = build_cell3(sc, "root", (0.004, width, 0.02), seed=1, jitter=0.0)
+        p = cell.sim.particles
+        ref = _pulled_network(p.pos.copy(), p.radius.copy(), 1000.0, 3.0 * 1e-3, got["geometry"]["height"])
+        print(f"width {width * 1e3:g} mm: EA {got['ea']:.5g} N (network {ref:.5g}), {got['ea_per_m']:.5g} N/m")
+        assert got["links_at_end"] == got["links"] and got["rows_fitted"] >= 5
+        assert got["ea"] == pytest.approx(ref, rel=0.03)
+        assert got["ea_per_m"] == pytest.approx(got["ea"] / got["geometry"]["width"])
