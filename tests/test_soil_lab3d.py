@@ -300,3 +300,16 @@ def test_a_3d_root_sheet_s_axial_stiffness_is_its_spring_network_s():
         assert got["links_at_end"] == got["links"] and got["rows_fitted"] >= 5
         assert got["ea"] == pytest.approx(ref, rel=0.03)
         assert got["ea_per_m"] == pytest.approx(got["ea"] / got["geometry"]["width"])
+
+
+@pytest.mark.parametrize("scene,args,key", [("small/fig13_root12_v08.yaml", ["--material", "clay"], "--material"),
+                                            ("small/cut_no_tension.yaml", ["--material", "soil"], "materials.soil.kt"),
+                                            ("small/fig13_root12_v08.yaml", ["--diameter", "-1"], "--diameter")])
+def test_root_stiffness_bad_input_is_one_line(tmp_path, scene, args, key):
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    p = subprocess.run([sys.executable, "-m", "soil_lab", "root-stiffness", str(root / "scenes" / scene), *args],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and key in p.stderr, p.stderr
