@@ -231,6 +231,10 @@ def calibrate_main(argv, prog):
         scale = _positive(args.stiffness_scale, "--stiffness-scale", s, 1e4)
         scene = load_scene(s)
         check_material(scene, args.material)
+        if getattr(scene, "dimensions", 2) == 3:
+            raise SceneError(s, "dimensions", "the calibration search runs on 2D scenes only so far (its sample "
+                             "sizes and rate are 2D's; the 3D lab's rate study comes first)",
+                             "run the 3D lab (python -m soil_lab SCENE.yaml --tests biaxial) and set the knobs by hand")
         linked = float(scene.materials[args.material].get("kt", 0.0)) > 0
         if args.c is not None and not linked:
             raise SceneError(s, f"materials.{args.material}.kt", "the material has no links: nothing sets a cohesion",

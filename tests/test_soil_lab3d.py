@@ -313,3 +313,15 @@ def test_root_stiffness_bad_input_is_one_line(tmp_path, scene, args, key):
     p = subprocess.run([sys.executable, "-m", "soil_lab", "root-stiffness", str(root / "scenes" / scene), *args],
                        capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and key in p.stderr, p.stderr
+
+
+def test_the_calibration_search_refuses_a_3d_scene_in_one_line(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[1]
+    p = subprocess.run([sys.executable, "-m", "soil_lab", "calibrate", str(root / "scenes/small3d/slab_cut.yaml"),
+                        "--phi", "28", "--c", "1000", "--out", str(tmp_path / "cal")],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "dimensions" in p.stderr, p.stderr
+    assert not (tmp_path / "cal").exists()
