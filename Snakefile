@@ -51,6 +51,7 @@ include: "workflow/rules/compare.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/lab.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/checks.smk"
 
 
 onstart:
