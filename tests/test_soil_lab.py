@@ -573,7 +573,7 @@ def test_seating_judges_the_window_mean_when_a_wall_chatters(monkeypatch):
     class Clock:
         t, dt, source = 0.0, 1e-6, "fake"
 
-        def set_velocity(self, *a):
+        def stop(self, name):            # the seated platen is stopped (protocols' cell interface)
             pass
 
     count = {"n": 0}
