@@ -28,30 +28,21 @@ def variant_scene(name):
     """A two-element scene, with a wall, whose physics selects step loop ``name`` (``3d_<name>``:
     two spheres on a plane, the 3D engine's loop)."""
     from .scene import scene_from_dict
-    if name.startswith("3d_"):
-        return _variant_scene3(name[3:])
-    soil = dict(_BASE, **VARIANTS[name])
-    return scene_from_dict({
-        "name": f"compile_{name}", "mass": {"model": "disk", "thickness": 0.042},
-        "time": {"dt": 1.0e-6, "duration": 1.0e-5}, "output": {"every": 1.0e-5},
-        "materials": {"soil": soil, "wall": {k: v for k, v in _BASE.items() if k != "density"}},
-        "particles": [{"x": 0.0, "y": 0.0011, "r": 1.0e-3, "material": "soil"},
-                      {"x": 0.0021, "y": 0.0011, "r": 1.0e-3, "material": "soil"}],
-        "walls": [{"from": [-0.01, 0.0], "to": [0.01, 0.0], "material": "wall"}],
-    }, source=f"<compile {name}>")
-
-
-def _variant_scene3(name):
-    from .scene import scene_from_dict
-    soil = dict(_BASE, **VARIANTS[name])
-    return scene_from_dict({
-        "name": f"compile_3d_{name}", "dimensions": 3, "gravity": [0.0, 0.0, -9.81],
-        "time": {"dt": 1.0e-6, "duration": 1.0e-5}, "output": {"every": 1.0e-5},
-        "materials": {"soil": soil, "wall": {k: v for k, v in _BASE.items() if k != "density"}},
-        "particles": [{"x": 0.0, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"},
-                      {"x": 0.0021, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"}],
-        "walls": [{"kind": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0], "material": "wall"}],
-    }, source=f"<compile 3d_{name}>")
+    three = name.startswith("3d_")
+    soil = dict(_BASE, **VARIANTS[name[3:] if three else name])
+    d = {"name": f"compile_{name}", "time": {"dt": 1.0e-6, "duration": 1.0e-5}, "output": {"every": 1.0e-5},
+         "materials": {"soil": soil, "wall": {k: v for k, v in _BASE.items() if k != "density"}}}
+    if three:
+        d.update(dimensions=3, gravity=[0.0, 0.0, -9.81],
+                 particles=[{"x": 0.0, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"},
+                            {"x": 0.0021, "y": 0.0, "z": 0.0011, "r": 1.0e-3, "material": "soil"}],
+                 walls=[{"kind": "plane", "point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 1.0], "material": "wall"}])
+    else:
+        d.update(mass={"model": "disk", "thickness": 0.042},
+                 particles=[{"x": 0.0, "y": 0.0011, "r": 1.0e-3, "material": "soil"},
+                            {"x": 0.0021, "y": 0.0011, "r": 1.0e-3, "material": "soil"}],
+                 walls=[{"from": [-0.01, 0.0], "to": [0.01, 0.0], "material": "wall"}])
+    return scene_from_dict(d, source=f"<compile {name}>")
 
 
 def all_variants():
@@ -74,6 +65,7 @@ def compile_all(progress=True, jobs=2):
     """Every variant, ``jobs`` processes at a time; raises RuntimeError naming a variant that failed."""
     t0 = time.perf_counter()
     names = all_variants()
+    count = len(names)
     running = []
     failed = []
     while names or running:
@@ -91,7 +83,7 @@ def compile_all(progress=True, jobs=2):
     if failed:
         raise RuntimeError("compiling the step loops failed: " + "; ".join(failed))
     if progress:
-        print(f"[compile] all {len(all_variants())} step loops in the cache ({time.perf_counter() - t0:.0f} s)",
+        print(f"[compile] all {count} step loops in the cache ({time.perf_counter() - t0:.0f} s)",
               file=sys.stderr, flush=True)
 
 

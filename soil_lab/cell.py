@@ -220,10 +220,14 @@ class Cell:
         return {"left": -force[self.walls["left"], 0] / (H * d), "right": force[self.walls["right"], 0] / (H * d),
                 "bottom": -force[self.walls["bottom"], 1] / (W * d), "top": force[self.walls["top"], 1] / (W * d)}
 
+    def _area_per_element(self, mean_radius):
+        """The platen area one element of a row along it stands for: a mean diameter by the depth."""
+        return 2.0 * mean_radius * self.depth
+
     @functools.cached_property
     def _impedance(self):
         p = self.sim.particles
-        mats, span = np.unique(p.material), 2.0 * float(np.mean(p.radius)) * self.depth
+        mats, span = np.unique(p.material), self._area_per_element(float(np.mean(p.radius)))
         return {n: float(np.max(self.sim.PW[mats, self.sim.walls.material[w], params.ETA_N])) / span
                 for n, w in self.walls.items()}
 

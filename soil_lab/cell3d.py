@@ -10,14 +10,13 @@ and undamped (``cell.lab_materials``).  Stresses are whole: a 3D sample has no o
 Axes: x along the cut, y across, z up; the platens are named bottom, top (z), left, right (x),
 front, back (y), each plane's normal into the sample.
 """
-import functools
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from native_model import Simulation3D, builders, params, scene_from_dict
+from native_model import Simulation3D, builders, scene_from_dict
 
 from .cell import KEEP, PLATEN, Cell, lab_materials
 
@@ -215,14 +214,9 @@ class Cell3(Cell):
     def section_area(self, geo):
         return geo["length"] * geo["width"]
 
-    @functools.cached_property
-    def _impedance(self):
-        """Stress per platen speed (Pa s/m) the contact dashpots give at once: one element on the
-        platen per mean diameter squared, each with the element-platen eta_n."""
-        p = self.sim.particles
-        mats, span = np.unique(p.material), (2.0 * float(np.mean(p.radius))) ** 2
-        return {n: float(np.max(self.sim.PW[mats, self.sim.walls.material[w], params.ETA_N])) / span
-                for n, w in self.walls.items()}
+    def _area_per_element(self, mean_radius):
+        """The platen area one element on it stands for: a mean diameter squared (the impedance's)."""
+        return (2.0 * mean_radius) ** 2
 
 
 def stiffness_scale3(scene, material):

@@ -138,14 +138,17 @@ def _say(progress, text):
         print(f"[lab] {text}", file=sys.stderr, flush=True)
 
 
+def new_cell(scene, material, size, seed, jitter=None, threads=1, walls=None, tool=None):
+    """A fresh cell of the scene's dimensions (``cell.build_cell`` or ``cell3d.build_cell3``)."""
+    build = build_cell3 if three(scene) else build_cell
+    return build(scene, material, size, seed, jitter, threads, walls=walls, tool=tool)
+
+
 def linked_cell(scene, plan, size, seed, seat_walls, walls=None, tool=None):
     """A sample seated by ``seat_walls`` at the overburden stress and linked as the scene links its
     block: what every test of one packing (seed) starts from, whatever stress it is then taken to."""
     st = plan.settings
-    if three(scene):
-        cell = build_cell3(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
-    else:
-        cell = build_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
+    cell = new_cell(scene, plan.material, size, seed, plan.jitter, plan.threads, walls=walls, tool=tool)
     modulus = modulus_scale(scene, plan.material)
     seat = plan.seat_pressure
     if scene.block["packing"] == "poured" and "top" in seat_walls:
@@ -183,7 +186,7 @@ def box(scene):
 
 def run_biaxial(scene, plan, progress):
     st, modulus = plan.settings, modulus_scale(scene, plan.material)
-    BOX = box(scene)
+    platens = box(scene)
     tests, curves = [], []
     runs = [(p, s, plan.rate) for p in plan.pressures for s in seeds(scene, plan)]
     if plan.rate_check:
@@ -191,7 +194,7 @@ def run_biaxial(scene, plan, progress):
     linked = {}
     for k, (p, seed, rate) in enumerate(runs):
         t0 = time.perf_counter()
-        cell, info = seated_cell(scene, plan, plan.size, seed, BOX, {n: p for n in BOX}, linked=linked)
+        cell, info = seated_cell(scene, plan, plan.size, seed, platens, {n: p for n in platens}, linked=linked)
         density = cell.solid_mass() / (cell.extent() * cell.depth)
         rows = biaxial(cell, p, rate, plan.strain_max, modulus, st)
         i = fit.peak(rows)
@@ -262,7 +265,7 @@ def shear_box_walls(tool, radius, travel):
 
 
 def run_interface(scene, plan, progress):
-    st, modulus = plan.settings, stiffness_scale(scene, plan.material)
+    st, modulus = plan.settings, modulus_scale(scene, plan.material)
     tool = wall_material(scene)
     walls = (shear_box3 if three(scene) else shear_box_walls)(tool, float(scene.block["radius"]), plan.slide_travel)
     tests, curves = [], []

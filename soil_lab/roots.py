@@ -14,8 +14,8 @@ import numpy as np
 
 from native_model import SceneError, form_links
 
-from .cell import build_cell, check_material, depth
-from .cell3d import build_cell3
+from .cell import check_material, depth
+from .lab import new_cell, three as is_3d
 from .protocols import Settings, tension
 
 
@@ -28,12 +28,9 @@ def axial_stiffness(scene, material, diameter, height, width=0.042, seed=1, jitt
     if not 0.001 < strain <= 0.05:
         raise SceneError(scene.source, "--strain", f"{strain:g}: the slope is read over 0.1 % .. strain",
                          "give --strain between 0.002 and 0.05")
-    three = getattr(scene, "dimensions", 2) == 3
+    three = is_3d(scene)
     st = settings or Settings(servo_steps=20, record_every=2)
-    if three:
-        cell = build_cell3(scene, material, (diameter, width, height), seed, jitter)
-    else:
-        cell = build_cell(scene, material, (diameter, height), seed, jitter)
+    cell = new_cell(scene, material, (diameter, width, height) if three else (diameter, height), seed, jitter)
     links = form_links(cell.sim, float(scene.materials[material].get("cd", 0.0)))   # the roots' rule: within reach at t = 0
     if links == 0:
         raise SceneError(scene.source, f"materials.{material}.kt", "the root material has no links to pull",

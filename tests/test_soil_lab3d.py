@@ -220,9 +220,9 @@ def test_the_3d_shear_box_slides_along_a_plate_weaker_than_the_soil():
     carrying a poured soil without links, mu 0.75, along a plate of mu 0.1 under a servo-held normal
     stress): every test's tau / sigma_n on the plate's middle is the plate's mu within 5 % (below
     it by at most that, the contacts on the plate sliding; above it the Coulomb slider cannot go:
-    measured 0.1000 and 0.0996 at 100 and 250 Pa; the plate's middle reads 106 and 252 Pa of
+    measured 0.0994 and 0.0982 at 100 and 250 Pa; the plate's middle reads 106 and 231 Pa of
     normal stress under the top's 100 and 250) and the adhesion is zero within 2 Pa.  (At a plate mu of 0.2
-    the reading falls to 0.178-0.185: the spheres next to the plate begin to roll, as in 2D when the
+    the reading fell to 0.178-0.185, measured with the top's servo on the 2D modulus scale: the spheres next to the plate begin to roll, as in 2D when the
     tool is stronger than the soil; docs/soil_lab.md.)"""
     from soil_lab.lab import Plan, readings, resolved, run_interface
     raw = scene3().raw
