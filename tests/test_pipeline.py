@@ -193,6 +193,10 @@ def test_a_stopped_pipeline_restarted_reruns_exactly_the_unfinished_jobs(tmp_pat
     assert not smk(wd, "--configfile", "config/stop.yaml", "-n").stdout.count("job count")  # nothing left
 
 
+# a shipped study's whole run (2-3 min of both cores): with -m slow, in the pipeline target
+# results/checks/slow_tests.xml; its DAG and its config's mistakes stay in the default run (the dry runs
+# below), its summaries' statistics in test_pipeline_lib.py and test_stats.py
+@pytest.mark.slow
 def test_the_example_study_sweeps_shares_consolidations_and_summarises(tmp_path):
     """config/study_example.yaml as shipped: 3 tip angles x 2 depths x 3 packings on the small root-matted
     scene.  Its summary has one column per varied key, n_seeds and <measure>_mean / _ci95 (the interval
@@ -269,6 +273,7 @@ def test_a_config_mistake_is_one_line_at_the_dry_run(tmp_path, change, expect):
     assert len(errors) == 1 and expect in errors[0] and "Traceback" not in p.stderr, p.stderr
 
 
+@pytest.mark.slow          # a shipped study's whole run, as the example study's
 def test_the_cut_against_theory_study(tmp_path):
     """config/theory_small.yaml as shipped: two depth sweeps, a lab on each soil, the earthmoving
     equation beside the DEM.  theory.csv has a row per soil and depth with the DEM's mean and interval

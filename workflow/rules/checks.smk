@@ -8,10 +8,11 @@ rule slow_tests:
         "results/checks/slow_tests.xml",
     log:
         "results/logs/slow_tests.log",
+    threads: 2
     params:
         py=PY,
     conda:
         "../envs/python.yaml"
     shell:
-        "{params.py} -m pytest -m slow -p no:cacheprovider --junitxml {output} > {log} 2>&1 "
+        "{params.py} -m pytest -m slow -n {threads} -p no:cacheprovider --junitxml {output} > {log} 2>&1 "
         "|| (tail -20 {log} >&2; exit 1)"
