@@ -75,13 +75,19 @@ def _settings(args):
     if not 1 <= args.seat_window <= 100:
         raise SceneError(args.scene, "--seat-window", f"{args.seat_window} is not between 1 and 100",
                          "give --seat-window 10, say (1: each servo interval's reading judged alone)")
-    return Settings(seat_window=args.seat_window)
+    if not 0.0 < args.servo_fraction <= 1.0:
+        raise SceneError(args.scene, "--servo-fraction", f"{args.servo_fraction:g} is not in (0, 1]",
+                         "give --servo-fraction 0.25, say (default 0.5)")
+    return Settings(seat_window=args.seat_window, servo_fraction=args.servo_fraction)
 
 
-def _seat_window_option(ap):
+def _servo_options(ap):
     ap.add_argument("--seat-window", type=int, default=1,
                     help="seating: judge the mean reading of this many servo intervals (default 1: each "
                     "interval's own); 10 seats a stiff sample whose wall chatters")
+    ap.add_argument("--servo-fraction", type=float, default=Settings.servo_fraction,
+                    help="of a platen's stress error the servo closes per response time (default "
+                    f"{Settings.servo_fraction:g}); 0.25 seats a soft 3D sample whose top and bottom ring")
 
 
 def write_results(out, lab, curves):
@@ -193,7 +199,7 @@ def calibrate_main(argv, prog):
                     help="axial strain at the end (default 0.15: a sample still hardening there fails at 15 %%, "
                     "the triaxial convention of ASTM D4767)")
     ap.add_argument("--rate", type=float, default=0.25, help="axial strain rate (1/s, default 0.25)")
-    _seat_window_option(ap)
+    _servo_options(ap)
     ap.add_argument("--verify", type=int, default=8,
                     help="read the soil found again on this many other packings a stress (default 8; 0: no "
                     "check): reached only if the target is inside that reading's 95 %% intervals")
@@ -379,7 +385,7 @@ def main(argv=None, prog="soil_lab"):
     ap.add_argument("--jitter", type=float, help="hex packings: jitter of the samples (default the block's)")
     ap.add_argument("--seat-pressure", type=float, help="stress the samples are linked at (Pa; default the "
                                                         "block's mean overburden stress)")
-    _seat_window_option(ap)
+    _servo_options(ap)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--quiet", action="store_true")
     args = ap.parse_args(argv)

@@ -244,7 +244,8 @@ def test_lab_command_writes_every_reading(tmp_path):
 
 @pytest.mark.parametrize("args,key", [(["--material", "clay"], "--material"), (["--pressures", "1,-2"], "--pressures"),
                                       (["--tests", "triaxial"], "--tests"), (["--size", "0.04"], "--size"),
-                                      (["--material", "wall"], "materials.wall"), (["--seat-window", "0"], "--seat-window")])
+                                      (["--material", "wall"], "materials.wall"), (["--seat-window", "0"], "--seat-window"),
+                                      (["--servo-fraction", "0"], "--servo-fraction")])
 def test_lab_bad_option_is_one_line(tmp_path, args, key):
     cmd = [sys.executable, "-m", "soil_lab", str(ROOT / "scenes/small/fig12_simple_soil.yaml"),
            "--out", str(tmp_path / "x"), "--quiet"] + args
