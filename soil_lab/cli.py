@@ -77,7 +77,7 @@ def _settings(args):
                          "give --seat-window 10, say (1: each servo interval's reading judged alone)")
     if not 0.0 < args.servo_fraction <= 1.0:
         raise SceneError(args.scene, "--servo-fraction", f"{args.servo_fraction:g} is not in (0, 1]",
-                         "give --servo-fraction 0.25, say (default 0.5)")
+                         "give --servo-fraction 0.1, say (default 0.5)")
     return Settings(seat_window=args.seat_window, servo_fraction=args.servo_fraction)
 
 
@@ -87,7 +87,8 @@ def _servo_options(ap):
                     "interval's own); 10 seats a stiff sample whose wall chatters")
     ap.add_argument("--servo-fraction", type=float, default=Settings.servo_fraction,
                     help="of a platen's stress error the servo closes per response time (default "
-                    f"{Settings.servo_fraction:g}); 0.25 seats a soft 3D sample whose top and bottom ring")
+                    f"{Settings.servo_fraction:g}); 0.1 seats a soft 3D sample (k_n 400 N/m and below) whose top "
+                    "and bottom ring")
 
 
 def write_results(out, lab, curves):
